@@ -1,0 +1,94 @@
+cmake_minimum_required(VERSION 3.10)
+project(e2dc CXX C)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+option(E2DC_NATIVE "Compile for this machine's CPU (-march=native)" ON)
+set(E2DC_OPT_FLAGS -O3)
+if(E2DC_NATIVE)
+  list(APPEND E2DC_OPT_FLAGS -march=native)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(mujoco REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
+
+# ROS is optional for the core: without catkin only the core, tools, tests and benchmarks build.
+find_package(catkin QUIET COMPONENTS roscpp std_msgs geometry_msgs tf2 tf2_ros message_generation)
+set(E2DC_WITH_ROS ${catkin_FOUND})
+
+if(E2DC_WITH_ROS)
+  file(GLOB E2DC_MSGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
+  file(GLOB E2DC_SRVS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv ${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv)
+  if(E2DC_MSGS)
+    add_message_files(FILES ${E2DC_MSGS})
+  endif()
+  if(E2DC_SRVS)
+    add_service_files(FILES ${E2DC_SRVS})
+  endif()
+  if(E2DC_MSGS OR E2DC_SRVS)
+    generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+  endif()
+  catkin_package(INCLUDE_DIRS include LIBRARIES e2dc_core
+                 CATKIN_DEPENDS roscpp std_msgs geometry_msgs tf2 tf2_ros message_runtime)
+  set(E2DC_BIN_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+else()
+  set(E2DC_BIN_DIR ${CMAKE_BINARY_DIR}/bin)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# The ROS-free core: Eigen and MuJoCo only. No catkin include directory reaches it.
+file(GLOB E2DC_CORE_SOURCES CONFIGURE_DEPENDS
+     src/util/*.cpp src/nn/*.cpp src/rl/*.cpp src/sim/*.cpp src/train/*.cpp)
+add_library(e2dc_core ${E2DC_CORE_SOURCES})
+target_include_directories(e2dc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(e2dc_core PUBLIC Eigen3::Eigen mujoco::mujoco OpenMP::OpenMP_CXX Threads::Threads)
+target_compile_options(e2dc_core PUBLIC ${E2DC_OPT_FLAGS} -Wall -Wextra)
+target_compile_definitions(e2dc_core PUBLIC
+  E2DC_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+set_target_properties(e2dc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Command-line tools built on the core.
+file(GLOB E2DC_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*_main.cpp)
+foreach(src ${E2DC_TOOL_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "_main$" "" name ${name})
+  add_executable(e2dc_${name} ${src})
+  target_link_libraries(e2dc_${name} e2dc_core)
+  set_target_properties(e2dc_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${E2DC_BIN_DIR})
+endforeach()
+
+# Benchmarks (make bench).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  file(GLOB E2DC_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  if(E2DC_BENCH_SOURCES)
+    add_executable(e2dc_bench ${E2DC_BENCH_SOURCES})
+    target_link_libraries(e2dc_bench e2dc_core benchmark::benchmark)
+    set_target_properties(e2dc_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${E2DC_BIN_DIR})
+  endif()
+endif()
+
+# The ROS node layer.
+if(E2DC_WITH_ROS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/nodes/CMakeLists.txt)
+  add_subdirectory(src/nodes)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Unit tests: plain gtest for the core (one file per source), rostest for what crosses ROS.
+if(E2DC_WITH_ROS AND CATKIN_ENABLE_TESTING)
+  file(GLOB E2DC_UNIT_TESTS CONFIGURE_DEPENDS test/unit/*_test.cpp)
+  foreach(src ${E2DC_UNIT_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} TIMEOUT 900)
+    target_link_libraries(${name} e2dc_core GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE E2DC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  endforeach()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/CMakeLists.txt)
+    add_subdirectory(test/ros)
+  endif()
+endif()

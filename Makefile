@@ -1,0 +1,45 @@
+# Two commands for a fresh Debian 12 machine: `make run` and `make test`.
+# The catkin workspace lives in .ws/ (ignored by git); the package is linked into .ws/src.
+SHELL := /bin/bash
+WS := $(CURDIR)/.ws
+JOBS ?= 2
+CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON
+BIN := $(WS)/devel/lib/e2dc
+RUN_ARGS ?=
+
+.PHONY: deps build run train test unit bench format format-check clean
+
+deps:
+	@bash scripts/install_deps.sh
+
+$(WS)/src/e2dc:
+	@mkdir -p $(WS)/src
+	@ln -sfn $(CURDIR) $(WS)/src/e2dc
+
+build: deps $(WS)/src/e2dc
+	cd $(WS) && catkin_make $(CATKIN_ARGS) -j$(JOBS)
+
+# The main job: the ROS stack on the cart-pole when it is built, else the single-process trainer.
+run: build
+	@bash scripts/run_main.sh $(RUN_ARGS)
+
+train: build
+	$(BIN)/e2dc_train $(RUN_ARGS)
+
+test: build
+	cd $(WS) && catkin_make $(CATKIN_ARGS) -j$(JOBS) tests
+	@rm -rf $(WS)/build/test_results/e2dc
+	-cd $(WS) && catkin_make $(CATKIN_ARGS) -j1 run_tests
+	@/usr/bin/python3 scripts/test_summary.py $(WS)/build/test_results
+
+bench: build
+	$(BIN)/e2dc_bench --benchmark_counters_tabular=true $(BENCH_ARGS)
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.h')
+
+format-check:
+	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.h')
+
+clean:
+	rm -rf $(WS)

@@ -1,0 +1,75 @@
+// Shared machinery of every MuJoCo task: owns the model and data, checks actions, scales them to
+// the actuator range, steps frameSkip times, fills cfrc_ext, detects divergence, and applies the
+// time limit. A concrete task supplies its observation, reward, termination and reset noise.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "e2dc/sim/task.h"
+
+namespace e2dc {
+namespace sim {
+
+struct MjModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct MjDataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
+using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
+
+// Loads an MJCF file; returns null and fills *error on failure.
+MjModelPtr loadModel(const std::string& path, std::string* error);
+
+class MujocoTask : public Task {
+ public:
+  const TaskSpec& spec() const override { return spec_; }
+  void reset(Rng& rng, double* obs) override;
+  bool step(const double* action, int actDim, double* obs, StepResult* result,
+            std::string* error) override;
+  int episodeStep() const override { return episodeStep_; }
+  void rootPose(double pos[3], double quat[4]) const override;
+  std::vector<double> getState() const override;
+  bool setState(const std::vector<double>& state, std::string* error) override;
+
+  const mjModel* model() const { return model_.get(); }
+  mjData* data() { return data_.get(); }
+  const mjData* data() const { return data_.get(); }
+
+  void observe(double* obs) const override = 0;
+
+ protected:
+  // Takes the model; checks nq/nv/nu against spec (fills *error and leaves ok() false if they
+  // differ) and derives timestep and dt from the model.
+  MujocoTask(TaskSpec spec, MjModelPtr model, std::string* error);
+
+  bool ok() const { return ok_; }
+
+  // Adds the task's reset noise to qpos/qvel of freshly reset data (before mj_forward).
+  virtual void applyResetNoise(Rng& rng) = 0;
+
+  // Called before the frameSkip steps (e.g. to record the position the forward reward needs).
+  virtual void beforeStep() {}
+
+  // Fills reward, terms and terminated after the steps; ctrl holds the scaled action.
+  virtual void evaluate(const double* ctrl, StepResult* result) = 0;
+
+  // Index of the body whose pose rootPose reports (default: body 1, the first non-world body).
+  int rootBody_ = 1;
+
+ private:
+  TaskSpec spec_;
+  MjModelPtr model_;
+  MjDataPtr data_;
+  bool ok_ = false;
+  int episodeStep_ = 0;
+  std::vector<double> ctrl_;
+};
+
+}  // namespace sim
+}  // namespace e2dc

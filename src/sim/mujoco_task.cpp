@@ -1,0 +1,179 @@
+#include "e2dc/sim/mujoco_task.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace e2dc {
+namespace sim {
+
+MjModelPtr loadModel(const std::string& path, std::string* error) {
+  char buf[1024] = {0};
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, buf, sizeof(buf));
+  if (!m) {
+    if (error) *error = "cannot load MJCF '" + path + "': " + buf;
+    return nullptr;
+  }
+  return MjModelPtr(m);
+}
+
+MujocoTask::MujocoTask(TaskSpec spec, MjModelPtr model, std::string* error)
+    : spec_(std::move(spec)), model_(std::move(model)) {
+  if (!model_) {
+    if (error && error->empty()) *error = "no model";
+    return;
+  }
+  std::ostringstream why;
+  if (model_->nq != spec_.nq) why << " nq is " << model_->nq << ", expected " << spec_.nq << ";";
+  if (model_->nv != spec_.nv) why << " nv is " << model_->nv << ", expected " << spec_.nv << ";";
+  if (model_->nu != spec_.nu) why << " nu is " << model_->nu << ", expected " << spec_.nu << ";";
+  if (!why.str().empty()) {
+    if (error) *error = "model does not fit task '" + spec_.name + "':" + why.str();
+    return;
+  }
+  spec_.actDim = spec_.nu;
+  spec_.timestep = model_->opt.timestep;
+  spec_.dt = spec_.timestep * spec_.frameSkip;
+  data_.reset(mj_makeData(model_.get()));
+  ctrl_.assign(spec_.nu, 0.0);
+  ok_ = data_ != nullptr;
+  if (!ok_ && error) *error = "mj_makeData failed for task '" + spec_.name + "'";
+}
+
+void MujocoTask::reset(Rng& rng, double* obs) {
+  mjData* d = data_.get();
+  mj_resetData(model_.get(), d);
+  applyResetNoise(rng);
+  mj_forward(model_.get(), d);
+  episodeStep_ = 0;
+  observe(obs);
+}
+
+static int warningCount(const mjData* d) {
+  // The warnings that mean the integration went wrong; MuJoCo resets the state after them.
+  return d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQPOS].number +
+         d->warning[mjWARN_BADQVEL].number + d->warning[mjWARN_BADCTRL].number;
+}
+
+bool MujocoTask::step(const double* action, int actDim, double* obs, StepResult* result,
+                      std::string* error) {
+  if (actDim != spec_.actDim) {
+    if (error) {
+      *error = "action has " + std::to_string(actDim) + " values, task '" + spec_.name +
+               "' takes " + std::to_string(spec_.actDim);
+    }
+    return false;
+  }
+  for (int i = 0; i < actDim; ++i) {
+    if (!std::isfinite(action[i])) {
+      if (error) {
+        std::ostringstream s;
+        s << "action[" << i << "] is " << action[i] << " (not finite)";
+        *error = s.str();
+      }
+      return false;
+    }
+  }
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  for (int i = 0; i < spec_.nu; ++i) {
+    const double a = std::clamp(action[i], -1.0, 1.0);
+    if (m->actuator_ctrllimited[i]) {
+      const double lo = m->actuator_ctrlrange[2 * i], hi = m->actuator_ctrlrange[2 * i + 1];
+      ctrl_[i] = lo + 0.5 * (a + 1.0) * (hi - lo);
+    } else {
+      ctrl_[i] = a;
+    }
+    d->ctrl[i] = ctrl_[i];
+  }
+  *result = StepResult();
+  const int warningsBefore = warningCount(d);
+  beforeStep();
+  for (int k = 0; k < spec_.frameSkip; ++k) mj_step(m, d);
+  mj_rnePostConstraint(m, d);
+  ++episodeStep_;
+
+  bool finite = true;
+  for (int i = 0; i < m->nq && finite; ++i) finite = std::isfinite(d->qpos[i]);
+  for (int i = 0; i < m->nv && finite; ++i) finite = std::isfinite(d->qvel[i]);
+  const bool warned = warningCount(d) != warningsBefore;
+  if (finite && !warned) {
+    evaluate(ctrl_.data(), result);
+    observe(obs);
+    for (int i = 0; i < spec_.obsDim && finite; ++i) finite = std::isfinite(obs[i]);
+  }
+  if (!finite || warned) {
+    // A diverged simulation ends the episode as a failure; nothing non-finite leaves the task.
+    *result = StepResult();
+    result->terminated = true;
+    result->diverged = true;
+    result->warning = warned ? "MuJoCo reported an unstable simulation (bad qacc/qpos/qvel) at t=" +
+                                   std::to_string(d->time)
+                             : "simulation state became non-finite at t=" + std::to_string(d->time);
+    mj_resetData(m, d);
+    mj_forward(m, d);
+    observe(obs);
+    return true;
+  }
+  result->reward =
+      result->terms.forward + result->terms.control + result->terms.healthy + result->terms.contact;
+  if (!result->terminated && episodeStep_ >= spec_.maxSteps) result->truncated = true;
+  return true;
+}
+
+void MujocoTask::rootPose(double pos[3], double quat[4]) const {
+  const mjData* d = data_.get();
+  const int b = std::min(rootBody_, model_->nbody - 1);
+  for (int i = 0; i < 3; ++i) pos[i] = d->xpos[3 * b + i];
+  for (int i = 0; i < 4; ++i) quat[i] = d->xquat[4 * b + i];
+}
+
+std::vector<double> MujocoTask::getState() const {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  std::vector<double> s;
+  s.reserve(2 + m->nq + 2 * m->nv + m->na + m->nu);
+  s.push_back(d->time);
+  s.insert(s.end(), d->qpos, d->qpos + m->nq);
+  s.insert(s.end(), d->qvel, d->qvel + m->nv);
+  s.insert(s.end(), d->act, d->act + m->na);
+  s.insert(s.end(), d->qacc_warmstart, d->qacc_warmstart + m->nv);
+  s.insert(s.end(), d->ctrl, d->ctrl + m->nu);
+  s.push_back(static_cast<double>(episodeStep_));
+  return s;
+}
+
+bool MujocoTask::setState(const std::vector<double>& s, std::string* error) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  const size_t want = 2 + m->nq + 2 * m->nv + m->na + m->nu;
+  if (s.size() != want) {
+    if (error) {
+      *error = "task state has " + std::to_string(s.size()) + " values, task '" + spec_.name +
+               "' needs " + std::to_string(want);
+    }
+    return false;
+  }
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (!std::isfinite(s[i])) {
+      if (error) *error = "task state value " + std::to_string(i) + " is not finite";
+      return false;
+    }
+  }
+  const double* p = s.data();
+  d->time = *p++;
+  std::copy(p, p + m->nq, d->qpos), p += m->nq;
+  std::copy(p, p + m->nv, d->qvel), p += m->nv;
+  std::copy(p, p + m->na, d->act), p += m->na;
+  std::vector<double> warm(p, p + m->nv);
+  p += m->nv;
+  std::copy(p, p + m->nu, d->ctrl), p += m->nu;
+  episodeStep_ = static_cast<int>(*p);
+  mj_forward(m, d);
+  mj_rnePostConstraint(m, d);
+  std::copy(warm.begin(), warm.end(), d->qacc_warmstart);
+  return true;
+}
+
+}  // namespace sim
+}  // namespace e2dc

@@ -1,0 +1,68 @@
+// The registry of tasks by name. Each entry loads its MJCF (the task's own, or a user's) and
+// builds the task's logic on it.
+#include <cstdlib>
+#include <functional>
+#include <map>
+
+#include "e2dc/sim/cartpole_task.h"
+
+namespace e2dc {
+namespace sim {
+
+namespace {
+
+using Factory = std::function<std::unique_ptr<Task>(MjModelPtr, std::string*)>;
+
+struct Entry {
+  const char* name;
+  const char* modelFile;
+  Factory make;
+};
+
+template <class T>
+Factory factory() {
+  return [](MjModelPtr model, std::string* error) -> std::unique_ptr<Task> {
+    return T::create(std::move(model), error);
+  };
+}
+
+const std::vector<Entry>& registry() {
+  static const std::vector<Entry> entries = {
+      {"cartpole", "cartpole.xml", factory<CartPoleTask>()},
+  };
+  return entries;
+}
+
+}  // namespace
+
+std::string modelDirectory() {
+  const char* env = std::getenv("E2DC_MODEL_DIR");
+  if (env && *env) return env;
+  return E2DC_MODEL_DIR;
+}
+
+std::vector<std::string> taskNames() {
+  std::vector<std::string> names;
+  for (const auto& e : registry()) names.push_back(e.name);
+  return names;
+}
+
+std::unique_ptr<Task> makeTask(const std::string& name, const std::string& modelPath,
+                               std::string* error) {
+  for (const auto& e : registry()) {
+    if (name != e.name) continue;
+    const std::string path = modelPath.empty() ? modelDirectory() + "/" + e.modelFile : modelPath;
+    MjModelPtr model = loadModel(path, error);
+    if (!model) return nullptr;
+    return e.make(std::move(model), error);
+  }
+  if (error) {
+    std::string known;
+    for (const auto& n : taskNames()) known += (known.empty() ? "" : ", ") + n;
+    *error = "unknown task '" + name + "' (known: " + known + ")";
+  }
+  return nullptr;
+}
+
+}  // namespace sim
+}  // namespace e2dc
