@@ -47,7 +47,7 @@ file(GLOB E2DC_CORE_SOURCES CONFIGURE_DEPENDS
 add_library(e2dc_core ${E2DC_CORE_SOURCES})
 target_include_directories(e2dc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(e2dc_core PUBLIC Eigen3::Eigen mujoco::mujoco OpenMP::OpenMP_CXX Threads::Threads)
-target_compile_options(e2dc_core PUBLIC ${E2DC_OPT_FLAGS} -Wall -Wextra)
+target_compile_options(e2dc_core PUBLIC ${E2DC_OPT_FLAGS} -Wall -Wextra -Wno-maybe-uninitialized)
 target_compile_definitions(e2dc_core PUBLIC
   E2DC_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 set_target_properties(e2dc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -74,7 +74,8 @@ if(benchmark_FOUND)
 endif()
 
 # The ROS node layer.
-if(E2DC_WITH_ROS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/nodes/CMakeLists.txt)
+option(E2DC_NODES "Build the ROS nodes" ON)
+if(E2DC_WITH_ROS AND E2DC_NODES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/nodes/CMakeLists.txt)
   add_subdirectory(src/nodes)
 endif()
 
@@ -88,7 +89,8 @@ if(E2DC_WITH_ROS AND CATKIN_ENABLE_TESTING)
     target_link_libraries(${name} e2dc_core GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE E2DC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/CMakeLists.txt)
+  option(E2DC_ROS_TESTS "Build the rostest integration checks" ON)
+  if(E2DC_ROS_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/CMakeLists.txt)
     add_subdirectory(test/ros)
   endif()
 endif()

@@ -4,7 +4,14 @@
 #include <functional>
 #include <map>
 
+#include "e2dc/sim/ant_task.h"
 #include "e2dc/sim/cartpole_task.h"
+#include "e2dc/sim/halfcheetah_task.h"
+#include "e2dc/sim/hopper_task.h"
+#include "e2dc/sim/humanoid_standup_task.h"
+#include "e2dc/sim/humanoid_task.h"
+#include "e2dc/sim/swimmer_task.h"
+#include "e2dc/sim/walker2d_task.h"
 
 namespace e2dc {
 namespace sim {
@@ -26,9 +33,24 @@ Factory factory() {
   };
 }
 
+Factory antFactory(bool contactForces) {
+  return [contactForces](MjModelPtr model, std::string* error) -> std::unique_ptr<Task> {
+    return AntTask::create(std::move(model), contactForces, error);
+  };
+}
+
 const std::vector<Entry>& registry() {
   static const std::vector<Entry> entries = {
       {"cartpole", "cartpole.xml", factory<CartPoleTask>()},
+      {"halfcheetah", "halfcheetah.xml", factory<HalfCheetahTask>()},
+      {"hopper", "hopper.xml", factory<HopperTask>()},
+      {"walker2d", "walker2d.xml", factory<Walker2dTask>()},
+      {"ant", "ant.xml", antFactory(false)},
+      // The ant with the 111-value observation (clipped contact forces) and the contact cost.
+      {"ant_contact", "ant.xml", antFactory(true)},
+      {"humanoid", "humanoid.xml", factory<HumanoidTask>()},
+      {"humanoidstandup", "humanoidstandup.xml", factory<HumanoidStandupTask>()},
+      {"swimmer", "swimmer.xml", factory<SwimmerTask>()},
   };
   return entries;
 }

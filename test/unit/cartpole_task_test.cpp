@@ -94,7 +94,8 @@ TEST(CartPoleTask, TruncatesAtTimeLimitAndStateRoundTrips) {
   double obsAt500[4] = {0};
   for (int t = 0; t < 1000; ++t) {
     if (t == 500) saved = task->getState();
-    double a[1] = {std::clamp(2.0 * obs[1] + 0.5 * obs[3] + 0.05 * obs[0] + 0.1 * obs[2], -1.0, 1.0)};
+    double a[1] = {
+        std::clamp(2.0 * obs[1] + 0.5 * obs[3] + 0.05 * obs[0] + 0.1 * obs[2], -1.0, 1.0)};
     ASSERT_TRUE(task->step(a, 1, obs, &r, &error)) << error;
     if (t == 500) std::copy(obs, obs + 4, obsAt500);
     ASSERT_FALSE(r.terminated) << "step " << t;

@@ -1,0 +1,45 @@
+// Fully connected layer y = x W^T + b on row-major blocks (rows x in) -> (rows x out).
+// W is (out x in) as in PyTorch, so weight snapshots read the same way.
+#pragma once
+
+#include <string>
+
+#include "e2dc/nn/param_set.h"
+#include "e2dc/util/rng.h"
+
+namespace e2dc {
+namespace nn {
+
+template <class T>
+class Linear {
+ public:
+  Linear() = default;
+  Linear(ParamSet<T>* params, const std::string& name, int in, int out);
+
+  int in() const { return in_; }
+  int out() const { return out_; }
+  const T* weight() const { return ps_->value(wOff_); }
+  const T* bias() const { return ps_->value(bOff_); }
+  T* weight() { return ps_->value(wOff_); }
+  T* bias() { return ps_->value(bOff_); }
+
+  // W ~ U(-wBound, wBound), b ~ U(-bBound, bBound).
+  void initUniform(Rng& rng, double wBound, double bBound);
+  // PyTorch's default: both ~ U(+-1/sqrt(in)).
+  void initDefault(Rng& rng);
+  void setBias(T value);
+
+  // y (rows x out) = x (rows x in) W^T + b.
+  void forward(const T* x, int rows, T* y) const;
+  // Given dy (rows x out): accumulates dW += dy^T x and db += colsum(dy) when paramGrad, and writes
+  // dx (rows x in) = dy W when dx is not null.
+  void backward(const T* x, const T* dy, int rows, T* dx, bool paramGrad);
+
+ private:
+  ParamSet<T>* ps_ = nullptr;
+  int in_ = 0, out_ = 0;
+  size_t wOff_ = 0, bOff_ = 0;
+};
+
+}  // namespace nn
+}  // namespace e2dc

@@ -1,0 +1,46 @@
+// The critic's quantile-fraction embedding: phi_i(tau) = cos(pi * i * tau), i = 1..E, then
+// Sigmoid(LayerNorm(Linear(E -> H))). One row per (sample, fraction).
+#pragma once
+
+#include <string>
+
+#include "e2dc/nn/layer_norm.h"
+#include "e2dc/nn/linear.h"
+
+namespace e2dc {
+namespace nn {
+
+template <class T>
+class TauEmbedding {
+ public:
+  // The buffers one forward pass fills and its backward pass reads, each (rows x ...).
+  struct Buffers {
+    T* cosines;  // rows x E
+    T* xhat;     // rows x H (normalised pre-activation)
+    T* rstd;     // rows
+    T* out;      // rows x H (the embedding)
+  };
+
+  TauEmbedding() = default;
+  TauEmbedding(ParamSet<T>* params, const std::string& name, int embedDim, int hidden);
+
+  int embedDim() const { return embed_; }
+  int hidden() const { return linear_.out(); }
+  void init(Rng& rng);
+
+  static void cosineFeatures(const T* tau, int rows, int embedDim, T* cosines);
+  void forward(const T* tau, int rows, const Buffers& b) const;
+  // dOut (rows x H) is consumed (overwritten). Accumulates parameter gradients only: the fractions
+  // are inputs that need no gradient.
+  void backward(const Buffers& b, T* dOut, int rows);
+
+  const Linear<T>& linear() const { return linear_; }
+
+ private:
+  int embed_ = 0;
+  Linear<T> linear_;
+  LayerNorm<T> norm_;
+};
+
+}  // namespace nn
+}  // namespace e2dc

@@ -1,0 +1,72 @@
+// The acting side of E2DC, as the agent node and the trainer run it: a policy and both online
+// critics (float), UCB over L policy samples scored by mean + lambda * std of min(Z1, Z2) at N
+// fixed midpoint fractions, or one policy sample, or the deterministic tanh(mu). Weights arrive as
+// snapshots and are checked whole before any of them is taken. One decision allocates nothing.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "e2dc/rl/config.h"
+#include "e2dc/rl/critic.h"
+#include "e2dc/rl/gaussian_policy.h"
+#include "e2dc/rl/learner.h"
+#include "e2dc/rl/weight_snapshot.h"
+
+namespace e2dc {
+namespace rl {
+
+// One decision and the return distribution of each candidate action.
+struct Decision {
+  int candidates = 0;  // L (1 when not using UCB)
+  int quantiles = 0;   // N (0 for a scalar critic)
+  int actDim = 0;
+  int chosen = 0;                // index of the action taken
+  std::vector<float> actions;    // L x actDim, in [-1, 1]
+  std::vector<float> mean;       // L
+  std::vector<float> stdDev;     // L
+  std::vector<float> score;      // L: mean + lambda * std
+  std::vector<float> values;     // L x N quantiles of min(Z1, Z2), sorted (monotone rearrangement)
+  std::vector<float> fractions;  // N midpoints (i + 0.5) / N
+  const float* action() const { return actions.data() + static_cast<size_t>(chosen) * actDim; }
+};
+
+class Actor {
+ public:
+  // Uses the learner configuration's dimensions, widths and variant.
+  Actor(const LearnerConfig& learner, const ActorConfig& actor);
+  ~Actor();
+
+  const ActorConfig& config() const { return actorConfig_; }
+  uint64_t version() const { return version_; }
+  std::vector<nn::TensorInfo> layout() const;
+
+  // Takes a snapshot whose layout, sizes and values are all right and whose version is newer than
+  // the current one; otherwise refuses it whole with *error naming the problem.
+  bool loadWeights(const WeightSnapshot& snap, std::string* error);
+
+  // Copies the learner's current policy and critics directly (the single-process trainer's path,
+  // without building a snapshot). The learner must have this actor's configuration.
+  void syncFrom(const Learner<float>& learner);
+
+  // Exploring decision (UCB over L samples, or one sample) for obs (obsDim values).
+  const Decision& act(const float* obs, Rng& rng);
+  // The deterministic policy tanh(mu), with the same per-action summary for that one action.
+  const Decision& actDeterministic(const float* obs);
+
+ private:
+  void summarize(int L);
+
+  LearnerConfig learnerConfig_;
+  ActorConfig actorConfig_;
+  int obs_, act_, L_, N_;
+  std::unique_ptr<GaussianPolicy<float>> policy_;
+  std::unique_ptr<Critic<float>> critic_[2];
+  uint64_t version_ = 0;
+  Decision decision_;
+  AlignedVector<float> obsRep_, eps_, logProb_, sa_, z1_, z2_, emb_[2];
+};
+
+}  // namespace rl
+}  // namespace e2dc

@@ -1,0 +1,68 @@
+// Configuration of the learner and the actor as plain structs with the paper's defaults. The five
+// variants of the paper come from one learner: applyVariant() sets what a variant fixes, and every
+// field stays settable afterwards.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+
+namespace e2dc {
+namespace rl {
+
+enum class Variant { kSac, kIqn, kIqnMtv, kIqnUcb, kE2dc };
+enum class FractionType { kIqn, kFix };
+
+bool parseVariant(const std::string& name, Variant* out);
+std::string variantName(Variant v);
+bool parseFractionType(const std::string& name, FractionType* out);
+std::string fractionTypeName(FractionType f);
+
+inline bool isDistributional(Variant v) {
+  return v != Variant::kSac;
+}
+
+struct LearnerConfig {
+  int obsDim = 0;
+  int actDim = 0;
+  Variant variant = Variant::kE2dc;
+  int hidden = 256;   // width of the policy and critic layers
+  int embedDim = 64;  // cosine features of the tau embedding
+  int batchSize = 256;
+  int numQuantiles = 64;    // N: fractions of the predicted distribution
+  int targetQuantiles = 8;  // M: fractions per next action in the target
+  int targetActions = 8;    // K: next actions per next state in the target
+  FractionType fractions = FractionType::kIqn;
+  double gamma = 0.99;
+  double softTau = 0.005;  // target networks: theta_bar <- (1 - softTau) theta_bar + softTau theta
+  double policyLr = 3e-4;
+  double criticLr = 3e-4;
+  double alphaLr = 3e-4;
+  bool autoAlpha = true;  // tune the temperature; else use `alpha`
+  double alpha = 0.2;     // initial (auto) or fixed temperature
+  double targetEntropy = std::numeric_limits<double>::quiet_NaN();  // NaN: -actDim
+  bool targetPolicy =
+      true;  // draw next actions from a target policy (DSAC) or the online one (SAC)
+  double huberKappa = 1.0;
+  int threads = 1;
+  uint64_t seed = 0;
+};
+
+struct ActorConfig {
+  bool ucb = true;        // UCB over `candidates` policy samples; else one sample
+  int candidates = 12;    // L
+  double lambda = 50.0;   // score = mean + lambda * std
+  int numQuantiles = 64;  // N fixed midpoint fractions for the per-action summaries
+};
+
+// Sets what a variant fixes: critic kind, M and K, target policy, and whether the actor uses UCB.
+void applyVariant(Variant v, LearnerConfig* learner, ActorConfig* actor);
+
+// Checks sizes and ranges; fills *error naming the first bad field.
+bool validate(const LearnerConfig& c, std::string* error);
+bool validate(const ActorConfig& c, std::string* error);
+
+double targetEntropyOf(const LearnerConfig& c);
+
+}  // namespace rl
+}  // namespace e2dc

@@ -1,0 +1,35 @@
+// What the learner and the actor need from a critic, quantile or scalar. Inputs are (state, action)
+// rows sa (nBase x (obs + act)); a quantile critic evaluates each row at nFrac fractions, giving
+// nBase*nFrac values in row-major (base, fraction) order. A scalar critic takes nFrac == 1.
+// Each critic owns a workspace sized once at construction for maxBase rows and maxRows values.
+#pragma once
+
+#include "e2dc/nn/param_set.h"
+#include "e2dc/util/rng.h"
+
+namespace e2dc {
+namespace rl {
+
+template <class T>
+class Critic {
+ public:
+  virtual ~Critic() = default;
+
+  virtual nn::ParamSet<T>& params() = 0;
+  virtual const nn::ParamSet<T>& params() const = 0;
+  virtual void init(Rng& rng) = 0;
+  virtual bool isQuantile() const = 0;
+  virtual int inputDim() const = 0;
+  virtual int maxBase() const = 0;
+  virtual int maxRows() const = 0;
+
+  // out (nBase*nFrac) = Z(sa, tauHat); tauHat (nBase*nFrac) is ignored by a scalar critic.
+  // Keeps the activations that backward() needs.
+  virtual void forward(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) = 0;
+  // Backward through the last forward(): dOut (nBase*nFrac) -> parameter gradients accumulated
+  // into params().grad() when paramGrad, and dSa (nBase x inputDim) when dSa is not null.
+  virtual void backward(const T* dOut, bool paramGrad, T* dSa) = 0;
+};
+
+}  // namespace rl
+}  // namespace e2dc

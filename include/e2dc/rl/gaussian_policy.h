@@ -1,0 +1,54 @@
+// The tanh-squashed Gaussian policy: MLP obs -> H -> H (ReLU), heads for mean and log_std
+// (clamped to [-20, 2]); z = mu + sigma * eps, a = tanh(z),
+//   log pi(a|s) = sum_d [log N(z_d; mu_d, sigma_d) - log(1 - tanh(z_d)^2 + 1e-6)].
+// The deterministic action is tanh(mu). Owns a workspace for up to maxRows states.
+#pragma once
+
+#include <vector>
+
+#include "e2dc/nn/linear.h"
+#include "e2dc/util/aligned_vector.h"
+#include "e2dc/util/rng.h"
+
+namespace e2dc {
+namespace rl {
+
+template <class T>
+class GaussianPolicy {
+ public:
+  static constexpr double kLogStdMin = -20.0;
+  static constexpr double kLogStdMax = 2.0;
+
+  GaussianPolicy(int obsDim, int actDim, int hidden, int maxRows);
+
+  nn::ParamSet<T>& params() { return params_; }
+  const nn::ParamSet<T>& params() const { return params_; }
+  int obsDim() const { return obsDim_; }
+  int actDim() const { return actDim_; }
+  int maxRows() const { return maxRows_; }
+
+  // The reference's init: hidden layers fan-in uniform with biases 0.1, heads U(+-1e-3).
+  void init(Rng& rng);
+
+  // Reparameterised sample for obs (rows x obsDim) and noise eps (rows x actDim): writes action
+  // (rows x actDim) and logProb (rows). Keeps what backward() needs.
+  void sample(const T* obs, const T* eps, int rows, T* action, T* logProb);
+  // tanh(mu) (rows x actDim).
+  void deterministic(const T* obs, int rows, T* action);
+  // Backward through the last sample(): accumulates into params().grad() the gradient of a loss
+  // with dL/daction (rows x actDim) and dL/dlogProb (rows; null for none).
+  void backward(const T* dAction, const T* dLogProb, int rows);
+
+ private:
+  void trunk(const T* obs, int rows);
+
+  int obsDim_, actDim_, hidden_, maxRows_;
+  nn::ParamSet<T> params_;
+  nn::Linear<T> l1_, l2_, mean_, logStd_;
+  AlignedVector<T> obs_, h1_, h2_, mu_, logStd_raw_, z_, a_, eps_;
+  AlignedVector<T> dH1_, dH2_, dMu_, dLogStd_;
+  int rows_ = 0;
+};
+
+}  // namespace rl
+}  // namespace e2dc

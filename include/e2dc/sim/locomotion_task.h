@@ -1,0 +1,61 @@
+// The shared logic of the Gym-style locomotion tasks: reward = forward velocity (weighted) +
+// healthy bonus - control cost - contact cost, termination when unhealthy (where enabled), and
+// reset noise on qpos/qvel. The default observation is qpos[qposSkip:] followed by qvel (clipped
+// to +-qvelClip when set); the default forward coordinate is qpos[0]. Concrete tasks supply the
+// health rule and, where they differ, the observation and the forward coordinate.
+#pragma once
+
+#include "e2dc/sim/mujoco_task.h"
+
+namespace e2dc {
+namespace sim {
+
+struct LocomotionConfig {
+  double forwardWeight = 1.0;  // reward per m/s of forward velocity
+  double controlWeight = 0.0;  // cost per unit of sum(ctrl^2)
+  double healthyReward = 0.0;  // bonus per step (every step when terminateWhenUnhealthy)
+  bool terminateWhenUnhealthy = false;
+  int qposSkip = 1;          // leading qpos entries left out of the observation
+  double qvelClip = 0.0;     // > 0: observed qvel is clipped to [-qvelClip, qvelClip]
+  double qposUniform = 0.0;  // reset: qpos0 + U(-qposUniform, qposUniform)
+  double qvelUniform = 0.0;  // reset: qvel + U(-qvelUniform, qvelUniform)
+  double qvelNormal = 0.0;   // reset: qvel + qvelNormal * N(0, 1) (added after the uniform part)
+};
+
+class LocomotionTask : public MujocoTask {
+ public:
+  const LocomotionConfig& config() const { return config_; }
+
+  // Whether the current state is healthy (the tasks without a health rule always are).
+  virtual bool isHealthy() const { return true; }
+
+  // The x coordinate whose change over one step, divided by dt, is the forward velocity.
+  virtual double forwardPosition() const { return data()->qpos[0]; }
+
+  // qpos[qposSkip:] then qvel (clipped when configured).
+  void observe(double* obs) const override;
+
+ protected:
+  LocomotionTask(TaskSpec spec, LocomotionConfig config, MjModelPtr model, std::string* error);
+
+  // The contact cost (>= 0) of the current state; tasks without one return 0.
+  virtual double contactCost() const { return 0.0; }
+
+  // Writes qpos[qposSkip:] and qvel into obs; returns the position after them.
+  double* observeJoints(double* obs) const;
+
+  // For create(): false, with *error naming the task, unless the model's first joint has this
+  // type (mjJNT_FREE, mjJNT_SLIDE, ...) and, when nbody > 0, the model has nbody bodies.
+  bool checkModel(int rootJointType, int nbody, std::string* error) const;
+
+  void applyResetNoise(Rng& rng) override;
+  void beforeStep() override { xBefore_ = forwardPosition(); }
+  void evaluate(const double* ctrl, StepResult* result) override;
+
+ private:
+  LocomotionConfig config_;
+  double xBefore_ = 0.0;
+};
+
+}  // namespace sim
+}  // namespace e2dc

@@ -1,0 +1,47 @@
+<!-- e2dc hopper, equivalent to Gym's Hopper-v4: a planar one-legged hopper (torso, thigh, leg,
+     foot capsules). The root moves in the x-z plane; rootz has ref 1.25, so qpos[1] is the torso's
+     height. Three hinges (thigh, leg, foot) are driven by motors with ctrl range +-1 and gear 200.
+     RK4 at 0.002 s; the task steps it 4 times per action (dt 0.008 s). nq 6, nv 6, nu 3.
+     Body frames sit at their joints (local coordinates); the geometry is that of the public model,
+     which is written in global coordinates. -->
+<mujoco model="e2dc_hopper">
+  <compiler angle="degree" coordinate="local" inertiafromgeom="true"/>
+  <option timestep="0.002" integrator="RK4" gravity="0 0 -9.81"/>
+  <default>
+    <joint limited="true" armature="1" damping="1"/>
+    <geom type="capsule" contype="1" conaffinity="1" condim="1" margin="0.001" friction="0.9"
+          solref="0.02 1" solimp="0.8 0.8 0.01" rgba="0.8 0.6 0.4 1"/>
+    <default class="root">
+      <joint limited="false" armature="0" damping="0" stiffness="0"/>
+    </default>
+  </default>
+  <worldbody>
+    <light name="sun" pos="0 0 1.3" dir="0 0 -1.3" directional="true" diffuse="1 1 1"/>
+    <!-- The floor keeps MuJoCo's default friction (1 0.005 0.0001); contacts take the larger. -->
+    <geom name="floor" type="plane" size="20 20 0.125" condim="3" friction="1 0.005 0.0001"
+          rgba="0.8 0.9 0.8 1"/>
+    <body name="torso" pos="0 0 1.25">
+      <joint name="rootx" class="root" type="slide" axis="1 0 0"/>
+      <joint name="rootz" class="root" type="slide" axis="0 0 1" ref="1.25"/>
+      <joint name="rooty" class="root" type="hinge" axis="0 1 0"/>
+      <geom name="torso_geom" fromto="0 0 0.2 0 0 -0.2" size="0.05"/>
+      <body name="thigh" pos="0 0 -0.2">
+        <joint name="thigh_joint" type="hinge" axis="0 -1 0" range="-150 0"/>
+        <geom name="thigh_geom" fromto="0 0 0 0 0 -0.45" size="0.05"/>
+        <body name="leg" pos="0 0 -0.45">
+          <joint name="leg_joint" type="hinge" axis="0 -1 0" range="-150 0"/>
+          <geom name="leg_geom" fromto="0 0 0 0 0 -0.5" size="0.04"/>
+          <body name="foot" pos="0 0 -0.5">
+            <joint name="foot_joint" type="hinge" axis="0 -1 0" range="-45 45"/>
+            <geom name="foot_geom" fromto="-0.13 0 0 0.26 0 0" size="0.06" friction="2.0"/>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor name="thigh" joint="thigh_joint" gear="200" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor name="leg" joint="leg_joint" gear="200" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor name="foot" joint="foot_joint" gear="200" ctrllimited="true" ctrlrange="-1 1"/>
+  </actuator>
+</mujoco>

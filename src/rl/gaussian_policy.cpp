@@ -1,0 +1,126 @@
+#include "e2dc/rl/gaussian_policy.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "e2dc/nn/activations.h"
+
+namespace e2dc {
+namespace rl {
+
+template <class T>
+GaussianPolicy<T>::GaussianPolicy(int obsDim, int actDim, int hidden, int maxRows)
+    : obsDim_(obsDim),
+      actDim_(actDim),
+      hidden_(hidden),
+      maxRows_(maxRows),
+      l1_(&params_, "l1", obsDim, hidden),
+      l2_(&params_, "l2", hidden, hidden),
+      mean_(&params_, "mean", hidden, actDim),
+      logStd_(&params_, "log_std", hidden, actDim) {
+  params_.finalize();
+  const size_t R = maxRows, H = hidden, A = actDim;
+  obs_.resize(R * obsDim);
+  h1_.resize(R * H);
+  h2_.resize(R * H);
+  mu_.resize(R * A);
+  logStd_raw_.resize(R * A);
+  z_.resize(R * A);
+  a_.resize(R * A);
+  eps_.resize(R * A);
+  dH1_.resize(R * H);
+  dH2_.resize(R * H);
+  dMu_.resize(R * A);
+  dLogStd_.resize(R * A);
+}
+
+template <class T>
+void GaussianPolicy<T>::init(Rng& rng) {
+  l1_.initUniform(rng, 1.0 / std::sqrt(static_cast<double>(obsDim_)), 0.0);
+  l1_.setBias(T(0.1));
+  l2_.initUniform(rng, 1.0 / std::sqrt(static_cast<double>(hidden_)), 0.0);
+  l2_.setBias(T(0.1));
+  mean_.initUniform(rng, 1e-3, 1e-3);
+  logStd_.initUniform(rng, 1e-3, 1e-3);
+}
+
+template <class T>
+void GaussianPolicy<T>::trunk(const T* obs, int rows) {
+  if (rows > maxRows_ || rows < 1)
+    throw std::out_of_range("GaussianPolicy: rows exceed the workspace");
+  rows_ = rows;
+  const size_t nh = static_cast<size_t>(rows) * hidden_;
+  std::copy(obs, obs + static_cast<size_t>(rows) * obsDim_, obs_.data());
+  l1_.forward(obs_.data(), rows, h1_.data());
+  nn::activationForward(nn::Activation::kReLU, h1_.data(), nh, h1_.data());
+  l2_.forward(h1_.data(), rows, h2_.data());
+  nn::activationForward(nn::Activation::kReLU, h2_.data(), nh, h2_.data());
+  mean_.forward(h2_.data(), rows, mu_.data());
+}
+
+template <class T>
+void GaussianPolicy<T>::sample(const T* obs, const T* eps, int rows, T* action, T* logProb) {
+  trunk(obs, rows);
+  logStd_.forward(h2_.data(), rows, logStd_raw_.data());
+  const T halfLog2Pi = static_cast<T>(0.91893853320467274178);
+  const int A = actDim_;
+  for (int r = 0; r < rows; ++r) {
+    T lp = 0;
+    for (int d = 0; d < A; ++d) {
+      const size_t i = static_cast<size_t>(r) * A + d;
+      const T ls = std::clamp(logStd_raw_[i], T(kLogStdMin), T(kLogStdMax));
+      const T e = eps[i];
+      eps_[i] = e;
+      const T z = mu_[i] + std::exp(ls) * e;
+      const T a = std::tanh(z);
+      z_[i] = z;
+      a_[i] = a;
+      action[i] = a;
+      lp += -T(0.5) * e * e - ls - halfLog2Pi - std::log(T(1) - a * a + T(1e-6));
+    }
+    logProb[r] = lp;
+  }
+}
+
+template <class T>
+void GaussianPolicy<T>::deterministic(const T* obs, int rows, T* action) {
+  trunk(obs, rows);
+  const size_t n = static_cast<size_t>(rows) * actDim_;
+  for (size_t i = 0; i < n; ++i) action[i] = std::tanh(mu_[i]);
+}
+
+template <class T>
+void GaussianPolicy<T>::backward(const T* dAction, const T* dLogProb, int rows) {
+  if (rows != rows_) throw std::logic_error("GaussianPolicy::backward: rows differ from sample()");
+  const int A = actDim_;
+  for (int r = 0; r < rows; ++r) {
+    const T dlp = dLogProb ? dLogProb[r] : T(0);
+    for (int d = 0; d < A; ++d) {
+      const size_t i = static_cast<size_t>(r) * A + d;
+      const T a = a_[i];
+      const T sech2 = T(1) - a * a;
+      // d/dz of -log(1 - tanh(z)^2 + 1e-6) is 2 tanh(z) sech^2(z) / (sech^2(z) + 1e-6).
+      const T dz = dAction[i] * sech2 + dlp * T(2) * a * sech2 / (sech2 + T(1e-6));
+      dMu_[i] = dz;
+      // z = mu + exp(ls) eps and log pi has -ls: d/dls = dz * sigma * eps - dlp, zero when clamped.
+      const T raw = logStd_raw_[i];
+      const bool inside = raw > T(kLogStdMin) && raw < T(kLogStdMax);
+      dLogStd_[i] = inside ? dz * std::exp(raw) * eps_[i] - dlp : T(0);
+    }
+  }
+  const size_t nh = static_cast<size_t>(rows) * hidden_;
+  mean_.backward(h2_.data(), dMu_.data(), rows, dH2_.data(), true);
+  logStd_.backward(h2_.data(), dLogStd_.data(), rows, dH1_.data(), true);
+  for (size_t i = 0; i < nh; ++i) dH2_[i] += dH1_[i];
+  nn::activationBackward(nn::Activation::kReLU, h2_.data(), dH2_.data(), nh, dH2_.data());
+  l2_.backward(h1_.data(), dH2_.data(), rows, dH1_.data(), true);
+  nn::activationBackward(nn::Activation::kReLU, h1_.data(), dH1_.data(), nh, dH1_.data());
+  l1_.backward(obs_.data(), dH1_.data(), rows, nullptr, true);
+}
+
+template class GaussianPolicy<float>;
+template class GaussianPolicy<double>;
+
+}  // namespace rl
+}  // namespace e2dc

@@ -1,0 +1,171 @@
+#include "e2dc/rl/replay_buffer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "e2dc/util/binary_io.h"
+
+namespace e2dc {
+namespace rl {
+
+ReplayBuffer::ReplayBuffer(int obsDim, int actDim, int64_t capacity)
+    : obsDim_(obsDim), actDim_(actDim), capacity_(capacity) {
+  if (obsDim <= 0 || actDim <= 0 || capacity <= 0)
+    throw std::invalid_argument("ReplayBuffer: dimensions and capacity must be > 0");
+  const size_t c = static_cast<size_t>(capacity);
+  obs_.resize(c * obsDim);
+  action_.resize(c * actDim);
+  reward_.resize(c);
+  nextObs_.resize(c * obsDim);
+  terminal_.resize(c);
+}
+
+static bool checkVector(const char* what, const float* v, int len, int want, std::string* error) {
+  if (len != want) {
+    if (error) {
+      *error = std::string(what) + " has " + std::to_string(len) + " values, expected " +
+               std::to_string(want);
+    }
+    return false;
+  }
+  for (int i = 0; i < len; ++i) {
+    if (!std::isfinite(v[i])) {
+      if (error) {
+        std::ostringstream s;
+        s << what << "[" << i << "] is " << v[i] << " (not finite)";
+        *error = s.str();
+      }
+      return false;
+    }
+  }
+  return true;
+}
+
+bool ReplayBuffer::add(const float* obs, int obsLen, const float* action, int actLen, float reward,
+                       const float* nextObs, int nextObsLen, bool terminal, std::string* error) {
+  if (!checkVector("observation", obs, obsLen, obsDim_, error)) return false;
+  if (!checkVector("action", action, actLen, actDim_, error)) return false;
+  if (!checkVector("next observation", nextObs, nextObsLen, obsDim_, error)) return false;
+  if (!std::isfinite(reward)) {
+    if (error) {
+      std::ostringstream s;
+      s << "reward is " << reward << " (not finite)";
+      *error = s.str();
+    }
+    return false;
+  }
+  const size_t i = static_cast<size_t>(head_);
+  std::copy(obs, obs + obsDim_, &obs_[i * obsDim_]);
+  std::copy(action, action + actDim_, &action_[i * actDim_]);
+  reward_[i] = reward;
+  std::copy(nextObs, nextObs + obsDim_, &nextObs_[i * obsDim_]);
+  terminal_[i] = terminal ? 1.f : 0.f;
+  head_ = (head_ + 1) % capacity_;
+  size_ = std::min(size_ + 1, capacity_);
+  ++added_;
+  return true;
+}
+
+void ReplayBuffer::reserveBatch(int n) {
+  const size_t m = static_cast<size_t>(n);
+  bObs_.resize(m * obsDim_);
+  bAction_.resize(m * actDim_);
+  bReward_.resize(m);
+  bNextObs_.resize(m * obsDim_);
+  bTerminal_.resize(m);
+}
+
+void ReplayBuffer::sample(int n, Rng& rng, Batch<float>* batch) {
+  if (size_ == 0) throw std::logic_error("ReplayBuffer::sample: buffer is empty");
+  if (bReward_.size() < static_cast<size_t>(n)) reserveBatch(n);
+  for (int k = 0; k < n; ++k) {
+    const size_t i = slot(static_cast<int64_t>(rng.below(static_cast<uint64_t>(size_))));
+    std::copy(&obs_[i * obsDim_], &obs_[i * obsDim_] + obsDim_, &bObs_[k * obsDim_]);
+    std::copy(&action_[i * actDim_], &action_[i * actDim_] + actDim_, &bAction_[k * actDim_]);
+    bReward_[k] = reward_[i];
+    std::copy(&nextObs_[i * obsDim_], &nextObs_[i * obsDim_] + obsDim_, &bNextObs_[k * obsDim_]);
+    bTerminal_[k] = terminal_[i];
+  }
+  batch->size = n;
+  batch->obs = bObs_.data();
+  batch->action = bAction_.data();
+  batch->reward = bReward_.data();
+  batch->nextObs = bNextObs_.data();
+  batch->terminal = bTerminal_.data();
+}
+
+void ReplayBuffer::save(ByteWriter& w) const {
+  w.put<int32_t>(obsDim_);
+  w.put<int32_t>(actDim_);
+  w.put<int64_t>(size_);
+  w.put<int64_t>(added_);
+  // Oldest first, so a buffer of another capacity can take it.
+  std::vector<float> o, a, r, no, t;
+  o.reserve(size_ * obsDim_);
+  for (int64_t i = 0; i < size_; ++i) {
+    o.insert(o.end(), obsAt(i), obsAt(i) + obsDim_);
+    a.insert(a.end(), actionAt(i), actionAt(i) + actDim_);
+    r.push_back(rewardAt(i));
+    no.insert(no.end(), nextObsAt(i), nextObsAt(i) + obsDim_);
+    t.push_back(terminal_[slot(i)]);
+  }
+  w.putVector(o);
+  w.putVector(a);
+  w.putVector(r);
+  w.putVector(no);
+  w.putVector(t);
+}
+
+bool ReplayBuffer::load(ByteReader& r, std::string* error, bool validateOnly) {
+  int32_t od = 0, ad = 0;
+  int64_t size = 0, added = 0;
+  if (!r.get(&od) || !r.get(&ad) || !r.get(&size) || !r.get(&added)) {
+    if (error) *error = "replay buffer section is truncated";
+    return false;
+  }
+  if (od != obsDim_ || ad != actDim_) {
+    if (error) {
+      *error = "replay buffer holds obs " + std::to_string(od) + " / act " + std::to_string(ad) +
+               ", this one obs " + std::to_string(obsDim_) + " / act " + std::to_string(actDim_);
+    }
+    return false;
+  }
+  if (size < 0 || size > capacity_ || added < size) {
+    if (error) {
+      *error = "replay buffer holds " + std::to_string(size) + " transitions, capacity is " +
+               std::to_string(capacity_);
+    }
+    return false;
+  }
+  const size_t n = static_cast<size_t>(size);
+  std::vector<float> o(n * od), a(n * ad), rw(n), no(n * od), t(n);
+  if (!r.getArray(o.data(), o.size()) || !r.getArray(a.data(), a.size()) ||
+      !r.getArray(rw.data(), rw.size()) || !r.getArray(no.data(), no.size()) ||
+      !r.getArray(t.data(), t.size())) {
+    if (error) *error = "replay buffer arrays are truncated or of the wrong length";
+    return false;
+  }
+  for (const auto* v : {&o, &a, &rw, &no, &t}) {
+    for (float x : *v) {
+      if (!std::isfinite(x)) {
+        if (error) *error = "replay buffer holds a non-finite value";
+        return false;
+      }
+    }
+  }
+  if (validateOnly) return true;
+  std::copy(o.begin(), o.end(), obs_.begin());
+  std::copy(a.begin(), a.end(), action_.begin());
+  std::copy(rw.begin(), rw.end(), reward_.begin());
+  std::copy(no.begin(), no.end(), nextObs_.begin());
+  std::copy(t.begin(), t.end(), terminal_.begin());
+  size_ = size;
+  head_ = size % capacity_;
+  added_ = added;
+  return true;
+}
+
+}  // namespace rl
+}  // namespace e2dc

@@ -1,0 +1,74 @@
+#include "e2dc/sim/locomotion_task.h"
+
+#include <algorithm>
+
+namespace e2dc {
+namespace sim {
+
+LocomotionTask::LocomotionTask(TaskSpec spec, LocomotionConfig config, MjModelPtr model,
+                               std::string* error)
+    : MujocoTask(std::move(spec), std::move(model), error), config_(config) {}
+
+double* LocomotionTask::observeJoints(double* obs) const {
+  const mjModel* m = model();
+  const mjData* d = data();
+  obs = std::copy(d->qpos + config_.qposSkip, d->qpos + m->nq, obs);
+  if (config_.qvelClip > 0.0) {
+    const double c = config_.qvelClip;
+    for (int i = 0; i < m->nv; ++i) *obs++ = std::clamp(d->qvel[i], -c, c);
+  } else {
+    obs = std::copy(d->qvel, d->qvel + m->nv, obs);
+  }
+  return obs;
+}
+
+bool LocomotionTask::checkModel(int rootJointType, int nbody, std::string* error) const {
+  static const char* kTypeNames[] = {"free", "ball", "slide", "hinge"};
+  const mjModel* m = model();
+  std::string why;
+  if (m->njnt == 0 || m->jnt_type[0] != rootJointType) {
+    why = std::string("its first joint is not a ") + kTypeNames[rootJointType] + " joint";
+  } else if (nbody > 0 && m->nbody != nbody) {
+    why = "it has " + std::to_string(m->nbody) + " bodies, expected " + std::to_string(nbody);
+  }
+  if (why.empty()) return true;
+  if (error) *error = "model does not fit task '" + spec().name + "': " + why;
+  return false;
+}
+
+void LocomotionTask::observe(double* obs) const {
+  observeJoints(obs);
+}
+
+void LocomotionTask::applyResetNoise(Rng& rng) {
+  const mjModel* m = model();
+  mjData* d = data();
+  // qpos first, then qvel, each in index order, so a seed fixes the whole initial state.
+  for (int i = 0; i < m->nq; ++i) {
+    d->qpos[i] = m->qpos0[i];
+    if (config_.qposUniform > 0)
+      d->qpos[i] += rng.uniform(-config_.qposUniform, config_.qposUniform);
+  }
+  for (int i = 0; i < m->nv; ++i) {
+    d->qvel[i] = 0.0;
+    if (config_.qvelUniform > 0)
+      d->qvel[i] += rng.uniform(-config_.qvelUniform, config_.qvelUniform);
+    if (config_.qvelNormal > 0) d->qvel[i] += config_.qvelNormal * rng.normal();
+  }
+}
+
+void LocomotionTask::evaluate(const double* ctrl, StepResult* result) {
+  const double velocity = (forwardPosition() - xBefore_) / spec().dt;
+  double ctrlSquared = 0.0;
+  for (int i = 0; i < spec().nu; ++i) ctrlSquared += ctrl[i] * ctrl[i];
+  const bool healthy = isHealthy();
+  result->terms.forward = config_.forwardWeight * velocity;
+  result->terms.control = -config_.controlWeight * ctrlSquared;
+  // With termination on, the bonus is paid on every step, the terminal one included.
+  result->terms.healthy = (healthy || config_.terminateWhenUnhealthy) ? config_.healthyReward : 0.0;
+  result->terms.contact = -contactCost();
+  result->terminated = config_.terminateWhenUnhealthy && !healthy;
+}
+
+}  // namespace sim
+}  // namespace e2dc

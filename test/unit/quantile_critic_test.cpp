@@ -1,0 +1,95 @@
+#include "e2dc/rl/quantile_critic.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "gradient_check.h"
+
+namespace e2dc {
+namespace rl {
+namespace {
+
+using e2dc::testing::checkGradient;
+using e2dc::testing::fillUniform;
+
+struct CriticFixture {
+  int obs = 3, act = 2, H = 8, E = 6, nBase = 4, nFrac = 5;
+  QuantileCritic<double> critic{obs, act, H, E, nBase, nBase* nFrac};
+  std::vector<double> sa, tau, out, r, dSa;
+  Rng rng{31};
+  CriticFixture() {
+    critic.init(rng);
+    // Move LayerNorm gains and offsets off their initial 1/0 so every parameter's role is tested.
+    for (size_t i = 0; i < critic.params().size(); ++i)
+      critic.params().value()[i] += rng.uniform(-0.2, 0.2);
+    sa.resize(nBase * (obs + act));
+    tau.resize(nBase * nFrac);
+    out.resize(nBase * nFrac);
+    r.resize(nBase * nFrac);
+    dSa.resize(sa.size());
+    fillUniform(sa.data(), sa.size(), rng);
+    for (auto& t : tau) t = rng.uniform();
+    fillUniform(r.data(), r.size(), rng);
+  }
+  double loss() {
+    critic.forward(sa.data(), tau.data(), nBase, nFrac, out.data());
+    double s = 0;
+    for (size_t i = 0; i < out.size(); ++i) s += out[i] * r[i];
+    return s;
+  }
+};
+
+TEST(QuantileCritic, EndToEndGradientsMatchFiniteDifferences) {
+  CriticFixture f;
+  f.loss();
+  f.critic.params().zeroGrad();
+  f.critic.backward(f.r.data(), true, f.dSa.data());
+  auto loss = [&]() { return f.loss(); };
+  EXPECT_GRADIENT_OK(checkGradient(f.critic.params().value(), f.critic.params().grad(),
+                                   f.critic.params().size(), loss, 1500, f.rng),
+                     "quantile critic parameters");
+  EXPECT_GRADIENT_OK(checkGradient(f.sa.data(), f.dSa.data(), f.sa.size(), loss, 500, f.rng),
+                     "quantile critic input");
+}
+
+TEST(QuantileCritic, InputGradientAloneMatchesFullBackward) {
+  CriticFixture f;
+  f.loss();
+  f.critic.params().zeroGrad();
+  f.critic.backward(f.r.data(), true, f.dSa.data());
+  std::vector<double> full = f.dSa;
+  f.loss();
+  f.critic.params().zeroGrad();
+  std::fill(f.dSa.begin(), f.dSa.end(), 0.0);
+  f.critic.backward(f.r.data(), false, f.dSa.data());
+  for (size_t i = 0; i < full.size(); ++i) EXPECT_DOUBLE_EQ(f.dSa[i], full[i]);
+  for (size_t i = 0; i < f.critic.params().size(); ++i)
+    ASSERT_EQ(f.critic.params().grad()[i], 0.0) << "no parameter gradient was asked for";
+}
+
+TEST(QuantileCritic, SharedEmbeddingEqualsPerRowForward) {
+  CriticFixture f;
+  // The same fractions for every base row, once per row and once as a shared embedding.
+  std::vector<double> fr(f.nFrac);
+  for (int n = 0; n < f.nFrac; ++n) fr[n] = (n + 0.5) / f.nFrac;
+  for (int b = 0; b < f.nBase; ++b)
+    for (int n = 0; n < f.nFrac; ++n) f.tau[b * f.nFrac + n] = fr[n];
+  f.loss();
+  std::vector<double> direct = f.out, emb(f.nFrac * f.H), shared(f.out.size());
+  f.critic.embedFractions(fr.data(), f.nFrac, emb.data());
+  f.critic.forwardWithEmbedding(f.sa.data(), emb.data(), f.nBase, f.nFrac, shared.data());
+  for (size_t i = 0; i < direct.size(); ++i) EXPECT_NEAR(shared[i], direct[i], 1e-12);
+}
+
+TEST(QuantileCritic, RefusesRowsBeyondItsWorkspace) {
+  CriticFixture f;
+  std::vector<double> big((f.nBase + 1) * (f.obs + f.act)), tau((f.nBase + 1) * f.nFrac),
+      out(tau.size());
+  EXPECT_THROW(f.critic.forward(big.data(), tau.data(), f.nBase + 1, f.nFrac, out.data()),
+               std::out_of_range);
+}
+
+}  // namespace
+}  // namespace rl
+}  // namespace e2dc

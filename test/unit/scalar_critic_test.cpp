@@ -1,0 +1,48 @@
+#include "e2dc/rl/scalar_critic.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "gradient_check.h"
+
+namespace e2dc {
+namespace rl {
+namespace {
+
+using e2dc::testing::checkGradient;
+using e2dc::testing::fillUniform;
+
+TEST(ScalarCritic, GradientsMatchFiniteDifferences) {
+  const int obs = 4, act = 2, H = 7, n = 6;
+  ScalarCritic<double> critic(obs, act, H, n);
+  Rng rng(41);
+  critic.init(rng);
+  std::vector<double> sa(n * (obs + act)), out(n), r(n), dSa(sa.size());
+  fillUniform(sa.data(), sa.size(), rng);
+  fillUniform(r.data(), r.size(), rng);
+  auto loss = [&]() {
+    critic.forward(sa.data(), nullptr, n, 1, out.data());
+    double s = 0;
+    for (int i = 0; i < n; ++i) s += out[i] * r[i];
+    return s;
+  };
+  loss();
+  critic.params().zeroGrad();
+  critic.backward(r.data(), true, dSa.data());
+  EXPECT_GRADIENT_OK(checkGradient(critic.params().value(), critic.params().grad(),
+                                   critic.params().size(), loss, 1000, rng),
+                     "scalar critic parameters");
+  EXPECT_GRADIENT_OK(checkGradient(sa.data(), dSa.data(), sa.size(), loss, 100, rng),
+                     "scalar critic input");
+}
+
+TEST(ScalarCritic, TakesOneValuePerRow) {
+  ScalarCritic<double> critic(2, 1, 4, 3);
+  std::vector<double> sa(9), out(6);
+  EXPECT_THROW(critic.forward(sa.data(), nullptr, 3, 2, out.data()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rl
+}  // namespace e2dc

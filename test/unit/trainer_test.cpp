@@ -1,0 +1,163 @@
+#include "e2dc/train/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "e2dc/rl/options.h"
+
+namespace e2dc {
+namespace train {
+namespace {
+
+TrainerConfig smallConfig(const std::string& variant) {
+  TrainerConfig c;
+  std::string error;
+  EXPECT_TRUE(setTrainerOption("variant", variant, &c, &error)) << error;
+  c.task = "cartpole";
+  c.learner.hidden = 16;
+  c.learner.embedDim = 8;
+  c.learner.batchSize = 16;
+  c.learner.numQuantiles = 4;
+  if (variant != "sac") {
+    c.learner.targetQuantiles = 2;
+    c.learner.targetActions = variant == "e2dc" ? 2 : 1;
+  }
+  c.actor.candidates = 4;
+  c.learner.seed = 3;
+  c.warmupSteps = 60;
+  c.steps = 200;
+  c.evalEvery = 0;
+  c.logEvery = 0;
+  c.replayCapacity = 150;  // smaller than the run, so the ring wraps before the checkpoint too
+  return c;
+}
+
+std::string tempPath(const std::string& name) {
+  return ::testing::TempDir() + "/e2dc_trainer_test_" + name;
+}
+
+class TrainerResume : public ::testing::TestWithParam<std::string> {};
+
+// Save at step 120, resume in a new trainer, run to 200: bit-identical to an uninterrupted run.
+TEST_P(TrainerResume, ContinuesBitIdentically) {
+  std::string error;
+  TrainerConfig full = smallConfig(GetParam());
+  auto a = Trainer::create(full, &error);
+  ASSERT_TRUE(a) << error;
+  ASSERT_TRUE(a->run(nullptr, &error)) << error;
+
+  const std::string path = tempPath(GetParam() + ".ckpt");
+  TrainerConfig first = smallConfig(GetParam());
+  first.steps = 120;
+  first.checkpointPath = path;
+  auto b = Trainer::create(first, &error);
+  ASSERT_TRUE(b) << error;
+  ASSERT_TRUE(b->run(nullptr, &error)) << error;
+
+  TrainerConfig second = smallConfig(GetParam());
+  second.checkpointPath = path;
+  second.resume = true;
+  auto c = Trainer::create(second, &error);
+  ASSERT_TRUE(c) << error;
+  EXPECT_EQ(c->progress().steps, 120);
+  EXPECT_EQ(c->learner().updates(), b->learner().updates());
+  ASSERT_EQ(c->replay().size(), b->replay().size());
+  for (int64_t i = 0; i < b->replay().size(); ++i)
+    for (int k = 0; k < b->replay().obsDim(); ++k)
+      ASSERT_EQ(b->replay().obsAt(i)[k], c->replay().obsAt(i)[k]) << "loaded replay " << i;
+  ASSERT_TRUE(c->run(nullptr, &error)) << error;
+
+  EXPECT_EQ(c->progress().steps, a->progress().steps);
+  EXPECT_EQ(c->progress().episodes, a->progress().episodes);
+  EXPECT_EQ(c->learner().updates(), a->learner().updates());
+  EXPECT_EQ(c->replay().size(), a->replay().size());
+  int64_t firstDiff = -1;
+  for (int64_t i = 0; i < a->replay().size() && firstDiff < 0; ++i) {
+    for (int k = 0; k < a->replay().obsDim(); ++k)
+      if (a->replay().obsAt(i)[k] != c->replay().obsAt(i)[k]) firstDiff = i;
+    for (int k = 0; k < a->replay().actDim(); ++k)
+      if (a->replay().actionAt(i)[k] != c->replay().actionAt(i)[k]) firstDiff = i;
+  }
+  EXPECT_EQ(firstDiff, -1) << "first transition that differs";
+  const auto sa = a->learner().snapshot(), sc = c->learner().snapshot();
+  ASSERT_EQ(sa.data.size(), sc.data.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < sa.data.size(); ++i) differ += sa.data[i] != sc.data[i];
+  EXPECT_EQ(differ, 0u) << "of " << sa.data.size() << " weights";
+  EXPECT_EQ(a->learner().logAlpha(), c->learner().logAlpha());
+  std::remove(path.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, TrainerResume, ::testing::Values("e2dc", "sac"));
+
+TEST(Trainer, RefusesBadSettingsNamingThem) {
+  TrainerConfig c = smallConfig("e2dc");
+  std::string error;
+  EXPECT_FALSE(setTrainerOption("stepz", "10", &c, &error));
+  EXPECT_NE(error.find("stepz"), std::string::npos) << error;
+  EXPECT_FALSE(setTrainerOption("steps", "ten", &c, &error));
+  EXPECT_NE(error.find("steps"), std::string::npos) << error;
+  c.task = "no_such_task";
+  EXPECT_FALSE(Trainer::create(c, &error));
+  EXPECT_NE(error.find("no_such_task"), std::string::npos) << error;
+  TrainerConfig s = smallConfig("sac");
+  s.actor.ucb = true;
+  EXPECT_FALSE(Trainer::create(s, &error));
+  EXPECT_NE(error.find("ucb"), std::string::npos) << error;
+  TrainerConfig r = smallConfig("e2dc");
+  r.resume = true;
+  r.checkpointPath = tempPath("missing.ckpt");
+  EXPECT_FALSE(Trainer::create(r, &error));
+  EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
+}
+
+TEST(Trainer, RefusesACheckpointOfAnotherConfiguration) {
+  std::string error;
+  const std::string path = tempPath("other.ckpt");
+  TrainerConfig c = smallConfig("e2dc");
+  c.steps = 80;
+  c.checkpointPath = path;
+  auto t = Trainer::create(c, &error);
+  ASSERT_TRUE(t) << error;
+  ASSERT_TRUE(t->run(nullptr, &error)) << error;
+  TrainerConfig other = smallConfig("e2dc");
+  other.learner.hidden = 24;
+  other.checkpointPath = path;
+  other.resume = true;
+  EXPECT_FALSE(Trainer::create(other, &error));
+  EXPECT_NE(error.find("hidden"), std::string::npos) << error;
+  std::remove(path.c_str());
+}
+
+TEST(Trainer, WritesEvaluationsToCsv) {
+  std::string error;
+  TrainerConfig c = smallConfig("iqn");
+  c.steps = 100;
+  c.evalEvery = 50;
+  c.evalEpisodes = 2;
+  c.csvPath = tempPath("evals.csv");
+  auto t = Trainer::create(c, &error);
+  ASSERT_TRUE(t) << error;
+  ASSERT_TRUE(t->run(nullptr, &error)) << error;
+  ASSERT_EQ(t->evaluations().size(), 2u);
+  std::ifstream in(c.csvPath);
+  std::string header, row1, row2;
+  std::getline(in, header);
+  std::getline(in, row1);
+  std::getline(in, row2);
+  EXPECT_EQ(header.rfind("steps,updates,eval_mean", 0), 0u) << header;
+  EXPECT_EQ(row1.rfind("50,", 0), 0u) << row1;
+  EXPECT_EQ(row2.rfind("100,", 0), 0u) << row2;
+  for (const auto& e : t->evaluations()) {
+    EXPECT_GE(e.mean, 1.0);  // every cart-pole step pays 1
+    EXPECT_LE(e.mean, 1000.0);
+  }
+  std::remove(c.csvPath.c_str());
+}
+
+}  // namespace
+}  // namespace train
+}  // namespace e2dc
