@@ -48,7 +48,10 @@ add_library(e2dc_core ${E2DC_CORE_SOURCES})
 target_include_directories(e2dc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(e2dc_core PUBLIC Eigen3::Eigen mujoco::mujoco OpenMP::OpenMP_CXX Threads::Threads)
 target_compile_options(e2dc_core PUBLIC ${E2DC_OPT_FLAGS} -Wall -Wextra -Wno-maybe-uninitialized)
+# Eigen packs GEMM blocks on the stack below this size instead of the heap, which keeps a
+# single-threaded update free of allocations (the blocks of the 16384-row products are ~1.3 MB).
 target_compile_definitions(e2dc_core PUBLIC
+  EIGEN_STACK_ALLOCATION_LIMIT=4194304
   E2DC_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 set_target_properties(e2dc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -23,9 +23,18 @@ void TauEmbedding<T>::cosineFeatures(const T* tau, int rows, int embedDim, T* co
   const double pi = 3.14159265358979323846;
 #pragma omp parallel for schedule(static) if (rows >= 1024)
   for (int r = 0; r < rows; ++r) {
-    const double base = pi * static_cast<double>(tau[r]);
+    // cos((i+1)x) = 2 cos(x) cos(ix) - cos((i-1)x), in double: one libm call per row instead of
+    // E, and the recurrence's error (~E * 1e-16) stays far below float resolution.
+    const double x = pi * static_cast<double>(tau[r]);
+    const double c1 = std::cos(x);
+    double prev = 1.0, cur = c1;
     T* c = cosines + static_cast<size_t>(r) * embedDim;
-    for (int i = 0; i < embedDim; ++i) c[i] = static_cast<T>(std::cos(base * (i + 1)));
+    for (int i = 0; i < embedDim; ++i) {
+      c[i] = static_cast<T>(cur);
+      const double next = 2.0 * c1 * cur - prev;
+      prev = cur;
+      cur = next;
+    }
   }
 }
 

@@ -1,0 +1,110 @@
+// Learner update, merge-layer GEMM and UCB decision benchmarks at the paper's settings.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "e2dc/nn/matrix.h"
+#include "e2dc/rl/actor.h"
+#include "e2dc/rl/learner.h"
+#include "e2dc/rl/replay_buffer.h"
+#include "e2dc/util/threads.h"
+#include "flops.h"
+
+namespace {
+
+using e2dc::Rng;
+using namespace e2dc::rl;
+
+struct Dims {
+  const char* name;
+  int obs, act;
+};
+const Dims kDims[] = {{"halfcheetah", 17, 6}, {"humanoid", 376, 17}};
+
+LearnerConfig paperConfig(const Dims& d, int threads) {
+  LearnerConfig c;
+  applyVariant(Variant::kE2dc, &c, nullptr);
+  c.obsDim = d.obs;
+  c.actDim = d.act;
+  c.threads = threads;
+  return c;
+}
+
+void BM_LearnerUpdate(benchmark::State& state) {
+  const Dims& d = kDims[state.range(0)];
+  const int threads = static_cast<int>(state.range(1));
+  e2dc::setThreads(threads);
+  LearnerConfig c = paperConfig(d, threads);
+  Learner<float> learner(c);
+  ReplayBuffer replay(d.obs, d.act, 4096);
+  Rng rng(1);
+  std::vector<float> o(d.obs), a(d.act), n(d.obs);
+  for (int i = 0; i < 4096; ++i) {
+    for (auto& v : o) v = static_cast<float>(rng.normal());
+    for (auto& v : a) v = static_cast<float>(rng.uniform(-1, 1));
+    for (auto& v : n) v = static_cast<float>(rng.normal());
+    replay.add(o.data(), d.obs, a.data(), d.act, static_cast<float>(rng.normal()), n.data(), d.obs,
+               false, nullptr);
+  }
+  Batch<float> batch;
+  replay.reserveBatch(c.batchSize);
+  for (auto _ : state) {
+    replay.sample(c.batchSize, rng, &batch);
+    benchmark::DoNotOptimize(learner.update(batch));
+  }
+  const double flops = e2dc::bench::updateFlops(c);
+  state.counters["updates_per_s"] =
+      benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOP_per_update"] = flops / 1e9;
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  state.SetLabel(std::string(d.name) + " threads " + std::to_string(threads));
+  e2dc::setThreads(1);
+}
+BENCHMARK(BM_LearnerUpdate)
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0)
+    ->UseRealTime();
+
+// The merge layer's product: (B*N x H) by (H x H), plain Eigen float GEMM.
+void BM_MergeGemm(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  e2dc::setThreads(threads);
+  const int rows = 256 * 64, H = 256;
+  e2dc::nn::RowMat<float> X = e2dc::nn::RowMat<float>::Random(rows, H);
+  e2dc::nn::RowMat<float> W = e2dc::nn::RowMat<float>::Random(H, H);
+  e2dc::nn::RowMat<float> Y(rows, H);
+  for (auto _ : state) {
+    Y.noalias() = X * W.transpose();
+    benchmark::DoNotOptimize(Y.data());
+  }
+  const double flops = 2.0 * rows * H * H;
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  state.SetLabel("16384x256 * 256x256 threads " + std::to_string(threads));
+  e2dc::setThreads(1);
+}
+BENCHMARK(BM_MergeGemm)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+
+void BM_UcbDecision(benchmark::State& state) {
+  e2dc::setThreads(1);
+  const Dims& d = kDims[1];
+  LearnerConfig c = paperConfig(d, 1);
+  ActorConfig ac;
+  applyVariant(Variant::kE2dc, nullptr, &ac);
+  Actor actor(c, ac);
+  Rng rng(2);
+  std::vector<float> obs(d.obs);
+  for (auto& v : obs) v = static_cast<float>(rng.normal());
+  for (auto _ : state) benchmark::DoNotOptimize(actor.act(obs.data(), rng).chosen);
+  const double flops = e2dc::bench::decisionFlops(c, ac);
+  state.counters["GFLOP_per_decision"] = flops / 1e9;
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  state.SetLabel("humanoid L 12 N 64");
+}
+BENCHMARK(BM_UcbDecision)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
+
+}  // namespace

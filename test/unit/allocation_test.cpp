@@ -1,0 +1,149 @@
+// Hot paths allocate nothing: learner updates and UCB decisions run with a counting malloc hook
+// switched on around them (the first call is a warm-up, as workspaces are sized once). On one
+// thread; with more, Eigen's parallel GEMM still allocates its packing blocks per product.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <vector>
+
+#include "e2dc/rl/actor.h"
+#include "e2dc/rl/learner.h"
+#include "e2dc/rl/replay_buffer.h"
+#include "e2dc/util/threads.h"
+
+extern "C" void* __libc_malloc(size_t);
+extern "C" void* __libc_calloc(size_t, size_t);
+extern "C" void* __libc_realloc(void*, size_t);
+extern "C" void* __libc_memalign(size_t, size_t);
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+void note() {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
+}
+}  // namespace
+
+// Every allocation of this process goes through these (operator new calls malloc).
+extern "C" void* malloc(size_t n) {
+  note();
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(size_t a, size_t b) {
+  note();
+  return __libc_calloc(a, b);
+}
+extern "C" void* realloc(void* p, size_t n) {
+  note();
+  return __libc_realloc(p, n);
+}
+extern "C" int posix_memalign(void** out, size_t align, size_t n) {
+  note();
+  *out = __libc_memalign(align, n);
+  return *out ? 0 : 12;
+}
+extern "C" void* aligned_alloc(size_t align, size_t n) {
+  note();
+  return __libc_memalign(align, n);
+}
+
+namespace e2dc {
+namespace rl {
+namespace {
+
+struct Counting {
+  Counting() {
+    allocations = 0;
+    counting = true;
+  }
+  ~Counting() { counting = false; }
+};
+
+LearnerConfig config(Variant v) {
+  LearnerConfig c;
+  applyVariant(v, &c, nullptr);
+  c.obsDim = 11;
+  c.actDim = 3;
+  c.hidden = 64;
+  c.embedDim = 16;
+  c.batchSize = 64;
+  c.numQuantiles = 16;
+  if (isDistributional(v)) {
+    c.targetQuantiles = 8;
+    c.targetActions = 4;
+  }
+  return c;
+}
+
+class NoAllocation : public ::testing::TestWithParam<std::tuple<Variant, int>> {};
+
+TEST_P(NoAllocation, LearnerUpdate) {
+  const LearnerConfig c = config(std::get<0>(GetParam()));
+  setThreads(std::get<1>(GetParam()));
+  Learner<float> learner(c);
+  ReplayBuffer replay(c.obsDim, c.actDim, 512);
+  Rng rng(1);
+  std::vector<float> o(c.obsDim), a(c.actDim);
+  for (int i = 0; i < 512; ++i) {
+    for (auto& v : o) v = static_cast<float>(rng.normal());
+    for (auto& v : a) v = static_cast<float>(rng.uniform(-1, 1));
+    ASSERT_TRUE(replay.add(o.data(), c.obsDim, a.data(), c.actDim, 1.f, o.data(), c.obsDim, false,
+                           nullptr));
+  }
+  replay.reserveBatch(c.batchSize);
+  Batch<float> batch;
+  replay.sample(c.batchSize, rng, &batch);
+  learner.update(batch);
+  long seen;
+  {
+    Counting guard;
+    for (int i = 0; i < 3; ++i) {
+      replay.sample(c.batchSize, rng, &batch);
+      learner.update(batch);
+    }
+    seen = allocations;
+  }
+  setThreads(1);
+  EXPECT_EQ(seen, 0) << "allocations in 3 updates";
+}
+
+TEST_P(NoAllocation, Decision) {
+  if (std::get<1>(GetParam()) != 1) GTEST_SKIP() << "the agent decides on one thread";
+  const LearnerConfig c = config(std::get<0>(GetParam()));
+  ActorConfig ac;
+  applyVariant(c.variant, nullptr, &ac);
+  Actor actor(c, ac);
+  Rng rng(2);
+  std::vector<float> obs(c.obsDim, 0.1f);
+  actor.act(obs.data(), rng);
+  long seen;
+  {
+    Counting guard;
+    for (int i = 0; i < 5; ++i) actor.act(obs.data(), rng);
+    actor.actDeterministic(obs.data());
+    seen = allocations;
+  }
+  EXPECT_EQ(seen, 0) << "allocations in 6 decisions";
+}
+
+// The hook does count: a vector allocation inside the guard is seen.
+TEST(NoAllocationHook, CountsAnAllocation) {
+  long seen;
+  {
+    Counting guard;
+    std::vector<int>* v = new std::vector<int>(100);
+    delete v;
+    seen = allocations;
+  }
+  EXPECT_GE(seen, 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, NoAllocation,
+                         ::testing::Combine(::testing::Values(Variant::kSac, Variant::kIqn,
+                                                              Variant::kE2dc),
+                                            ::testing::Values(1)));
+
+}  // namespace
+}  // namespace rl
+}  // namespace e2dc
