@@ -26,5 +26,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>gtest</test_depend>
 </package>

@@ -9,7 +9,7 @@ pkgs=(
   ros-message-generation ros-message-runtime ros-std-msgs ros-geometry-msgs
   libmujoco-dev libqhull-dev libgl-dev libeigen3-dev
   libgtest-dev libbenchmark-dev
-  python3-numpy python3-matplotlib python3-yaml
+  python3-rospy python3-rosnode python3-numpy python3-matplotlib python3-yaml
 )
 missing=()
 for p in "${pkgs[@]}"; do

@@ -1,0 +1,13 @@
+# Settings of the ROS stack only (the trainer never reads this file): loaded as private parameters
+# of every node by launch/train.launch, after the variant's and the task's files.
+# learner_node
+push_every: 200           # push the weights to every agent's set_weights every this many updates
+checkpoint_every: 10000   # write the checkpoint every this many updates (0: only at shutdown)
+utd_slack: 10             # transitions the agents may run ahead of the update-to-data ratio
+stats_period: 1.0         # seconds between e2dc/LearnerStats messages on /learner/stats
+# agent_node
+throttle: true            # hold actions while the learner is behind its update-to-data ratio
+actor_threads: 1          # threads of the actor's forward passes
+# sim_node and cartpole_sim.py
+resend_period: 1.0        # s: a lockstep simulator repeats its observation while no action came
+tf_period: 0.02           # s: least time between two tf transforms of the root body

@@ -1,0 +1,11 @@
+# Cart-pole (Gym InvertedPendulum-v4): obs 4, act 1, reward 1 per step, 1000 steps. Not in the paper; a quick check.
+# Flat key: value settings read by the trainer (e2dc_train --config) and loaded as private
+# parameters of sim_node, agent_node and learner_node by launch/train.launch (after the variant's
+# file, so a task may override a variant key).
+task: cartpole          # core task name (sim/task.h); the simulator's MJCF is models/<task>.xml
+steps: 20000            # environment steps of a trainer run (the paper reports 200K and trains to 5M)
+warmup_steps: 1000      # uniform-random actions before the first update (per agent in ROS)
+updates_per_step: 1       # gradient steps per environment step after warm-up (the update-to-data ratio)
+replay_capacity: 1000000  # transitions the replay buffer holds (uniform, with replacement)
+eval_every: 2000        # trainer: deterministic evaluation period in steps
+eval_episodes: 10         # trainer: episodes per evaluation (average undiscounted return)

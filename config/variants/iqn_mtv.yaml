@@ -1,0 +1,29 @@
+# IQN with multi-sample target values only (M=8 x K=8), one policy sample.
+# Flat key: value settings read by the trainer (e2dc_train --config) and loaded as private
+# parameters of agent_node and learner_node by launch/train.launch. Keys are rl::setOption's.
+variant: iqn_mtv  # applied first: sets the critic kind, M, K, target_policy and ucb below
+# Networks and optimisation (all variants; the DSAC reference implementation's values).
+hidden: 256             # width of every policy and critic layer
+embed_dim: 64           # cosine features cos(pi * i * tau), i = 1..64, of the tau embedding
+batch_size: 256         # transitions per gradient step
+gamma: 0.99             # discount
+soft_tau: 0.005         # target networks: theta_bar <- 0.995 theta_bar + 0.005 theta, every step
+policy_lr: 0.0003       # Adam learning rate of the policy
+critic_lr: 0.0003       # ... of both critics
+alpha_lr: 0.0003        # ... of the temperature
+auto_alpha: true        # tune the temperature towards target_entropy (E2DC does)
+alpha: 0.2              # initial temperature (the fixed one with auto_alpha: false)
+target_entropy: auto    # auto: -act_dim
+huber_kappa: 1.0        # kappa of the quantile Huber loss
+threads: 1              # threads of the learner's matrix products (learner_node; 1 = serial)
+seed: 0                 # network initialisation and sampling; launch files pass seed:= here
+# The target and the critic.
+target_quantiles: 8     # M: fractions per next action in the target
+target_actions: 8       # K: next actions per next state in the target (K = 1: plain IQN/DSAC)
+target_policy: true     # draw next actions from a target policy (DSAC) rather than the online one
+num_quantiles: 64       # N: fractions of the predicted distribution (paper: 64)
+fractions: iqn          # iqn: random fractions per sample (weights u + 0.1); fix: midpoints (i + 0.5) / N
+summary_quantiles: 64   # N of the agent's per-candidate summaries and UCB scores (fixed midpoints)
+# Acting.
+ucb: false              # UCB over ucb_candidates policy samples; false: one policy sample
+

@@ -1,0 +1,32 @@
+<!-- Evaluate a learner checkpoint: the deterministic policy tanh(mu) on `actors` simulators, no
+     learner. Each agent logs every episode's return.
+     roslaunch e2dc eval.launch checkpoint:=/path/learner.ckpt [task:=cartpole] [variant:=e2dc]
+         [seed:=0] [actors:=1] [sim:=mujoco|python] [mode:=lockstep|realtime]
+     The agent reads <checkpoint>.weights (written beside every learner checkpoint), or the whole
+     checkpoint when there is none. -->
+<launch>
+  <arg name="checkpoint"/>
+  <arg name="task" default="cartpole"/>
+  <arg name="variant" default="e2dc"/>
+  <arg name="seed" default="0"/>
+  <arg name="actors" default="1"/>
+  <arg name="first_actor" default="0"/>
+  <arg name="sim" default="mujoco"/>
+  <arg name="mode" default="lockstep"/>
+  <arg name="overrides" default=""/>
+  <arg name="output" default="screen"/>
+
+  <include file="$(find e2dc)/launch/include/actors.launch">
+    <arg name="index" value="$(arg first_actor)"/>
+    <arg name="count" value="$(arg actors)"/>
+    <arg name="task" value="$(arg task)"/>
+    <arg name="variant" value="$(arg variant)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="sim" value="$(arg sim)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="agent_mode" value="eval"/>
+    <arg name="checkpoint" value="$(arg checkpoint)"/>
+    <arg name="overrides" value="$(arg overrides)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+</launch>

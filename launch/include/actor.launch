@@ -1,0 +1,43 @@
+<!-- One actor: a simulator and an agent in namespace actor_<index>. -->
+<launch>
+  <arg name="index"/>
+  <arg name="count" default="1"/>
+  <arg name="task"/>
+  <arg name="variant"/>
+  <arg name="seed"/>
+  <arg name="sim"/>
+  <arg name="mode"/>
+  <arg name="agent_mode"/>
+  <arg name="checkpoint"/>
+  <arg name="overrides"/>
+  <arg name="output"/>
+
+  <group ns="actor_$(arg index)">
+    <node if="$(eval sim == 'mujoco')" name="sim" pkg="e2dc" type="sim_node"
+          output="$(arg output)" required="true">
+      <rosparam command="load" file="$(find e2dc)/config/tasks/$(arg task).yaml"/>
+      <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
+      <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
+      <param name="mode" value="$(arg mode)"/>
+      <param name="seed" value="$(eval int(seed) * 1000 + int(index))"/>
+    </node>
+    <node if="$(eval sim == 'python')" name="sim" pkg="e2dc" type="cartpole_sim.py"
+          output="$(arg output)" required="true">
+      <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
+      <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
+      <param name="mode" value="$(arg mode)"/>
+      <param name="seed" value="$(eval int(seed) * 1000 + int(index))"/>
+    </node>
+    <node name="agent" pkg="e2dc" type="agent_node" output="$(arg output)" required="true">
+      <rosparam command="load" file="$(find e2dc)/config/variants/$(arg variant).yaml"/>
+      <rosparam command="load" file="$(find e2dc)/config/tasks/$(arg task).yaml"/>
+      <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
+      <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
+      <param name="seed" value="$(arg seed)"/>
+      <param name="actor_index" value="$(arg index)"/>
+      <param name="mode" value="$(arg agent_mode)"/>
+      <param name="checkpoint" value="$(arg checkpoint)"/>
+      <param name="throttle" value="$(eval agent_mode == 'train' and mode == 'lockstep')"/>
+    </node>
+  </group>
+</launch>

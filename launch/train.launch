@@ -1,0 +1,46 @@
+<!-- Train E2DC with ROS: `actors` simulator + agent pairs (namespaces actor_<i>) feeding one learner.
+     roslaunch e2dc train.launch [task:=cartpole] [variant:=e2dc] [seed:=0] [actors:=1]
+         [sim:=mujoco|python] [mode:=lockstep|realtime] [checkpoint:=/path/learner.ckpt]
+         [resume:=false] [learner:=true] [first_actor:=0] [overrides:=/path/extra.yaml]
+     Actors on another machine (same ROS_MASTER_URI): there run
+         roslaunch e2dc train.launch learner:=false first_actor:=4 actors:=4 ...
+     with the same task, variant and seed. -->
+<launch>
+  <arg name="task" default="cartpole"/>        <!-- config/tasks/<task>.yaml and the core task -->
+  <arg name="variant" default="e2dc"/>         <!-- config/variants/<variant>.yaml -->
+  <arg name="seed" default="0"/>               <!-- networks (shared); simulators use seed*1000+i -->
+  <arg name="actors" default="1"/>             <!-- simulator + agent pairs started here -->
+  <arg name="first_actor" default="0"/>        <!-- index of the first of them (namespaces) -->
+  <arg name="sim" default="mujoco"/>           <!-- mujoco: sim_node; python: cartpole_sim.py -->
+  <arg name="mode" default="lockstep"/>        <!-- simulator mode: lockstep or realtime -->
+  <arg name="learner" default="true"/>         <!-- start the learner here -->
+  <arg name="checkpoint" default=""/>          <!-- learner checkpoint path ('' = none) -->
+  <arg name="resume" default="false"/>         <!-- start the learner from checkpoint -->
+  <arg name="overrides" default=""/>           <!-- a flat YAML loaded last into every node -->
+  <arg name="output" default="screen"/>        <!-- node output: screen or log -->
+
+  <node if="$(arg learner)" name="learner" pkg="e2dc" type="learner_node" output="$(arg output)"
+        required="true">
+    <rosparam command="load" file="$(find e2dc)/config/variants/$(arg variant).yaml"/>
+    <rosparam command="load" file="$(find e2dc)/config/tasks/$(arg task).yaml"/>
+    <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
+    <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="checkpoint" value="$(arg checkpoint)"/>
+    <param name="resume" value="$(arg resume)"/>
+  </node>
+
+  <include file="$(find e2dc)/launch/include/actors.launch">
+    <arg name="index" value="$(arg first_actor)"/>
+    <arg name="count" value="$(arg actors)"/>
+    <arg name="task" value="$(arg task)"/>
+    <arg name="variant" value="$(arg variant)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="sim" value="$(arg sim)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="agent_mode" value="train"/>
+    <arg name="checkpoint" value=""/>
+    <arg name="overrides" value="$(arg overrides)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+</launch>

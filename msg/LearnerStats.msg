@@ -1,0 +1,32 @@
+# The learner's progress, published on `stats` every stats_period seconds and after each checkpoint.
+std_msgs/Header header
+uint64 updates                  # gradient steps taken (the weights version)
+uint64 transitions              # transitions accepted into the replay buffer, ever
+uint64 refused                  # transitions refused (wrong size or non-finite), ever
+uint64 replay_size              # transitions held now
+uint64 replay_capacity          # most transitions held
+uint64 learning_starts          # transitions before the first update
+float64 update_to_data          # updates / (transitions - learning_starts) so far; 0 before
+float64 update_to_data_target   # the configured ratio
+float64 updates_per_second      # over the last stats period
+float64 transitions_per_second  # accepted, over the last stats period
+# Of the latest update (0 before the first):
+float64 critic1_loss            # quantile Huber (or MSE) loss of critic 1
+float64 critic2_loss            # ... of critic 2
+float64 policy_loss             # mean(alpha * log pi - min(Q1, Q2))
+float64 alpha_loss              # temperature loss (0 with a fixed temperature)
+float64 alpha                   # temperature
+float64 log_prob                # mean log pi(a~|s) of the batch (nats)
+float64 q                       # mean min(Q1, Q2)(s, a~) (return units)
+float64 z_std                   # mean std of critic 1's N predicted quantiles (return units)
+uint32 agents                   # agents heard from
+uint64 episodes                 # episodes ended in the transitions received (terminal or truncated)
+float64 recent_return           # mean undiscounted return of the last 20 of them (exploring policy)
+uint64 weights_version          # version last pushed to the agents
+uint64 weight_pushes            # successful pushes (one per agent per push)
+uint64 weight_push_failures     # pushes an agent refused or that did not reach it
+string checkpoint               # checkpoint path ('' when checkpoints are off)
+uint64 checkpoint_updates       # updates in the last checkpoint written (0: none yet)
+bool resumed                    # this learner started from a checkpoint
+uint64 resumed_updates          # updates restored from it
+uint64 resumed_replay_size      # replay transitions restored from it

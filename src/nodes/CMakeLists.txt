@@ -1,0 +1,29 @@
+# The ROS node layer: thin translators between ROS and the core. Only this directory sees catkin.
+add_library(e2dc_nodes
+  params.cpp
+  conversions.cpp
+  weights_file.cpp
+  sim_node.cpp
+  agent_node.cpp
+  learner_node.cpp
+  learner_node_io.cpp)
+target_include_directories(e2dc_nodes PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include
+                           ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(e2dc_nodes PUBLIC e2dc_core ${catkin_LIBRARIES})
+add_dependencies(e2dc_nodes ${PROJECT_NAME}_generate_messages_cpp)
+
+foreach(node sim agent learner)
+  add_executable(${node}_node ${node}_node_main.cpp)
+  target_link_libraries(${node}_node e2dc_nodes)
+  set_target_properties(${node}_node PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS ${node}_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
+
+# The Python tools run from the source tree with rosrun (they are executable); installed too.
+install(PROGRAMS
+  ${PROJECT_SOURCE_DIR}/scripts/cartpole_sim.py
+  ${PROJECT_SOURCE_DIR}/scripts/plot_quantiles.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/launch ${PROJECT_SOURCE_DIR}/config
+        DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,174 @@
+#include "sim_node.h"
+
+#include <geometry_msgs/TransformStamped.h>
+
+#include <stdexcept>
+
+#include "conversions.h"
+
+namespace e2dc {
+namespace nodes {
+
+namespace {
+void require(bool ok, const std::string& error) {
+  if (!ok) throw std::runtime_error(error);
+}
+}  // namespace
+
+SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  std::string error;
+  const std::string task = taskName(pnh_);
+  task_ = sim::makeTask(task, getString(pnh_, "model", ""), &error);
+  require(task_ != nullptr, pnh_.resolveName("task") + " = '" + task + "': " + error);
+
+  const std::string mode = getString(pnh_, "mode", "lockstep");
+  require(mode == "lockstep" || mode == "realtime",
+          pnh_.resolveName("mode") + " = '" + mode + "' is not lockstep or realtime");
+  lockstep_ = mode == "lockstep";
+  int64_t seed = 0;
+  double factor = 1.0;
+  require(getInt(pnh_, "seed", 0, 0, INT64_MAX, &seed, &error), error);
+  require(getDouble(pnh_, "realtime_factor", 1.0, 1e-3, 1e3, &factor, &error), error);
+  require(getDouble(pnh_, "resend_period", 1.0, 0.0, 3600.0, &resendPeriod_, &error), error);
+  require(getDouble(pnh_, "tf_period", 0.02, 0.0, 3600.0, &tfPeriod_, &error), error);
+  rng_.reseed(static_cast<uint64_t>(seed));
+
+  // Frames: <world_frame> -> <base_frame>; the default base frame carries the namespace so that
+  // several simulators can share one tf tree.
+  worldFrame_ = getString(pnh_, "world_frame", "world");
+  std::string ns = ros::this_node::getNamespace();
+  while (!ns.empty() && ns.front() == '/') ns.erase(ns.begin());
+  baseFrame_ = getString(pnh_, "base_frame", (ns.empty() ? "" : ns + "/") + "base");
+
+  const sim::TaskSpec& spec = task_->spec();
+  obs_.resize(spec.obsDim);
+  action_.assign(spec.actDim, 0.0);
+  obsPub_ = nh_.advertise<Observation>("observation", 10, /*latch=*/true);
+  actionSub_ =
+      nh_.subscribe("action", 10, &SimNode::onAction, this, ros::TransportHints().tcpNoDelay());
+  resetSrv_ = nh_.advertiseService("reset", &SimNode::onReset, this);
+  ROS_INFO("sim_node: task %s (obs %d, act %d, dt %.4f s, %d steps per episode), %s mode",
+           spec.name.c_str(), spec.obsDim, spec.actDim, spec.dt, spec.maxSteps, mode.c_str());
+
+  startEpisode();
+  if (lockstep_) {
+    if (resendPeriod_ > 0)
+      resendTimer_ =
+          nh_.createWallTimer(ros::WallDuration(resendPeriod_ / 4), &SimNode::onResendTimer, this);
+  } else {
+    stepTimer_ =
+        nh_.createWallTimer(ros::WallDuration(spec.dt / factor), &SimNode::onStepTimer, this);
+  }
+}
+
+void SimNode::onAction(const Action::ConstPtr& msg) {
+  const std::string why = checkVector("action", msg->action, action_.size());
+  if (!why.empty()) {
+    if (refusals_.count())
+      ROS_WARN("sim_node: refusing an action for episode %lu step %u: %s (%ld refused so far)",
+               static_cast<unsigned long>(msg->episode), msg->step, why.c_str(),
+               static_cast<long>(refusals_.total()));
+    return;
+  }
+  if (lockstep_) {
+    // Only the answer to the current observation steps; resent or stale actions are dropped.
+    if (msg->episode != episode_ || msg->step != static_cast<uint32_t>(task_->episodeStep()))
+      return;
+  }
+  for (size_t i = 0; i < action_.size(); ++i) action_[i] = msg->action[i];
+  if (lockstep_) step();
+}
+
+bool SimNode::onReset(Reset::Request& req, Reset::Response& res) {
+  if (req.reseed) rng_.reseed(req.seed);
+  ++episode_;
+  startEpisode();
+  res.success = true;
+  res.episode = episode_;
+  res.observation = last_.observation;
+  return true;
+}
+
+void SimNode::onStepTimer(const ros::WallTimerEvent&) {
+  step();
+}
+
+void SimNode::onResendTimer(const ros::WallTimerEvent&) {
+  // A lockstep simulator waiting for an action repeats its observation, so an agent that started
+  // late or missed a message still gets it.
+  if ((ros::WallTime::now() - lastPublish_).toSec() >= resendPeriod_) {
+    last_.header.stamp = ros::Time::now();
+    obsPub_.publish(last_);
+    lastPublish_ = ros::WallTime::now();
+  }
+}
+
+void SimNode::step() {
+  sim::StepResult result;
+  std::string error;
+  if (!task_->step(action_.data(), static_cast<int>(action_.size()), obs_.data(), &result,
+                   &error)) {
+    ROS_WARN("sim_node: step refused: %s", error.c_str());
+    return;
+  }
+  if (result.diverged)
+    ROS_WARN("sim_node: episode %lu diverged: %s", static_cast<unsigned long>(episode_),
+             result.warning.c_str());
+  appliedAction_.assign(action_.begin(), action_.end());
+  publish(&result);
+  publishPose(false);
+  if (result.terminated || result.truncated) {
+    ++episode_;
+    startEpisode();
+  }
+}
+
+void SimNode::startEpisode() {
+  task_->reset(rng_, obs_.data());
+  appliedAction_.clear();
+  std::fill(action_.begin(), action_.end(), 0.0);
+  publish(nullptr);
+  publishPose(true);
+}
+
+void SimNode::publish(const sim::StepResult* r) {
+  Observation& m = last_;
+  m.header.stamp = ros::Time::now();
+  m.header.frame_id = task_->spec().name;
+  m.episode = episode_;
+  m.step = static_cast<uint32_t>(task_->episodeStep());
+  m.observation.assign(obs_.begin(), obs_.end());
+  m.applied_action = appliedAction_;
+  m.reward = r ? static_cast<float>(r->reward) : 0.f;
+  m.terminal = r && r->terminated;
+  m.truncated = r && r->truncated && !r->terminated;
+  m.reward_forward = r ? static_cast<float>(r->terms.forward) : 0.f;
+  m.reward_control = r ? static_cast<float>(r->terms.control) : 0.f;
+  m.reward_healthy = r ? static_cast<float>(r->terms.healthy) : 0.f;
+  m.reward_contact = r ? static_cast<float>(r->terms.contact) : 0.f;
+  obsPub_.publish(m);
+  lastPublish_ = ros::WallTime::now();
+}
+
+void SimNode::publishPose(bool force) {
+  const ros::WallTime now = ros::WallTime::now();
+  if (!force && (now - lastTf_).toSec() < tfPeriod_) return;
+  lastTf_ = now;
+  double p[3], q[4];
+  task_->rootPose(p, q);
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = ros::Time::now();
+  t.header.frame_id = worldFrame_;
+  t.child_frame_id = baseFrame_;
+  t.transform.translation.x = p[0];
+  t.transform.translation.y = p[1];
+  t.transform.translation.z = p[2];
+  t.transform.rotation.w = q[0];
+  t.transform.rotation.x = q[1];
+  t.transform.rotation.y = q[2];
+  t.transform.rotation.z = q[3];
+  tf_.sendTransform(t);
+}
+
+}  // namespace nodes
+}  // namespace e2dc

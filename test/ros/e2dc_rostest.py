@@ -1,0 +1,60 @@
+"""Helpers shared by the e2dc rostests: collecting messages, waiting with a deadline, /rosout."""
+import threading
+import time
+
+import rospy
+from rosgraph_msgs.msg import Log
+
+
+class Collector:
+    """Keeps every message of one topic (and a count), thread-safe."""
+
+    def __init__(self, topic, msg_type, keep=True):
+        self.lock = threading.Lock()
+        self.msgs = []
+        self.count = 0
+        self.last = None
+        self.keep = keep
+        self.sub = rospy.Subscriber(topic, msg_type, self._cb, queue_size=1000, tcp_nodelay=True)
+
+    def _cb(self, msg):
+        with self.lock:
+            self.count += 1
+            self.last = msg
+            if self.keep:
+                self.msgs.append(msg)
+
+    def snapshot(self):
+        with self.lock:
+            return list(self.msgs)
+
+
+def wait_for(pred, timeout, period=0.05):
+    """Polls pred() until it is true or timeout seconds pass; returns its last value."""
+    deadline = time.time() + timeout
+    value = pred()
+    while not value and time.time() < deadline and not rospy.is_shutdown():
+        time.sleep(period)
+        value = pred()
+    return value
+
+
+class RosoutWatch:
+    """Warnings and errors on /rosout, to check that refusals are logged with a reason."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.logs = []
+        self.sub = rospy.Subscriber("/rosout", Log, self._cb, queue_size=1000)
+
+    def _cb(self, msg):
+        if msg.level >= Log.WARN:
+            with self.lock:
+                self.logs.append((msg.name, msg.msg))
+
+    def find(self, node, text):
+        with self.lock:
+            return [m for n, m in self.logs if n == node and text in m]
+
+    def wait(self, node, text, timeout=5.0):
+        return wait_for(lambda: self.find(node, text), timeout)
