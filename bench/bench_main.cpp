@@ -79,8 +79,10 @@ int main(int argc, char** argv) {
   }
   for (const auto& kv : reporter.results) {
     if (kv.first.rfind("BM_EnvStep/", 0) != 0) continue;
+    std::string task = kv.first.substr(11);
+    task = task.substr(0, task.find('/'));
     std::printf("env %-16s %9.0f env steps/s, raw mj_step x frame_skip %9.0f/s, overhead %+.1f%%\n",
-                kv.first.substr(11).c_str(), counter(&kv.second, "env_steps_per_s"),
+                task.c_str(), counter(&kv.second, "env_steps_per_s"),
                 counter(&kv.second, "raw_steps_per_s"), 100 * counter(&kv.second, "overhead"));
   }
   benchmark::Shutdown();
