@@ -12,8 +12,10 @@ RUN_ARGS ?=
 deps:
 	@bash scripts/install_deps.sh
 
+# catkin caches the test environment at configure time and only puts paths that exist into it:
+# create the devel library folders first, or rostests would not find the generated messages.
 $(WS)/src/e2dc:
-	@mkdir -p $(WS)/src
+	@mkdir -p $(WS)/src $(WS)/devel/lib/python3/dist-packages $(WS)/devel/lib/pkgconfig
 	@ln -sfn $(CURDIR) $(WS)/src/e2dc
 
 build: deps $(WS)/src/e2dc

@@ -72,6 +72,7 @@ BENCHMARK(BM_LearnerUpdate)
 void BM_MergeGemm(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   e2dc::setThreads(threads);
+  Eigen::setNbThreads(threads);  // the plain Eigen baseline uses Eigen's own parallel GEMM
   const int rows = 256 * 64, H = 256;
   e2dc::nn::RowMat<float> X = e2dc::nn::RowMat<float>::Random(rows, H);
   e2dc::nn::RowMat<float> W = e2dc::nn::RowMat<float>::Random(H, H);

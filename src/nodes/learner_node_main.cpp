@@ -1,4 +1,4 @@
-// learner_node: replay buffer, updates and weight pushes for any number of agents (docs/ros.md).
+// learner_node: replay buffer, updates and weight pushes for any number of agents (see README.md).
 #include <ros/ros.h>
 
 #include <stdexcept>

@@ -1,4 +1,4 @@
-// sim_node: a core task stepped on e2dc/Action, publishing e2dc/Observation (see docs/ros.md).
+// sim_node: a core task stepped on e2dc/Action, publishing e2dc/Observation (see README.md).
 #include <ros/ros.h>
 
 #include <stdexcept>

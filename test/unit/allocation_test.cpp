@@ -1,6 +1,6 @@
 // Hot paths allocate nothing: learner updates and UCB decisions run with a counting malloc hook
-// switched on around them (the first call is a warm-up, as workspaces are sized once). On one
-// thread; with more, Eigen's parallel GEMM still allocates its packing blocks per product.
+// switched on around them (the first call is a warm-up, as workspaces are sized once), on one
+// thread and on two.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -142,7 +142,7 @@ TEST(NoAllocationHook, CountsAnAllocation) {
 INSTANTIATE_TEST_SUITE_P(Variants, NoAllocation,
                          ::testing::Combine(::testing::Values(Variant::kSac, Variant::kIqn,
                                                               Variant::kE2dc),
-                                            ::testing::Values(1)));
+                                            ::testing::Values(1, 2)));
 
 }  // namespace
 }  // namespace rl
