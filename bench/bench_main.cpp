@@ -22,7 +22,7 @@ class SummaryReporter : public benchmark::ConsoleReporter {
     for (const Run& r : runs) {
       if (r.error_occurred || r.run_type != Run::RT_Iteration) continue;
       Result res;
-      res.realSeconds = r.GetAdjustedRealTime() * benchmark::GetTimeUnitMultiplier(r.time_unit);
+      res.realSeconds = r.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
       for (const auto& c : r.counters) res.counters[c.first] = c.second.value;
       results[r.benchmark_name()] = res;
     }

@@ -9,3 +9,12 @@ updates_per_step: 1       # gradient steps per environment step after warm-up (t
 replay_capacity: 1000000  # transitions the replay buffer holds (uniform, with replacement)
 eval_every: 2000        # trainer: deterministic evaluation period in steps
 eval_episodes: 10         # trainer: episodes per evaluation (average undiscounted return)
+# Small networks: the cart-pole is a quick check, and at the paper's sizes (which the MuJoCo tasks
+# keep) an update takes 0.2-0.35 s. With these, `make run` and the trainer solve it in about 10K
+# steps. These keys override the variant's file; M, K and the critic kind stay the variant's.
+hidden: 32              # width of the policy and critic layers (paper: 256)
+embed_dim: 16           # cosine features of the tau embedding (paper: 64)
+batch_size: 64          # transitions per update (paper: 256)
+num_quantiles: 8        # N predicted fractions (paper: 64)
+summary_quantiles: 16   # N of the agent's per-candidate summaries
+ucb_lambda: 1           # returns here are O(100); the paper's 50 suits returns of O(1000s)

@@ -1,0 +1,110 @@
+// The fast float path against the double-precision reference path. The float learner's speed-ups
+// (vectorised LayerNorm and exp, the cosine recurrence, split products) reassociate float sums, so
+// its bits differ from a double run; what must hold is that it tracks the reference: after several
+// updates from one seed and one batch, its weights agree to a stated tolerance. Two threads against
+// one likewise.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "e2dc/rl/learner.h"
+#include "e2dc/util/threads.h"
+
+namespace e2dc {
+namespace rl {
+namespace {
+
+LearnerConfig config(Variant v) {
+  LearnerConfig c;
+  applyVariant(v, &c, nullptr);
+  c.obsDim = 5;
+  c.actDim = 2;
+  c.hidden = 64;  // large enough that two threads split the products (nn::Linear)
+  c.embedDim = 16;
+  c.batchSize = 64;
+  c.numQuantiles = 16;
+  if (isDistributional(v)) {
+    c.targetQuantiles = 4;
+    c.targetActions = 4;
+  }
+  c.seed = 11;
+  return c;
+}
+
+template <class T>
+struct BatchData {
+  std::vector<T> obs, act, rew, next, term;
+  Batch<T> view;
+  explicit BatchData(const LearnerConfig& c) {
+    Rng rng(99);
+    const int B = c.batchSize;
+    for (int i = 0; i < B * c.obsDim; ++i) obs.push_back(static_cast<T>(rng.normal()));
+    for (int i = 0; i < B * c.actDim; ++i) act.push_back(static_cast<T>(rng.uniform(-1, 1)));
+    for (int i = 0; i < B; ++i) rew.push_back(static_cast<T>(rng.normal()));
+    for (int i = 0; i < B * c.obsDim; ++i) next.push_back(static_cast<T>(rng.normal()));
+    for (int i = 0; i < B; ++i) term.push_back(i % 7 == 0 ? T(1) : T(0));
+    view = {B, obs.data(), act.data(), rew.data(), next.data(), term.data()};
+  }
+};
+
+// Largest difference relative to the largest magnitude, over the policy and both critics.
+template <class A, class B>
+double relativeDifference(const A& a, const B& b) {
+  double diff = 0, scale = 1e-12;
+  for (size_t i = 0; i < a.data.size(); ++i) {
+    diff = std::max(diff, std::fabs(double(a.data[i]) - double(b.data[i])));
+    scale = std::max(scale, std::fabs(double(b.data[i])));
+  }
+  return diff / scale;
+}
+
+class Precision : public ::testing::TestWithParam<Variant> {};
+
+TEST_P(Precision, FloatPathTracksTheDoubleReference) {
+  const LearnerConfig c = config(GetParam());
+  Learner<float> f(c);
+  Learner<double> d(c);
+  BatchData<float> bf(c);
+  BatchData<double> bd(c);
+  for (int i = 0; i < 10; ++i) {
+    f.update(bf.view);
+    d.update(bd.view);
+  }
+  const double rel = relativeDifference(f.snapshot(), d.snapshot());
+  RecordProperty("relative_difference", std::to_string(rel));
+  std::printf("float vs double, %s: %.2e\n", variantName(GetParam()).c_str(), rel);
+  // Measured ~4e-7. Ten Adam steps of 3e-4 move weights by ~3e-3 relative, so a changed result
+  // (not just rounding) shows far above this bound.
+  EXPECT_LT(rel, 1e-5) << variantName(GetParam());
+  EXPECT_NEAR(f.alpha(), d.alpha(), 1e-6);
+}
+
+TEST_P(Precision, TwoThreadsTrackOne) {
+  const LearnerConfig c = config(GetParam());
+  Learner<float> one(c), two(c);
+  BatchData<float> b(c);
+  for (int i = 0; i < 10; ++i) {
+    setThreads(1);
+    one.update(b.view);
+    setThreads(2);
+    two.update(b.view);
+  }
+  setThreads(1);
+  const double rel = relativeDifference(two.snapshot(), one.snapshot());
+  std::printf("two threads vs one, %s: %.2e\n", variantName(GetParam()).c_str(), rel);
+  EXPECT_LT(rel, 1e-6) << variantName(GetParam());  // measured ~1.5e-8
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, Precision,
+                         ::testing::Values(Variant::kSac, Variant::kIqn, Variant::kE2dc),
+                         [](const ::testing::TestParamInfo<Variant>& i) {
+                           return variantName(i.param);
+                         });
+
+}  // namespace
+}  // namespace rl
+}  // namespace e2dc
