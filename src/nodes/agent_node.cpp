@@ -12,9 +12,6 @@ namespace e2dc {
 namespace nodes {
 
 namespace {
-void require(bool ok, const std::string& error) {
-  if (!ok) throw std::runtime_error(error);
-}
 bool fileExists(const std::string& path) {
   return std::ifstream(path).good();
 }

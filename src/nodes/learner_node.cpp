@@ -11,12 +11,6 @@
 namespace e2dc {
 namespace nodes {
 
-namespace {
-void require(bool ok, const std::string& error) {
-  if (!ok) throw std::runtime_error(error);
-}
-}  // namespace
-
 LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   std::string error;
   int obsDim = 0, actDim = 0;

@@ -6,6 +6,7 @@
 #include <ros/ros.h>
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,11 @@
 
 namespace e2dc {
 namespace nodes {
+
+// Start-up checks: a node refuses to start (its main catches this and logs it) with the message.
+inline void require(bool ok, const std::string& error) {
+  if (!ok) throw std::runtime_error(error);
+}
 
 // The value of a private parameter as text (ints, doubles, bools and strings). False if absent.
 bool paramText(const ros::NodeHandle& pnh, const std::string& key, std::string* out);

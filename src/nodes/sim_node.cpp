@@ -9,12 +9,6 @@
 namespace e2dc {
 namespace nodes {
 
-namespace {
-void require(bool ok, const std::string& error) {
-  if (!ok) throw std::runtime_error(error);
-}
-}  // namespace
-
 SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   std::string error;
   const std::string task = taskName(pnh_);

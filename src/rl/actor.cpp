@@ -38,6 +38,8 @@ Actor::Actor(const LearnerConfig& learner, const ActorConfig& actor)
   policy_->init(rng);
   for (int c = 0; c < 2; ++c) critic_[c]->init(rng);
 
+  layout_ = makeSnapshot(policy_->params(), critic_[0]->params(), critic_[1]->params(), 0).layout;
+
   decision_.candidates = L_;
   decision_.quantiles = isDistributional(learner.variant) ? N_ : 0;
   decision_.actDim = act_;
@@ -63,14 +65,6 @@ Actor::Actor(const LearnerConfig& learner, const ActorConfig& actor)
 }
 
 Actor::~Actor() = default;
-
-std::vector<nn::TensorInfo> Actor::layout() const {
-  WeightSnapshot s;
-  appendToSnapshot("policy/", policy_->params(), &s);
-  appendToSnapshot("z1/", critic_[0]->params(), &s);
-  appendToSnapshot("z2/", critic_[1]->params(), &s);
-  return s.layout;
-}
 
 bool Actor::loadWeights(const WeightSnapshot& snap, std::string* error) {
   if (!checkSnapshot(snap, layout(), error)) return false;

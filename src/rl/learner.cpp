@@ -275,18 +275,9 @@ UpdateStats Learner<T>::update(const Batch<T>& batch) {
 }
 
 template <class T>
-std::vector<nn::TensorInfo> Learner<T>::snapshotLayout() const {
-  return snapshot().layout;
-}
-
-template <class T>
 WeightSnapshot Learner<T>::snapshot() const {
-  WeightSnapshot s;
-  s.version = static_cast<uint64_t>(updates_);
-  appendToSnapshot("policy/", policy_->params(), &s);
-  appendToSnapshot("z1/", critic_[0]->params(), &s);
-  appendToSnapshot("z2/", critic_[1]->params(), &s);
-  return s;
+  return makeSnapshot(policy_->params(), critic_[0]->params(), critic_[1]->params(),
+                      static_cast<uint64_t>(updates_));
 }
 
 // --- state ---

@@ -40,7 +40,8 @@ class Actor {
 
   const ActorConfig& config() const { return actorConfig_; }
   uint64_t version() const { return version_; }
-  std::vector<nn::TensorInfo> layout() const;
+  // The layout a snapshot must have: policy/..., z1/..., z2/... tensors.
+  const std::vector<nn::TensorInfo>& layout() const { return layout_; }
 
   // Takes a snapshot whose layout, sizes and values are all right and whose version is newer than
   // the current one; otherwise refuses it whole with *error naming the problem.
@@ -64,6 +65,7 @@ class Actor {
   std::unique_ptr<GaussianPolicy<float>> policy_;
   std::unique_ptr<Critic<float>> critic_[2];
   uint64_t version_ = 0;
+  std::vector<nn::TensorInfo> layout_;
   Decision decision_;
   AlignedVector<float> obsRep_, eps_, logProb_, sa_, z1_, z2_, emb_[2];
 };

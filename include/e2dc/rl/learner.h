@@ -92,7 +92,6 @@ class Learner {
 
   // policy + both online critics, the weights an agent needs; version = updates().
   WeightSnapshot snapshot() const;
-  std::vector<nn::TensorInfo> snapshotLayout() const;
 
   // Everything that determines future updates: networks, targets, Adam moments, temperature,
   // counters and the generator. load() refuses a state of another shape, leaving this untouched.
