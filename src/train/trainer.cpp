@@ -151,6 +151,10 @@ bool Trainer::step(std::string* error) {
     return false;
   episodeReturn_ += r.reward;
   ++progress_.steps;
+  if (r.diverged) {
+    ++progress_.diverged;
+    progress_.lastWarning = r.warning;
+  }
   if (r.terminated || r.truncated) {
     progress_.lastEpisodeReturn = episodeReturn_;
     ++progress_.episodes;

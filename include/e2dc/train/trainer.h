@@ -57,6 +57,8 @@ struct Progress {
   int64_t steps = 0, updates = 0, episodes = 0;
   double stepsPerSec = 0, updatesPerSec = 0;
   double lastEpisodeReturn = 0;
+  int64_t diverged = 0;     // episodes the simulation ended by diverging
+  std::string lastWarning;  // the task's message for the latest of them
   bool haveEval = false;
   Evaluation lastEval;
   rl::UpdateStats stats;
