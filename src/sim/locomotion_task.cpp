@@ -41,6 +41,7 @@ void LocomotionTask::observe(double* obs) const {
 }
 
 void LocomotionTask::applyResetNoise(Rng& rng) {
+  haveAnchor_ = false;
   const mjModel* m = model();
   mjData* d = data();
   // qpos first, then qvel, each in index order, so a seed fixes the whole initial state.

@@ -132,7 +132,7 @@ std::vector<double> MujocoTask::getState() const {
   const mjModel* m = model_.get();
   const mjData* d = data_.get();
   std::vector<double> s;
-  s.reserve(2 + m->nq + 2 * m->nv + m->na + m->nu);
+  s.reserve(3 + m->nq + 2 * m->nv + m->na + m->nu);
   s.push_back(d->time);
   s.insert(s.end(), d->qpos, d->qpos + m->nq);
   s.insert(s.end(), d->qvel, d->qvel + m->nv);
@@ -140,13 +140,14 @@ std::vector<double> MujocoTask::getState() const {
   s.insert(s.end(), d->qacc_warmstart, d->qacc_warmstart + m->nv);
   s.insert(s.end(), d->ctrl, d->ctrl + m->nu);
   s.push_back(static_cast<double>(episodeStep_));
+  s.push_back(stepAnchor());
   return s;
 }
 
 bool MujocoTask::setState(const std::vector<double>& s, std::string* error) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
-  const size_t want = 2 + m->nq + 2 * m->nv + m->na + m->nu;
+  const size_t want = 3 + m->nq + 2 * m->nv + m->na + m->nu;
   if (s.size() != want) {
     if (error) {
       *error = "task state has " + std::to_string(s.size()) + " values, task '" + spec_.name +
@@ -168,10 +169,15 @@ bool MujocoTask::setState(const std::vector<double>& s, std::string* error) {
   std::vector<double> warm(p, p + m->nv);
   p += m->nv;
   std::copy(p, p + m->nu, d->ctrl), p += m->nu;
-  episodeStep_ = static_cast<int>(*p);
+  episodeStep_ = static_cast<int>(*p++);
+  const double anchor = *p;
   mj_forward(m, d);
   mj_rnePostConstraint(m, d);
+  // mj_forward may renormalise free-joint quaternions in qpos by an ulp: put back the saved bits,
+  // which the next mj_step starts from, and the warm start it overwrote.
+  std::copy(s.data() + 1, s.data() + 1 + m->nq, d->qpos);
   std::copy(warm.begin(), warm.end(), d->qacc_warmstart);
+  restoreStepAnchor(anchor);
   return true;
 }
 

@@ -328,24 +328,16 @@ TEST(LocomotionTasks, StateRoundTripResumesTheEpisode) {
     task->reset(other, obsB.data());  // disturb the state before restoring it
     ASSERT_TRUE(task->setState(saved, &error)) << error;
     ASSERT_TRUE(task->step(a.data(), f.nu, obsB.data(), &rb, &error)) << error;
-    // mj_step recomputes everything from the saved state, so the next observation is
-    // bit-identical, except with PGS inside RK4 (the humanoids): there the resumed step differs
-    // in the last digits (~1e-12), from solver state the task state does not carry.
-    if (task->model()->opt.solver == mjSOL_PGS && task->model()->opt.integrator == mjINT_RK4) {
-      for (int i = 0; i < f.obsDim; ++i) {
-        EXPECT_NEAR(obsA[i], obsB[i], 1e-9 * (1.0 + std::fabs(obsA[i]))) << i;
-      }
-    } else {
-      EXPECT_TRUE(obsA == obsB);
-    }
+    // mj_step recomputes everything from the saved state (qpos restored bit for bit, the warm
+    // start too), so the next observation is bit-identical, the humanoids' PGS included.
+    EXPECT_TRUE(obsA == obsB);
     EXPECT_EQ(ra.terms.control, rb.terms.control);
     EXPECT_EQ(ra.terms.healthy, rb.terms.healthy);
-    EXPECT_NEAR(ra.terms.contact, rb.terms.contact, 1e-9);
+    EXPECT_EQ(ra.terms.contact, rb.terms.contact);
     EXPECT_EQ(ra.terminated, rb.terminated);
-    // The forward term of the ant and the humanoid reads xpos/xipos, which MuJoCo leaves from
-    // inside the last step (as the public tasks do); setState recomputes them from qpos, so the
-    // first resumed step's x_before differs by far less than a millimetre.
-    EXPECT_NEAR(ra.terms.forward, rb.terms.forward, 1e-3 / f.dt);
+    // The forward term of the ant and the humanoid reads xpos/xipos as MuJoCo leaves them from
+    // inside the last step (as the public tasks do); the state carries that x_before.
+    EXPECT_EQ(ra.terms.forward, rb.terms.forward);
     EXPECT_FALSE(task->setState(std::vector<double>(3, 0.0), &error));
   }
 }

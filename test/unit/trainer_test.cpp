@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <tuple>
 
 #include "e2dc/rl/options.h"
 
@@ -39,25 +40,32 @@ std::string tempPath(const std::string& name) {
   return ::testing::TempDir() + "/e2dc_trainer_test_" + name;
 }
 
-class TrainerResume : public ::testing::TestWithParam<std::string> {};
+using VariantTask = std::tuple<std::string, std::string>;
+class TrainerResume : public ::testing::TestWithParam<VariantTask> {};
 
 // Save at step 120, resume in a new trainer, run to 200: bit-identical to an uninterrupted run.
 TEST_P(TrainerResume, ContinuesBitIdentically) {
+  const std::string variant = std::get<0>(GetParam()), task = std::get<1>(GetParam());
+  auto config = [&]() {
+    TrainerConfig c = smallConfig(variant);
+    c.task = task;
+    return c;
+  };
   std::string error;
-  TrainerConfig full = smallConfig(GetParam());
+  TrainerConfig full = config();
   auto a = Trainer::create(full, &error);
   ASSERT_TRUE(a) << error;
   ASSERT_TRUE(a->run(nullptr, &error)) << error;
 
-  const std::string path = tempPath(GetParam() + ".ckpt");
-  TrainerConfig first = smallConfig(GetParam());
+  const std::string path = tempPath(variant + "_" + task + ".ckpt");
+  TrainerConfig first = config();
   first.steps = 120;
   first.checkpointPath = path;
   auto b = Trainer::create(first, &error);
   ASSERT_TRUE(b) << error;
   ASSERT_TRUE(b->run(nullptr, &error)) << error;
 
-  TrainerConfig second = smallConfig(GetParam());
+  TrainerConfig second = config();
   second.checkpointPath = path;
   second.resume = true;
   auto c = Trainer::create(second, &error);
@@ -91,7 +99,14 @@ TEST_P(TrainerResume, ContinuesBitIdentically) {
   std::remove(path.c_str());
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, TrainerResume, ::testing::Values("e2dc", "sac"));
+INSTANTIATE_TEST_SUITE_P(Variants, TrainerResume,
+                         ::testing::Values(VariantTask{"e2dc", "cartpole"},
+                                           VariantTask{"sac", "cartpole"},
+                                           VariantTask{"e2dc", "hopper"}, VariantTask{"iqn", "ant"},
+                                           VariantTask{"e2dc", "humanoid"}),
+                         [](const ::testing::TestParamInfo<VariantTask>& i) {
+                           return std::get<0>(i.param) + "_" + std::get<1>(i.param);
+                         });
 
 TEST(Trainer, RefusesBadSettingsNamingThem) {
   TrainerConfig c = smallConfig("e2dc");

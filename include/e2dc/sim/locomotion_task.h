@@ -49,12 +49,22 @@ class LocomotionTask : public MujocoTask {
   bool checkModel(int rootJointType, int nbody, std::string* error) const;
 
   void applyResetNoise(Rng& rng) override;
-  void beforeStep() override { xBefore_ = forwardPosition(); }
+  void beforeStep() override {
+    xBefore_ = haveAnchor_ ? anchor_ : forwardPosition();
+    haveAnchor_ = false;
+  }
+  double stepAnchor() const override { return forwardPosition(); }
+  void restoreStepAnchor(double value) override {
+    anchor_ = value;
+    haveAnchor_ = true;
+  }
   void evaluate(const double* ctrl, StepResult* result) override;
 
  private:
   LocomotionConfig config_;
   double xBefore_ = 0.0;
+  double anchor_ = 0.0;  // forwardPosition() as it was when the restored state was saved
+  bool haveAnchor_ = false;
 };
 
 }  // namespace sim

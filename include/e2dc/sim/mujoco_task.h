@@ -56,6 +56,12 @@ class MujocoTask : public Task {
   // Called before the frameSkip steps (e.g. to record the position the forward reward needs).
   virtual void beforeStep() {}
 
+  // A value beforeStep() reads from data that MuJoCo leaves from inside the last step (xpos,
+  // xipos), which setState's mj_forward would recompute differently; saved with the state so a
+  // resumed step reads what an uninterrupted one would.
+  virtual double stepAnchor() const { return 0.0; }
+  virtual void restoreStepAnchor(double /*value*/) {}
+
   // Fills reward, terms and terminated after the steps; ctrl holds the scaled action.
   virtual void evaluate(const double* ctrl, StepResult* result) = 0;
 
