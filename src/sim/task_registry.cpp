@@ -63,6 +63,12 @@ std::string modelDirectory() {
   return E2DC_MODEL_DIR;
 }
 
+std::string defaultModelPath(const std::string& name) {
+  for (const auto& e : registry())
+    if (name == e.name) return modelDirectory() + "/" + e.modelFile;
+  return "";
+}
+
 std::vector<std::string> taskNames() {
   std::vector<std::string> names;
   for (const auto& e : registry()) names.push_back(e.name);
@@ -73,7 +79,7 @@ std::unique_ptr<Task> makeTask(const std::string& name, const std::string& model
                                std::string* error) {
   for (const auto& e : registry()) {
     if (name != e.name) continue;
-    const std::string path = modelPath.empty() ? modelDirectory() + "/" + e.modelFile : modelPath;
+    const std::string path = modelPath.empty() ? defaultModelPath(name) : modelPath;
     MjModelPtr model = loadModel(path, error);
     if (!model) return nullptr;
     return e.make(std::move(model), error);

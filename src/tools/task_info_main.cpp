@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
   }
   // The registry picks the default file (ant_contact shares ant.xml), so only its folder is known.
   const std::string model =
-      opts.model.empty() ? "the task's own, from " + e2dc::sim::modelDirectory() : opts.model;
+      opts.model.empty() ? e2dc::sim::defaultModelPath(opts.task) : opts.model;
   printSpec(task->spec(), model);
   if (opts.rollout > 0 && !rollout(task.get(), opts.rollout, opts.seed)) return 1;
   return 0;

@@ -79,6 +79,9 @@ class Task {
 std::unique_ptr<Task> makeTask(const std::string& name, const std::string& modelPath,
                                std::string* error);
 
+// The MJCF file a task uses when no model is given (empty for an unknown name).
+std::string defaultModelPath(const std::string& name);
+
 // The names makeTask knows, in a stable order.
 std::vector<std::string> taskNames();
 
