@@ -28,11 +28,10 @@ std::unique_ptr<AntTask> AntTask::create(MjModelPtr model, bool contactForces, s
   c.qposUniform = kQposNoise;
   c.qvelNormal = kQvelNoise;
   std::string why;
-  std::unique_ptr<AntTask> task(new AntTask(spec, c, std::move(model), contactForces, &why));
-  if (!task->ok() || !task->checkModel(mjJNT_FREE, contactForces ? kBodies : 0, &why)) {
-    if (error) *error = why;
-    return nullptr;
-  }
+  // Construct first: the constructor fills `why`, which acceptTask then reads.
+  std::unique_ptr<AntTask> built(new AntTask(spec, c, std::move(model), contactForces, &why));
+  auto task = acceptTask(std::move(built), why, mjJNT_FREE, contactForces ? kBodies : 0, error);
+  if (!task) return nullptr;
   // The forward velocity is the torso's; fall back to the first body if it has another name.
   const int torso = mj_name2id(task->model(), mjOBJ_BODY, "torso");
   task->rootBody_ = torso > 0 ? torso : 1;

@@ -16,11 +16,7 @@ std::unique_ptr<CartPoleTask> CartPoleTask::create(MjModelPtr model, std::string
   spec.maxSteps = 1000;
   std::string why;
   std::unique_ptr<CartPoleTask> task(new CartPoleTask(spec, std::move(model), &why));
-  if (!task->ok()) {
-    if (error) *error = why;
-    return nullptr;
-  }
-  return task;
+  return acceptTask(std::move(task), why, mjJNT_SLIDE, 0, error);
 }
 
 void CartPoleTask::observe(double* obs) const {

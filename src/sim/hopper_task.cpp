@@ -22,11 +22,7 @@ std::unique_ptr<HopperTask> HopperTask::create(MjModelPtr model, std::string* er
   c.qvelUniform = kResetNoise;
   std::string why;
   std::unique_ptr<HopperTask> task(new HopperTask(spec, c, std::move(model), &why));
-  if (!task->ok() || !task->checkModel(mjJNT_SLIDE, 0, &why)) {
-    if (error) *error = why;
-    return nullptr;
-  }
-  return task;
+  return acceptTask(std::move(task), why, mjJNT_SLIDE, 0, error);
 }
 
 bool HopperTask::isHealthy() const {

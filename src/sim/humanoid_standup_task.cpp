@@ -16,11 +16,7 @@ std::unique_ptr<HumanoidStandupTask> HumanoidStandupTask::create(MjModelPtr mode
   spec.frameSkip = 5;
   std::string why;
   std::unique_ptr<HumanoidStandupTask> task(new HumanoidStandupTask(spec, std::move(model), &why));
-  if (!task->ok() || !checkHumanoidModel(task->model(), spec.name, &why)) {
-    if (error) *error = why;
-    return nullptr;
-  }
-  return task;
+  return acceptTask(std::move(task), why, mjJNT_FREE, HumanoidObsLayout::kBodies, error);
 }
 
 void HumanoidStandupTask::applyResetNoise(Rng& rng) {

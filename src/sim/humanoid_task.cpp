@@ -15,19 +15,6 @@ void writeHumanoidObservation(const mjModel* m, const mjData* d, double* obs) {
   std::copy(d->cfrc_ext, d->cfrc_ext + 6 * nb, obs);
 }
 
-bool checkHumanoidModel(const mjModel* m, const std::string& task, std::string* error) {
-  std::string why;
-  if (m->njnt == 0 || m->jnt_type[0] != mjJNT_FREE) {
-    why = "its first joint is not a free joint";
-  } else if (m->nbody != HumanoidObsLayout::kBodies) {
-    why = "it has " + std::to_string(m->nbody) + " bodies, expected " +
-          std::to_string(HumanoidObsLayout::kBodies);
-  }
-  if (why.empty()) return true;
-  if (error) *error = "model does not fit task '" + task + "': " + why;
-  return false;
-}
-
 std::unique_ptr<HumanoidTask> HumanoidTask::create(MjModelPtr model, std::string* error) {
   TaskSpec spec;
   spec.name = "humanoid";
@@ -44,11 +31,10 @@ std::unique_ptr<HumanoidTask> HumanoidTask::create(MjModelPtr model, std::string
   c.qposUniform = kResetNoise;
   c.qvelUniform = kResetNoise;
   std::string why;
-  std::unique_ptr<HumanoidTask> task(new HumanoidTask(spec, c, std::move(model), &why));
-  if (!task->ok() || !checkHumanoidModel(task->model(), spec.name, &why)) {
-    if (error) *error = why;
-    return nullptr;
-  }
+  // Construct first: the constructor fills `why`, which acceptTask then reads.
+  std::unique_ptr<HumanoidTask> built(new HumanoidTask(spec, c, std::move(model), &why));
+  auto task = acceptTask(std::move(built), why, mjJNT_FREE, HumanoidObsLayout::kBodies, error);
+  if (!task) return nullptr;
   const mjModel* m = task->model();
   for (int b = 0; b < m->nbody; ++b) task->totalMass_ += m->body_mass[b];
   return task;

@@ -22,20 +22,6 @@ double* LocomotionTask::observeJoints(double* obs) const {
   return obs;
 }
 
-bool LocomotionTask::checkModel(int rootJointType, int nbody, std::string* error) const {
-  static const char* kTypeNames[] = {"free", "ball", "slide", "hinge"};
-  const mjModel* m = model();
-  std::string why;
-  if (m->njnt == 0 || m->jnt_type[0] != rootJointType) {
-    why = std::string("its first joint is not a ") + kTypeNames[rootJointType] + " joint";
-  } else if (nbody > 0 && m->nbody != nbody) {
-    why = "it has " + std::to_string(m->nbody) + " bodies, expected " + std::to_string(nbody);
-  }
-  if (why.empty()) return true;
-  if (error) *error = "model does not fit task '" + spec().name + "': " + why;
-  return false;
-}
-
 void LocomotionTask::observe(double* obs) const {
   observeJoints(obs);
 }

@@ -40,6 +40,21 @@ MujocoTask::MujocoTask(TaskSpec spec, MjModelPtr model, std::string* error)
   if (!ok_ && error) *error = "mj_makeData failed for task '" + spec_.name + "'";
 }
 
+bool MujocoTask::fits(int rootJointType, int nbody, std::string* error) const {
+  if (!ok_) return false;
+  static const char* kTypeNames[] = {"free", "ball", "slide", "hinge"};
+  const mjModel* m = model_.get();
+  std::string why;
+  if (rootJointType >= 0 && (m->njnt == 0 || m->jnt_type[0] != rootJointType)) {
+    why = std::string("its first joint is not a ") + kTypeNames[rootJointType] + " joint";
+  } else if (nbody > 0 && m->nbody != nbody) {
+    why = "it has " + std::to_string(m->nbody) + " bodies, expected " + std::to_string(nbody);
+  }
+  if (why.empty()) return true;
+  if (error) *error = "model does not fit task '" + spec_.name + "': " + why;
+  return false;
+}
+
 void MujocoTask::reset(Rng& rng, double* obs) {
   mjData* d = data_.get();
   mj_resetData(model_.get(), d);

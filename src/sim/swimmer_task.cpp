@@ -19,11 +19,7 @@ std::unique_ptr<SwimmerTask> SwimmerTask::create(MjModelPtr model, std::string* 
   c.qvelUniform = kResetNoise;
   std::string why;
   std::unique_ptr<SwimmerTask> task(new SwimmerTask(spec, c, std::move(model), &why));
-  if (!task->ok() || !task->checkModel(mjJNT_SLIDE, 0, &why)) {
-    if (error) *error = why;
-    return nullptr;
-  }
-  return task;
+  return acceptTask(std::move(task), why, mjJNT_SLIDE, 0, error);
 }
 
 }  // namespace sim

@@ -22,11 +22,7 @@ std::unique_ptr<Walker2dTask> Walker2dTask::create(MjModelPtr model, std::string
   c.qvelUniform = kResetNoise;
   std::string why;
   std::unique_ptr<Walker2dTask> task(new Walker2dTask(spec, c, std::move(model), &why));
-  if (!task->ok() || !task->checkModel(mjJNT_SLIDE, 0, &why)) {
-    if (error) *error = why;
-    return nullptr;
-  }
-  return task;
+  return acceptTask(std::move(task), why, mjJNT_SLIDE, 0, error);
 }
 
 bool Walker2dTask::isHealthy() const {

@@ -25,9 +25,6 @@ struct HumanoidObsLayout {
 // Writes the 376 values above for a model with nq 24, nv 23 and 14 bodies.
 void writeHumanoidObservation(const mjModel* m, const mjData* d, double* obs);
 
-// For create(): false with *error unless the model has a free root joint and 14 bodies.
-bool checkHumanoidModel(const mjModel* m, const std::string& task, std::string* error);
-
 class HumanoidTask : public LocomotionTask {
  public:
   static constexpr double kForwardWeight = 1.25;

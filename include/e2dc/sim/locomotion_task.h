@@ -44,10 +44,6 @@ class LocomotionTask : public MujocoTask {
   // Writes qpos[qposSkip:] and qvel into obs; returns the position after them.
   double* observeJoints(double* obs) const;
 
-  // For create(): false, with *error naming the task, unless the model's first joint has this
-  // type (mjJNT_FREE, mjJNT_SLIDE, ...) and, when nbody > 0, the model has nbody bodies.
-  bool checkModel(int rootJointType, int nbody, std::string* error) const;
-
   void applyResetNoise(Rng& rng) override;
   void beforeStep() override {
     xBefore_ = haveAnchor_ ? anchor_ : forwardPosition();

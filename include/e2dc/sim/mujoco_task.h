@@ -26,6 +26,20 @@ using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 // Loads an MJCF file; returns null and fills *error on failure.
 MjModelPtr loadModel(const std::string& path, std::string* error);
 
+class MujocoTask;
+
+// For a task's create(): the task when its model fits (see MujocoTask::fits), else null with
+// *error. constructionError is what the constructor reported; taken by reference, so it is read
+// here, after the constructor ran, whatever the order the caller's arguments were evaluated in.
+template <class T>
+std::unique_ptr<T> acceptTask(std::unique_ptr<T> task, const std::string& constructionError,
+                              int rootJointType, int nbody, std::string* error) {
+  std::string why = constructionError;
+  if (task->fits(rootJointType, nbody, &why)) return task;
+  if (error) *error = why;
+  return nullptr;
+}
+
 class MujocoTask : public Task {
  public:
   const TaskSpec& spec() const override { return spec_; }
@@ -36,6 +50,11 @@ class MujocoTask : public Task {
   void rootPose(double pos[3], double quat[4]) const override;
   std::vector<double> getState() const override;
   bool setState(const std::vector<double>& state, std::string* error) override;
+
+  // Whether the model was taken (dimensions fit) and its first joint has rootJointType (mjJNT_FREE,
+  // mjJNT_SLIDE, ...; -1: any) and, when nbody > 0, it has nbody bodies. Otherwise false and *error
+  // names the task and the mismatch (keeping the constructor's message when that one failed).
+  bool fits(int rootJointType, int nbody, std::string* error) const;
 
   const mjModel* model() const { return model_.get(); }
   mjData* data() { return data_.get(); }
