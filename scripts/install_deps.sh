@@ -3,8 +3,8 @@
 # nothing when all packages are already present.
 set -euo pipefail
 pkgs=(
-  build-essential cmake clang-format
-  ros-core-dev catkin python3-rostest librostest-dev
+  build-essential cmake clang-format git
+  ros-core-dev catkin rosbash python3-rostest librostest-dev
   libtf2-dev libtf2-ros-dev python3-tf2-ros libtf2-geometry-msgs-dev
   ros-message-generation ros-message-runtime ros-std-msgs ros-geometry-msgs
   libmujoco-dev libqhull-dev libgl-dev libeigen3-dev
