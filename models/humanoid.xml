@@ -55,7 +55,7 @@
           <body name="left_thigh" pos="0 0.1 -0.04">
             <joint name="left_hip_x" class="hip" type="hinge" axis="-1 0 0" range="-25 5"/>
             <joint name="left_hip_z" class="hip" type="hinge" axis="0 0 -1" range="-60 35"/>
-            <joint name="left_hip_y" class="hip" type="hinge" axis="0 1 0" range="-120 20"
+            <joint name="left_hip_y" class="hip" type="hinge" axis="0 1 0" range="-110 20"
                    stiffness="20"/>
             <geom name="left_thigh1" type="capsule" fromto="0 0 0 0 -0.01 -0.34" size="0.06"/>
             <body name="left_shin" pos="0 -0.01 -0.403">

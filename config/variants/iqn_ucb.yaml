@@ -12,7 +12,9 @@ policy_lr: 0.0003       # Adam learning rate of the policy
 critic_lr: 0.0003       # ... of both critics
 alpha_lr: 0.0003        # ... of the temperature
 auto_alpha: true        # tune the temperature towards target_entropy (E2DC does)
-alpha: 0.2              # initial temperature (the fixed one with auto_alpha: false)
+initial_alpha: 1.0      # auto_alpha's starting temperature (the references start at log_alpha = 0)
+alpha: 0.2              # the fixed temperature when auto_alpha: false
+temperature_loss: dsac   # DSAC's -mean(alpha * (log pi + H)) (set by the variant)
 target_entropy: auto    # auto: -act_dim
 huber_kappa: 1.0        # kappa of the quantile Huber loss
 threads: 1              # threads of the learner's matrix products (learner_node; 1 = serial)
@@ -23,7 +25,8 @@ target_actions: 1       # K: next actions per next state in the target (K = 1: p
 target_policy: true     # draw next actions from a target policy (DSAC) rather than the online one
 num_quantiles: 64       # N: fractions of the predicted distribution (paper: 64)
 fractions: iqn          # iqn: random fractions per sample (weights u + 0.1); fix: midpoints (i + 0.5) / N
-summary_quantiles: 64   # N of the agent's per-candidate summaries and UCB scores (fixed midpoints)
+summary_quantiles: 64   # N of the agent's per-candidate summaries and UCB scores
+ucb_fractions: fixed    # UCB scores at fixed midpoints (i + 0.5) / N, or `sampled` per decision
 # Acting.
 ucb: true              # UCB over ucb_candidates policy samples; false: one policy sample
 ucb_candidates: 12      # L: policy samples scored per decision (paper: 12)

@@ -12,7 +12,9 @@ policy_lr: 0.0003       # Adam learning rate of the policy
 critic_lr: 0.0003       # ... of both critics
 alpha_lr: 0.0003        # ... of the temperature
 auto_alpha: true        # tune the temperature towards target_entropy (E2DC does)
-alpha: 0.2              # initial temperature (the fixed one with auto_alpha: false)
+initial_alpha: 1.0      # auto_alpha's starting temperature (the references start at log_alpha = 0)
+alpha: 0.2              # the fixed temperature when auto_alpha: false
+temperature_loss: sac    # rlkit SAC's -mean(log_alpha * (log pi + H)) (set by the variant)
 target_entropy: auto    # auto: -act_dim
 huber_kappa: 1.0        # kappa of the quantile Huber loss
 threads: 1              # threads of the learner's matrix products (learner_node; 1 = serial)

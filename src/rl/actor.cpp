@@ -48,20 +48,33 @@ Actor::Actor(const LearnerConfig& learner, const ActorConfig& actor)
   decision_.stdDev.resize(L_);
   decision_.score.resize(L_);
   decision_.values.resize(static_cast<size_t>(L_) * N_);
-  decision_.fractions.resize(N_);
-  for (int n = 0; n < N_; ++n) decision_.fractions[n] = (n + 0.5f) / N_;
+  fixedFractions_.resize(N_);
+  for (int n = 0; n < N_; ++n) fixedFractions_[n] = (n + 0.5f) / N_;
+  decision_.fractions = fixedFractions_;
   obsRep_.resize(static_cast<size_t>(L_) * obs_);
   eps_.resize(static_cast<size_t>(L_) * act_);
   logProb_.resize(L_);
   sa_.resize(static_cast<size_t>(L_) * (obs_ + act_));
   z1_.resize(static_cast<size_t>(L_) * N_);
   z2_.resize(static_cast<size_t>(L_) * N_);
-  for (int c = 0; c < 2; ++c) emb_[c].resize(static_cast<size_t>(N_) * learner.hidden);
-  if (isDistributional(learner.variant)) {
-    for (int c = 0; c < 2; ++c)
-      static_cast<QuantileCritic<float>*>(critic_[c].get())
-          ->embedFractions(decision_.fractions.data(), N_, emb_[c].data());
+  for (int c = 0; c < 2; ++c) {
+    emb_[c].resize(static_cast<size_t>(N_) * learner.hidden);
+    if (actor.fractions == UcbFractions::kSampled)
+      drawnEmb_[c].resize(static_cast<size_t>(N_) * learner.hidden);
   }
+  embedFixedFractions();
+}
+
+QuantileCritic<float>* Actor::quantileCritic(int c) {
+  return isDistributional(learnerConfig_.variant)
+             ? static_cast<QuantileCritic<float>*>(critic_[c].get())
+             : nullptr;
+}
+
+void Actor::embedFixedFractions() {
+  for (int c = 0; c < 2; ++c)
+    if (QuantileCritic<float>* q = quantileCritic(c))
+      q->embedFractions(fixedFractions_.data(), N_, emb_[c].data());
 }
 
 Actor::~Actor() = default;
@@ -82,11 +95,7 @@ bool Actor::loadWeights(const WeightSnapshot& snap, std::string* error) {
     p += s->size();
   }
   version_ = snap.version;
-  if (isDistributional(learnerConfig_.variant)) {
-    for (int c = 0; c < 2; ++c)
-      static_cast<QuantileCritic<float>*>(critic_[c].get())
-          ->embedFractions(decision_.fractions.data(), N_, emb_[c].data());
-  }
+  embedFixedFractions();
   return true;
 }
 
@@ -100,23 +109,18 @@ void Actor::syncFrom(const Learner<float>& learner) {
     std::copy(src[i]->value(), src[i]->value() + src[i]->size(), dst[i]->value());
   }
   version_ = static_cast<uint64_t>(learner.updates());
-  if (isDistributional(learnerConfig_.variant)) {
-    for (int c = 0; c < 2; ++c)
-      static_cast<QuantileCritic<float>*>(critic_[c].get())
-          ->embedFractions(decision_.fractions.data(), N_, emb_[c].data());
-  }
+  embedFixedFractions();
 }
 
-void Actor::summarize(int L) {
+void Actor::summarize(int L, const AlignedVector<float>* embedding) {
   for (int l = 0; l < L; ++l)
     std::copy(decision_.actions.data() + static_cast<size_t>(l) * act_,
               decision_.actions.data() + static_cast<size_t>(l + 1) * act_,
               sa_.data() + static_cast<size_t>(l) * (obs_ + act_) + obs_);
   if (isDistributional(learnerConfig_.variant)) {
     for (int c = 0; c < 2; ++c)
-      static_cast<QuantileCritic<float>*>(critic_[c].get())
-          ->forwardWithEmbedding(sa_.data(), emb_[c].data(), L, N_,
-                                 c == 0 ? z1_.data() : z2_.data());
+      quantileCritic(c)->forwardWithEmbedding(sa_.data(), embedding[c].data(), L, N_,
+                                              c == 0 ? z1_.data() : z2_.data());
   } else {
     critic_[0]->forward(sa_.data(), nullptr, L, 1, z1_.data());
     critic_[1]->forward(sa_.data(), nullptr, L, 1, z2_.data());
@@ -141,14 +145,26 @@ const Decision& Actor::act(const float* obs, Rng& rng) {
   }
   for (auto& e : eps_) e = static_cast<float>(rng.normal());
   policy_->sample(obsRep_.data(), eps_.data(), L_, decision_.actions.data(), logProb_.data());
-  summarize(L_);
+  if (actorConfig_.fractions == UcbFractions::kSampled && quantileCritic(0)) {
+    // Fresh fractions tau ~ U(0, 1) for this decision; sorted, so that the sorted values line up
+    // with them as a quantile function. Mean and std are the plain sample ones.
+    for (float& t : decision_.fractions) t = static_cast<float>(rng.uniform(0.0, 1.0));
+    std::sort(decision_.fractions.begin(), decision_.fractions.end());
+    for (int c = 0; c < 2; ++c)
+      quantileCritic(c)->embedFractions(decision_.fractions.data(), N_, drawnEmb_[c].data());
+    summarize(L_, drawnEmb_);
+  } else {
+    summarize(L_, emb_);
+  }
   return decision_;
 }
 
 const Decision& Actor::actDeterministic(const float* obs) {
   std::copy(obs, obs + obs_, sa_.data());
   policy_->deterministic(obs, 1, decision_.actions.data());
-  summarize(1);
+  if (actorConfig_.fractions == UcbFractions::kSampled)
+    std::copy(fixedFractions_.begin(), fixedFractions_.end(), decision_.fractions.begin());
+  summarize(1, emb_);
   return decision_;
 }
 

@@ -48,6 +48,34 @@ std::string fractionTypeName(FractionType f) {
   return f == FractionType::kIqn ? "iqn" : "fix";
 }
 
+bool parseTemperatureLoss(const std::string& name, TemperatureLoss* out) {
+  if (name == "dsac")
+    *out = TemperatureLoss::kDsac;
+  else if (name == "sac")
+    *out = TemperatureLoss::kSac;
+  else
+    return false;
+  return true;
+}
+
+std::string temperatureLossName(TemperatureLoss t) {
+  return t == TemperatureLoss::kDsac ? "dsac" : "sac";
+}
+
+bool parseUcbFractions(const std::string& name, UcbFractions* out) {
+  if (name == "fixed")
+    *out = UcbFractions::kFixed;
+  else if (name == "sampled")
+    *out = UcbFractions::kSampled;
+  else
+    return false;
+  return true;
+}
+
+std::string ucbFractionsName(UcbFractions f) {
+  return f == UcbFractions::kFixed ? "fixed" : "sampled";
+}
+
 void applyVariant(Variant v, LearnerConfig* learner, ActorConfig* actor) {
   if (learner) {
     learner->variant = v;
@@ -56,18 +84,21 @@ void applyVariant(Variant v, LearnerConfig* learner, ActorConfig* actor) {
         learner->targetQuantiles = 1;
         learner->targetActions = 1;
         learner->targetPolicy = false;
+        learner->temperatureLoss = TemperatureLoss::kSac;
         break;
       case Variant::kIqn:
       case Variant::kIqnUcb:
         learner->targetQuantiles = 64;
         learner->targetActions = 1;
         learner->targetPolicy = true;
+        learner->temperatureLoss = TemperatureLoss::kDsac;
         break;
       case Variant::kIqnMtv:
       case Variant::kE2dc:
         learner->targetQuantiles = 8;
         learner->targetActions = 8;
         learner->targetPolicy = true;
+        learner->temperatureLoss = TemperatureLoss::kDsac;
         break;
     }
   }
@@ -112,6 +143,8 @@ bool validate(const LearnerConfig& c, std::string* error) {
   if (!(c.alphaLr > 0)) return fail(error, bad("alpha_lr", c.alphaLr, "must be > 0"));
   if (!(c.alpha > 0) || !std::isfinite(c.alpha))
     return fail(error, bad("alpha", c.alpha, "must be finite and > 0"));
+  if (!(c.initialAlpha > 0) || !std::isfinite(c.initialAlpha))
+    return fail(error, bad("initial_alpha", c.initialAlpha, "must be finite and > 0"));
   if (!std::isnan(c.targetEntropy) && !std::isfinite(c.targetEntropy))
     return fail(error, bad("target_entropy", c.targetEntropy, "must be finite (or unset)"));
   if (!(c.huberKappa > 0)) return fail(error, bad("huber_kappa", c.huberKappa, "must be > 0"));

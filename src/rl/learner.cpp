@@ -62,7 +62,7 @@ Learner<T>::Learner(const LearnerConfig& config)
   policyOpt_ = nn::Adam<T>(policy_->params().size(), pa);
   for (int c = 0; c < 2; ++c) criticOpt_[c] = nn::Adam<T>(critic_[c]->params().size(), ca);
   alphaOpt_ = nn::Adam<double>(1, aa);
-  logAlpha_ = std::log(config.alpha);
+  logAlpha_ = std::log(config.autoAlpha ? config.initialAlpha : config.alpha);
 
   const size_t B = B_, N = N_, M = M_, K = K_, A = act_, O = obs_;
   noise_.policyEps.resize(B * A);
@@ -231,8 +231,13 @@ double Learner<T>::alphaLossAndGrad(const T* logProb, int n, double* grad) const
   double mean = 0;
   for (int i = 0; i < n; ++i) mean += static_cast<double>(logProb[i]) + h;
   mean /= n;
-  if (grad) *grad = -mean;
-  return -logAlpha_ * mean;
+  if (config_.temperatureLoss == TemperatureLoss::kSac) {
+    if (grad) *grad = -mean;
+    return -logAlpha_ * mean;
+  }
+  const double a = std::exp(logAlpha_);
+  if (grad) *grad = -a * mean;
+  return -a * mean;
 }
 
 template <class T>

@@ -65,6 +65,14 @@ bool setOption(const std::string& key, const std::string& value, LearnerConfig* 
   if (key == "critic_lr") return parseDouble(key, value, &L->criticLr, e);
   if (key == "alpha_lr") return parseDouble(key, value, &L->alphaLr, e);
   if (key == "alpha") return parseDouble(key, value, &L->alpha, e);
+  if (key == "initial_alpha") return parseDouble(key, value, &L->initialAlpha, e);
+  if (key == "temperature_loss") {
+    if (!parseTemperatureLoss(value, &L->temperatureLoss)) {
+      if (e) *e = "temperature_loss = '" + value + "' is not one of dsac, sac";
+      return false;
+    }
+    return true;
+  }
   if (key == "target_entropy") {
     if (value == "auto") {
       L->targetEntropy = std::numeric_limits<double>::quiet_NaN();
@@ -84,6 +92,13 @@ bool setOption(const std::string& key, const std::string& value, LearnerConfig* 
   if (key == "ucb_candidates") return setInt(key, value, &A->candidates, e);
   if (key == "ucb_lambda") return parseDouble(key, value, &A->lambda, e);
   if (key == "summary_quantiles") return setInt(key, value, &A->numQuantiles, e);
+  if (key == "ucb_fractions") {
+    if (!parseUcbFractions(value, &A->fractions)) {
+      if (e) *e = "ucb_fractions = '" + value + "' is not one of fixed, sampled";
+      return false;
+    }
+    return true;
+  }
   if (known) *known = false;
   if (e) *e = "unknown setting '" + key + "'";
   return false;
@@ -106,6 +121,8 @@ std::vector<std::pair<std::string, std::string>> listOptions(const LearnerConfig
           {"alpha_lr", str(L.alphaLr)},
           {"auto_alpha", L.autoAlpha ? "true" : "false"},
           {"alpha", str(L.alpha)},
+          {"initial_alpha", str(L.initialAlpha)},
+          {"temperature_loss", temperatureLossName(L.temperatureLoss)},
           {"target_entropy", std::isnan(L.targetEntropy) ? "auto" : str(L.targetEntropy)},
           {"target_policy", L.targetPolicy ? "true" : "false"},
           {"huber_kappa", str(L.huberKappa)},
@@ -114,7 +131,8 @@ std::vector<std::pair<std::string, std::string>> listOptions(const LearnerConfig
           {"ucb", A.ucb ? "true" : "false"},
           {"ucb_candidates", str(A.candidates)},
           {"ucb_lambda", str(A.lambda)},
-          {"summary_quantiles", str(A.numQuantiles)}};
+          {"summary_quantiles", str(A.numQuantiles)},
+          {"ucb_fractions", ucbFractionsName(A.fractions)}};
 }
 
 }  // namespace rl

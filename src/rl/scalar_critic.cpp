@@ -1,6 +1,7 @@
 #include "e2dc/rl/scalar_critic.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "e2dc/nn/activations.h"
@@ -26,9 +27,14 @@ ScalarCritic<T>::ScalarCritic(int obsDim, int actDim, int hidden, int maxBase)
 
 template <class T>
 void ScalarCritic<T>::init(Rng& rng) {
-  l1_.initDefault(rng);
-  l2_.initDefault(rng);
-  l3_.initDefault(rng);
+  // rlkit's FlattenMlp: fanin_init (bound 1/sqrt of the output width) and biases 0.1 on the hidden
+  // layers, the last layer U(+-3e-3).
+  const double bound = 1.0 / std::sqrt(static_cast<double>(hidden_));
+  l1_.initUniform(rng, bound, 0.0);
+  l1_.setBias(T(0.1));
+  l2_.initUniform(rng, bound, 0.0);
+  l2_.setBias(T(0.1));
+  l3_.initUniform(rng, 3e-3, 3e-3);
 }
 
 template <class T>

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gradient_check.h"
+#include "init_check.h"
 
 namespace e2dc {
 namespace rl {
@@ -86,6 +87,22 @@ TEST(GaussianPolicy, DeterministicActionIsTanhOfMean) {
   EXPECT_DOUBLE_EQ(det[0], sampled[0]);
   EXPECT_DOUBLE_EQ(det[1], sampled[1]);
   EXPECT_LT(std::fabs(det[0]), 1.0);
+}
+
+// rlkit's fanin_init reads fan-in as weight.size(0), the output width: both hidden layers draw
+// from U(+-1/sqrt(hidden)) whatever obs_dim is (here 11, Hopper's, with hidden 256); biases 0.1;
+// the heads U(+-1e-3).
+TEST(GaussianPolicy, InitialisationIsRlkitFaninInit) {
+  GaussianPolicy<double> policy(11, 3, 256, 1);
+  Rng rng(3);
+  policy.init(rng);
+  const auto& p = policy.params();
+  e2dc::testing::expectUniformInit(p, "l1.weight", 1.0 / 16);
+  e2dc::testing::expectUniformInit(p, "l2.weight", 1.0 / 16);
+  e2dc::testing::expectConstantInit(p, "l1.bias", 0.1);
+  e2dc::testing::expectConstantInit(p, "l2.bias", 0.1);
+  for (const char* head : {"mean.weight", "mean.bias", "log_std.weight", "log_std.bias"})
+    e2dc::testing::expectUniformInit(p, head, 1e-3);
 }
 
 }  // namespace

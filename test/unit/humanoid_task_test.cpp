@@ -135,6 +135,24 @@ TEST(HumanoidTask, HealthyStrictlyBetweenOneAndTwoMetres) {
   EXPECT_TRUE(healthyAt(2.0 - 1e-9));
 }
 
+// Gymnasium v4's humanoid.xml: both hip_y joints -110..20 degrees (only the standup model has
+// -120 on the left). MuJoCo stores the range in radians.
+TEST(HumanoidTask, HipYJointRangesAreGymnasiums) {
+  auto expectRange = [](const std::string& task, const char* joint, double lo, double hi) {
+    auto t = makeAs<MujocoTask>(task);
+    ASSERT_TRUE(t);
+    const mjModel* m = t->model();
+    const int j = mj_name2id(m, mjOBJ_JOINT, joint);
+    ASSERT_GE(j, 0) << joint;
+    EXPECT_NEAR(m->jnt_range[2 * j] * 180 / M_PI, lo, 1e-9) << task << " " << joint;
+    EXPECT_NEAR(m->jnt_range[2 * j + 1] * 180 / M_PI, hi, 1e-9) << task << " " << joint;
+  };
+  expectRange("humanoid", "left_hip_y", -110, 20);
+  expectRange("humanoid", "right_hip_y", -110, 20);
+  expectRange("humanoidstandup", "left_hip_y", -120, 20);
+  expectRange("humanoidstandup", "right_hip_y", -110, 20);
+}
+
 TEST(HumanoidTask, ZeroActionFallsTerminatesAndPaysTheBonus) {
   FailOnMujocoWarning noWarnings;
   auto task = makeAs<HumanoidTask>("humanoid");

@@ -32,6 +32,10 @@ LearnerConfig config(Variant v) {
     c.targetActions = 4;
   }
   c.seed = 11;
+  // Held at the temperature these bounds were measured at. From the references' alpha = 1 the
+  // distributional variants drift apart faster (1.75e-5 after 10 updates, measured when the default
+  // changed; 3.6e-7 here), which this test does not hide: it pins the float path at one setting.
+  c.initialAlpha = 0.2;
   return c;
 }
 

@@ -108,22 +108,58 @@ INSTANTIATE_TEST_SUITE_P(Variants, LearnerGradient,
                            return variantName(i.param);
                          });
 
-TEST(Learner, TemperatureLossMatchesFiniteDifferences) {
-  Learner<double> learner(smallConfig(Variant::kE2dc));
+// Checks the temperature loss at log_alpha = log 0.3 against its closed form and its gradient
+// against central differences; returns the gradient.
+double temperatureGradient(Variant v, double expectLoss(double alpha, double mean)) {
+  Learner<double> learner(smallConfig(v));
   learner.setLogAlpha(std::log(0.3));
   const double logProb[] = {-1.2, 0.4, -2.5, 0.1, -0.7};
   double grad = 0;
   const double l0 = learner.alphaLossAndGrad(logProb, 5, &grad);
-  // H_target = -actDim = -2: loss = -log_alpha * mean(logp - 2).
+  // H_target = -actDim = -2.
   const double mean = (-1.2 + 0.4 - 2.5 + 0.1 - 0.7) / 5 - 2;
-  EXPECT_NEAR(l0, -std::log(0.3) * mean, 1e-12);
+  EXPECT_NEAR(l0, expectLoss(0.3, mean), 1e-12);
   const double h = 1e-6, la = learner.logAlpha();
   learner.setLogAlpha(la + h);
   const double up = learner.alphaLossAndGrad(logProb, 5, nullptr);
   learner.setLogAlpha(la - h);
   const double down = learner.alphaLossAndGrad(logProb, 5, nullptr);
   EXPECT_NEAR(grad, (up - down) / (2 * h), 1e-8);
-  EXPECT_NEAR(grad, -mean, 1e-12);
+  return grad;
+}
+
+// DSAC (rlkit/torch/dsac/dsac.py): loss = -mean(exp(log_alpha) * (log pi + H)), log pi constant;
+// its gradient over log_alpha is alpha times rlkit SAC's.
+TEST(Learner, TemperatureLossIsDsacsForDistributionalVariants) {
+  const double mean = (-1.2 + 0.4 - 2.5 + 0.1 - 0.7) / 5 - 2;
+  for (Variant v : {Variant::kIqn, Variant::kIqnMtv, Variant::kIqnUcb, Variant::kE2dc}) {
+    EXPECT_EQ(smallConfig(v).temperatureLoss, TemperatureLoss::kDsac) << variantName(v);
+    const double g = temperatureGradient(v, [](double a, double m) { return -a * m; });
+    EXPECT_NEAR(g, -0.3 * mean, 1e-12) << variantName(v);
+  }
+}
+
+// rlkit's plain SAC: loss = -mean(log_alpha * (log pi + H)).
+TEST(Learner, TemperatureLossIsRlkitSacsForTheSacVariant) {
+  const double mean = (-1.2 + 0.4 - 2.5 + 0.1 - 0.7) / 5 - 2;
+  EXPECT_EQ(smallConfig(Variant::kSac).temperatureLoss, TemperatureLoss::kSac);
+  const double g =
+      temperatureGradient(Variant::kSac, [](double a, double m) { return -std::log(a) * m; });
+  EXPECT_NEAR(g, -mean, 1e-12);
+}
+
+// Both references start the automatic temperature at log_alpha = 0; a fixed one is `alpha`.
+TEST(Learner, AutomaticTemperatureStartsAtOneAndFixedAtAlpha) {
+  for (Variant v : {Variant::kSac, Variant::kIqn, Variant::kE2dc}) {
+    LearnerConfig c = smallConfig(v);
+    EXPECT_TRUE(c.autoAlpha);
+    EXPECT_EQ(Learner<double>(c).alpha(), 1.0) << variantName(v);
+    c.autoAlpha = false;
+    EXPECT_DOUBLE_EQ(Learner<double>(c).alpha(), 0.2) << variantName(v);
+    c.autoAlpha = true;
+    c.initialAlpha = 0.5;
+    EXPECT_DOUBLE_EQ(Learner<double>(c).alpha(), 0.5) << variantName(v);
+  }
 }
 
 // With K = 1 the multi-sample target is the IQN/DSAC target: atoms r + gamma (1 - d) (min of the

@@ -1,7 +1,8 @@
 // Learning: e2dc, iqn and sac each solve the cart-pole (deterministic evaluation return >= 950 of
 // 1000, mean of 10 episodes) within a stated step budget, with small networks. A run is
 // deterministic for its seed on a given machine, so these are not flaky. The budget has a margin:
-// with these settings seeds 0, 1, 2 solved at 16-20K (sac), 16-22K (iqn) and 9-20K (e2dc) steps.
+// with the reference's initialisation and temperature (alpha from 1) seed 0 solved at 11K (sac),
+// 14K (iqn) and 10K (e2dc) steps.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -37,7 +38,10 @@ TEST_P(CartPoleLearning, SolvesWithinBudget) {
     c.actor.lambda = 1.0;  // returns here are O(100); the paper's 50 suits returns of O(1000s)
   }
   if (std::string(k.variant) == "sac") {
-    c.learner.hidden = 64;
+    // With rlkit's Q-network init (hidden biases 0.1, last layer U(+-3e-3)) and alpha from 1,
+    // hidden 64 and 128 no longer solved it in 40K steps (evaluations 3-9 at the end, seed 0); the
+    // reference's own width, 256, solved at 11K.
+    c.learner.hidden = 256;
     c.learner.batchSize = 256;
   }
   c.learner.seed = 0;

@@ -29,8 +29,10 @@ TEST(SetOption, VariantAppliesItsDefaults) {
   l.targetPolicy = false;
   a.ucb = false;
 
+  l.temperatureLoss = TemperatureLoss::kSac;
   set("variant", "e2dc", &l, &a);
   EXPECT_EQ(l.variant, Variant::kE2dc);
+  EXPECT_EQ(l.temperatureLoss, TemperatureLoss::kDsac);
   EXPECT_EQ(l.targetQuantiles, 8);
   EXPECT_EQ(l.targetActions, 8);
   EXPECT_TRUE(l.targetPolicy);
@@ -45,6 +47,7 @@ TEST(SetOption, VariantAppliesItsDefaults) {
 
   set("variant", "sac", &l, &a);
   EXPECT_EQ(l.variant, Variant::kSac);
+  EXPECT_EQ(l.temperatureLoss, TemperatureLoss::kSac);
   EXPECT_EQ(l.targetQuantiles, 1);
   EXPECT_EQ(l.targetActions, 1);
   EXPECT_FALSE(l.targetPolicy);
@@ -52,6 +55,7 @@ TEST(SetOption, VariantAppliesItsDefaults) {
 
   set("variant", "iqn_mtv", &l, &a);
   EXPECT_EQ(l.variant, Variant::kIqnMtv);
+  EXPECT_EQ(l.temperatureLoss, TemperatureLoss::kDsac);
   EXPECT_EQ(l.targetQuantiles, 8);
   EXPECT_EQ(l.targetActions, 8);
   EXPECT_TRUE(l.targetPolicy);
@@ -101,6 +105,9 @@ TEST(SetOption, EveryKeySetsItsField) {
       {"alpha_lr", "5e-4", [](auto& l, auto&) { return l.alphaLr == 5e-4; }},
       {"auto_alpha", "false", [](auto& l, auto&) { return !l.autoAlpha; }},
       {"alpha", "0.05", [](auto& l, auto&) { return l.alpha == 0.05; }},
+      {"initial_alpha", "0.3", [](auto& l, auto&) { return l.initialAlpha == 0.3; }},
+      {"temperature_loss", "sac",
+       [](auto& l, auto&) { return l.temperatureLoss == TemperatureLoss::kSac; }},
       {"target_entropy", "-3.5", [](auto& l, auto&) { return l.targetEntropy == -3.5; }},
       {"target_policy", "false", [](auto& l, auto&) { return !l.targetPolicy; }},
       {"huber_kappa", "2", [](auto& l, auto&) { return l.huberKappa == 2.0; }},
@@ -110,6 +117,8 @@ TEST(SetOption, EveryKeySetsItsField) {
       {"ucb_candidates", "20", [](auto&, auto& a) { return a.candidates == 20; }},
       {"ucb_lambda", "10.5", [](auto&, auto& a) { return a.lambda == 10.5; }},
       {"summary_quantiles", "16", [](auto&, auto& a) { return a.numQuantiles == 16; }},
+      {"ucb_fractions", "sampled",
+       [](auto&, auto& a) { return a.fractions == UcbFractions::kSampled; }},
   };
   for (const Case& c : cases) {
     LearnerConfig l;
@@ -146,10 +155,21 @@ TEST(SetOption, UnknownKeyIsNamedAndNotKnown) {
 
 TEST(SetOption, BadValueNamesTheKey) {
   const std::vector<std::pair<std::string, std::string>> bad = {
-      {"batch_size", "abc"}, {"batch_size", "2.5"}, {"hidden", ""},
-      {"gamma", "x"},        {"soft_tau", "0.1.2"}, {"ucb", "maybe"},
-      {"auto_alpha", "yes"}, {"variant", "e2dcx"},  {"fractions", "random"},
-      {"seed", "one"},       {"ucb_lambda", "big"}, {"target_entropy", "a"},
+      {"batch_size", "abc"},
+      {"batch_size", "2.5"},
+      {"hidden", ""},
+      {"gamma", "x"},
+      {"soft_tau", "0.1.2"},
+      {"ucb", "maybe"},
+      {"auto_alpha", "yes"},
+      {"variant", "e2dcx"},
+      {"fractions", "random"},
+      {"seed", "one"},
+      {"ucb_lambda", "big"},
+      {"target_entropy", "a"},
+      {"temperature_loss", "rlkit"},
+      {"ucb_fractions", "random"},
+      {"initial_alpha", "one"},
   };
   for (const auto& kv : bad) {
     LearnerConfig l;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gradient_check.h"
+#include "init_check.h"
 
 namespace e2dc {
 namespace rl {
@@ -41,6 +42,22 @@ TEST(ScalarCritic, TakesOneValuePerRow) {
   ScalarCritic<double> critic(2, 1, 4, 3);
   std::vector<double> sa(9), out(6);
   EXPECT_THROW(critic.forward(sa.data(), nullptr, 3, 2, out.data()), std::invalid_argument);
+}
+
+// rlkit's FlattenMlp (plain SAC's Q-network): fanin_init on the hidden layers (bound 1/sqrt of
+// the output width), biases 0.1, the last layer U(+-3e-3).
+TEST(ScalarCritic, InitialisationIsRlkitFlattenMlp) {
+  ScalarCritic<double> critic(17, 6, 256, 1);
+  Rng rng(4);
+  critic.init(rng);
+  const auto& p = critic.params();
+  e2dc::testing::expectUniformInit(p, "l1.weight", 1.0 / 16);
+  e2dc::testing::expectUniformInit(p, "l2.weight", 1.0 / 16);
+  e2dc::testing::expectConstantInit(p, "l1.bias", 0.1);
+  e2dc::testing::expectConstantInit(p, "l2.bias", 0.1);
+  e2dc::testing::expectUniformInit(p, "out.weight", 3e-3);
+  // Only one bias: inside the bound (a single draw says nothing about the range).
+  e2dc::testing::expectUniformInit(p, "out.bias", 3e-3);
 }
 
 }  // namespace

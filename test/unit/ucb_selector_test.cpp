@@ -12,6 +12,7 @@
 
 #include "e2dc/rl/actor.h"
 #include "e2dc/rl/learner.h"
+#include "e2dc/rl/quantile_critic.h"
 
 namespace e2dc {
 namespace rl {
@@ -137,14 +138,14 @@ void policyHeads(const WeightSnapshot& s, const float* obs, std::vector<double>*
 }
 
 // Structural checks every exploring decision must pass.
-void checkDecision(const Decision& d, int L, int N, double lambda) {
+void checkDecision(const Decision& d, int L, int N, double lambda, bool midpoints = true) {
   ASSERT_EQ(d.candidates, L);
   ASSERT_EQ(d.quantiles, N);
   ASSERT_EQ(d.actDim, 2);
   ASSERT_GE(d.actions.size(), static_cast<size_t>(L) * 2);
   ASSERT_GE(d.values.size(), static_cast<size_t>(L) * N);
   ASSERT_EQ(d.fractions.size(), static_cast<size_t>(N));
-  for (int n = 0; n < N; ++n) EXPECT_FLOAT_EQ(d.fractions[n], (n + 0.5f) / N) << n;
+  for (int n = 0; midpoints && n < N; ++n) EXPECT_FLOAT_EQ(d.fractions[n], (n + 0.5f) / N) << n;
   for (int i = 0; i < L * 2; ++i) {
     EXPECT_GE(d.actions[i], -1.f);
     EXPECT_LE(d.actions[i], 1.f);
@@ -290,6 +291,59 @@ TEST(Actor, DeterministicIsTanhMuAndIgnoresRng) {
   // And an exploring decision after it has L candidates again.
   Rng rng(3);
   EXPECT_EQ(actor.act(kObs, rng).candidates, 5);
+}
+
+// ucb_fractions: sampled draws N fractions per decision (sorted, in [0, 1)); the candidates'
+// values are min(Z1, Z2) at exactly those fractions (recomputed here with critics holding the
+// same weights), scored by the plain mean and population std. Evaluation keeps the midpoints.
+TEST(Actor, SampledFractionsAreDrawnPerDecisionAndScoreTheCandidates) {
+  Configs c = smallConfigs();
+  c.actor.fractions = UcbFractions::kSampled;
+  const int N = c.actor.numQuantiles, L = c.actor.candidates;
+  Learner<float> learner(c.learner);
+  Actor actor(c.learner, c.actor);
+  QuantileCritic<float> z[2] = {{3, 2, c.learner.hidden, c.learner.embedDim, 1, N},
+                                {3, 2, c.learner.hidden, c.learner.embedDim, 1, N}};
+  for (int k = 0; k < 2; ++k) {
+    const auto& src = learner.critic(k).params();
+    std::copy(src.value(), src.value() + src.size(), z[k].params().value());
+  }
+  std::vector<float> previous;
+  for (uint64_t seed : {1, 2, 3}) {
+    Rng rng(seed);
+    const Decision& d = actor.act(kObs, rng);
+    checkDecision(d, L, N, c.actor.lambda, /*midpoints=*/false);
+    for (int n = 0; n < N; ++n) {
+      EXPECT_GE(d.fractions[n], 0.f);
+      EXPECT_LT(d.fractions[n], 1.f);
+      if (n > 0) EXPECT_LE(d.fractions[n - 1], d.fractions[n]);
+    }
+    EXPECT_NE(std::vector<float>(d.fractions), previous) << "fractions not redrawn";
+    previous = d.fractions;
+    for (int l = 0; l < L; ++l) {
+      float sa[5] = {kObs[0], kObs[1], kObs[2], d.actions[2 * l], d.actions[2 * l + 1]};
+      std::vector<float> z1(N), z2(N), want(N);
+      z[0].forward(sa, d.fractions.data(), 1, N, z1.data());
+      z[1].forward(sa, d.fractions.data(), 1, N, z2.data());
+      for (int n = 0; n < N; ++n) want[n] = std::min(z1[n], z2[n]);
+      std::sort(want.begin(), want.end());
+      for (int n = 0; n < N; ++n)
+        EXPECT_NEAR(d.values[l * N + n], want[n], 1e-5 * (1 + std::abs(want[n])));
+    }
+  }
+  const Decision& det = actor.actDeterministic(kObs);
+  for (int n = 0; n < N; ++n) EXPECT_FLOAT_EQ(det.fractions[n], (n + 0.5f) / N);
+}
+
+// Fixed fractions are the default, and the same seed gives the same candidates either way (the
+// fractions are drawn after the policy noise).
+TEST(Actor, FixedFractionsByDefaultAndTheSameCandidatesWhenSampled) {
+  Configs c = smallConfigs();
+  EXPECT_EQ(c.actor.fractions, UcbFractions::kFixed);
+  Actor fixed(c.learner, c.actor);
+  c.actor.fractions = UcbFractions::kSampled;
+  Actor sampled(c.learner, c.actor);
+  EXPECT_EQ(decide(fixed, 8).actions, decide(sampled, 8).actions);
 }
 
 class ActorWeights : public ::testing::Test {

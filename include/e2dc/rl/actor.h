@@ -1,7 +1,8 @@
 // The acting side of E2DC, as the agent node and the trainer run it: a policy and both online
 // critics (float), UCB over L policy samples scored by mean + lambda * std of min(Z1, Z2) at N
-// fixed midpoint fractions, or one policy sample, or the deterministic tanh(mu). Weights arrive as
-// snapshots and are checked whole before any of them is taken. One decision allocates nothing.
+// fractions (fixed midpoints, or drawn per decision), or one policy sample, or the deterministic
+// tanh(mu). Weights arrive as snapshots and are checked whole before any of them is taken. One
+// decision allocates nothing.
 #pragma once
 
 #include <memory>
@@ -12,6 +13,7 @@
 #include "e2dc/rl/critic.h"
 #include "e2dc/rl/gaussian_policy.h"
 #include "e2dc/rl/learner.h"
+#include "e2dc/rl/quantile_critic.h"
 #include "e2dc/rl/weight_snapshot.h"
 
 namespace e2dc {
@@ -28,7 +30,7 @@ struct Decision {
   std::vector<float> stdDev;     // L
   std::vector<float> score;      // L: mean + lambda * std
   std::vector<float> values;     // L x N quantiles of min(Z1, Z2), sorted (monotone rearrangement)
-  std::vector<float> fractions;  // N midpoints (i + 0.5) / N
+  std::vector<float> fractions;  // N, ascending: midpoints (i + 0.5) / N, or this decision's draws
   const float* action() const { return actions.data() + static_cast<size_t>(chosen) * actDim; }
 };
 
@@ -57,7 +59,9 @@ class Actor {
   const Decision& actDeterministic(const float* obs);
 
  private:
-  void summarize(int L);
+  void summarize(int L, const AlignedVector<float>* embedding);
+  QuantileCritic<float>* quantileCritic(int c);
+  void embedFixedFractions();
 
   LearnerConfig learnerConfig_;
   ActorConfig actorConfig_;
@@ -67,7 +71,9 @@ class Actor {
   uint64_t version_ = 0;
   std::vector<nn::TensorInfo> layout_;
   Decision decision_;
-  AlignedVector<float> obsRep_, eps_, logProb_, sa_, z1_, z2_, emb_[2];
+  std::vector<float> fixedFractions_;
+  // Tau embeddings of the fixed fractions (per critic) and of the fractions drawn per decision.
+  AlignedVector<float> obsRep_, eps_, logProb_, sa_, z1_, z2_, emb_[2], drawnEmb_[2];
 };
 
 }  // namespace rl

@@ -12,11 +12,21 @@ namespace rl {
 
 enum class Variant { kSac, kIqn, kIqnMtv, kIqnUcb, kE2dc };
 enum class FractionType { kIqn, kFix };
+// Temperature objective: DSAC's -mean(alpha * (log pi + H)) (gradient -alpha * mean over log_alpha)
+// or rlkit SAC's -mean(log_alpha * (log pi + H)) (gradient -mean).
+enum class TemperatureLoss { kDsac, kSac };
+// Fractions the actor scores UCB candidates at: fixed midpoints (i + 0.5) / N, or N drawn
+// uniformly per decision (the paper's samples Z^tau ~ Z(s, a)).
+enum class UcbFractions { kFixed, kSampled };
 
 bool parseVariant(const std::string& name, Variant* out);
 std::string variantName(Variant v);
 bool parseFractionType(const std::string& name, FractionType* out);
 std::string fractionTypeName(FractionType f);
+bool parseTemperatureLoss(const std::string& name, TemperatureLoss* out);
+std::string temperatureLossName(TemperatureLoss t);
+bool parseUcbFractions(const std::string& name, UcbFractions* out);
+std::string ucbFractionsName(UcbFractions f);
 
 inline bool isDistributional(Variant v) {
   return v != Variant::kSac;
@@ -39,7 +49,9 @@ struct LearnerConfig {
   double criticLr = 3e-4;
   double alphaLr = 3e-4;
   bool autoAlpha = true;  // tune the temperature; else use `alpha`
-  double alpha = 0.2;     // initial (auto) or fixed temperature
+  TemperatureLoss temperatureLoss = TemperatureLoss::kDsac;  // sac variant: kSac
+  double initialAlpha = 1.0;  // auto mode starts here (DSAC and rlkit: log_alpha = 0)
+  double alpha = 0.2;         // the fixed temperature when autoAlpha is off
   double targetEntropy = std::numeric_limits<double>::quiet_NaN();  // NaN: -actDim
   bool targetPolicy =
       true;  // draw next actions from a target policy (DSAC) or the online one (SAC)
@@ -52,7 +64,8 @@ struct ActorConfig {
   bool ucb = true;        // UCB over `candidates` policy samples; else one sample
   int candidates = 12;    // L
   double lambda = 50.0;   // score = mean + lambda * std
-  int numQuantiles = 64;  // N fixed midpoint fractions for the per-action summaries
+  int numQuantiles = 64;  // N fractions for the per-action summaries and the UCB score
+  UcbFractions fractions = UcbFractions::kFixed;  // of exploring decisions; evaluation: fixed
 };
 
 // Sets what a variant fixes: critic kind, M and K, target policy, and whether the actor uses UCB.
