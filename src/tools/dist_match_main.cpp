@@ -1,0 +1,176 @@
+// e2dc_dist_match: the paper's distribution matching (Table 2, Figure 2) for a checkpoint written
+// by e2dc_train. Takes e2dc_train's --config files and flags (to know the task and the sizes) and
+// its own flags; prints the 1-Wasserstein distance between R Monte-Carlo returns from one fixed
+// state-action and the critic's quantiles there, their means and stds.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "e2dc/rl/options.h"
+#include "e2dc/train/dist_match.h"
+#include "e2dc/util/flat_yaml.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: e2dc_dist_match --checkpoint PATH [--config FILE]... [--KEY VALUE]...\n"
+    "  Give the --config files and flags the checkpoint was trained with (e2dc_train's keys:\n"
+    "  task, model, variant, hidden, embed_dim, num_quantiles, gamma, ...). A checkpoint of\n"
+    "  another task, variant or size is refused with the mismatch. gamma is not stored in a\n"
+    "  checkpoint: the discount is the configuration's, so pass the training value.\n"
+    "  --checkpoint PATH       the e2dc_train checkpoint (required)\n"
+    "  --start_seed S          start state: the task's reset with Rng(S) (default 0)\n"
+    "  --first_action MODE     deterministic: tanh(mu) at the start state (default);\n"
+    "                          sample: one policy sample (drawn from --rollout_seed)\n"
+    "  --rollouts R            Monte-Carlo rollouts of the stochastic policy (default 500)\n"
+    "  --critic_quantiles N    critic fractions (i + 0.5)/N (default: num_quantiles)\n"
+    "  --rollout_seed S        rollout r samples from a generator seeded by (S, r) (default 0)\n"
+    "  --rollout_threads T     threads for the rollouts (default 0: all cores); the results\n"
+    "                          do not depend on T\n"
+    "  --soft BOOL             add the soft targets' entropy terms -alpha gamma^t log "
+    "pi(a_t|s_t),\n"
+    "                          t >= 1, to each return (default false: plain discounted reward)\n"
+    "  --csv PATH              write the returns and the critic quantiles as CSV\n"
+    "  --png PATH              draw both distributions (runs scripts/plot_dist_match.py)\n"
+    "  --plot_script PATH      the plotting script (default: the source tree's)\n"
+    "  --python PATH           the interpreter for it (default /usr/bin/python3)\n"
+    "The last line is: W1 x | rollouts mean x std x (R n) | critic mean x std x (N n)\n";
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+int fail(const std::string& s, int status) {
+  std::fprintf(stderr, "e2dc_dist_match: %s\n", s.c_str());
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  e2dc::train::TrainerConfig config;
+  e2dc::train::DistMatchOptions opt;
+  std::string checkpoint, csv, png, firstAction = "deterministic";
+  std::string script = std::string(E2DC_MODEL_DIR) + "/../scripts/plot_dist_match.py";
+  std::string python = "/usr/bin/python3";
+  std::string error;
+  // Apply --variant before everything else so that explicit flags override its defaults.
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], "--variant") == 0 &&
+        !e2dc::train::setTrainerOption("variant", argv[i + 1], &config, &error))
+      return fail(error, 2);
+  }
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::printf("%s", kUsage);
+      return 0;
+    }
+    if (a.rfind("--", 0) != 0 || i + 1 >= argc)
+      return fail("expected '--key value', got '" + a + "' (see --help)", 2);
+    const std::string key = a.substr(2), value = argv[++i];
+    long long n = 0;
+    bool ok = true;
+    if (key == "checkpoint") {
+      checkpoint = value;
+    } else if (key == "csv") {
+      csv = value;
+    } else if (key == "png") {
+      png = value;
+    } else if (key == "plot_script") {
+      script = value;
+    } else if (key == "python") {
+      python = value;
+    } else if (key == "first_action") {
+      firstAction = value;
+      if (value != "deterministic" && value != "sample")
+        return fail("first_action = " + value + " is invalid: deterministic or sample", 2);
+    } else if (key == "soft") {
+      ok = e2dc::parseBool(key, value, &opt.soft, &error);
+    } else if (key == "start_seed" || key == "rollout_seed") {
+      ok = e2dc::parseInt(key, value, &n, &error);
+      if (ok && n < 0) ok = false, error = key + " = " + value + " is invalid: must be >= 0";
+      (key == "start_seed" ? opt.startSeed : opt.seed) = static_cast<uint64_t>(n);
+    } else if (key == "rollouts" || key == "critic_quantiles" || key == "rollout_threads") {
+      ok = e2dc::parseInt(key, value, &n, &error);
+      const long long lo = key == "rollouts" ? 1 : 0;
+      if (ok && (n < lo || n > 100000000))
+        ok = false, error = key + " = " + value + " is invalid: must be >= " + std::to_string(lo);
+      int& dst = key == "rollouts"           ? opt.rollouts
+                 : key == "critic_quantiles" ? opt.criticQuantiles
+                                             : opt.threads;
+      dst = static_cast<int>(n);
+    } else if (key == "config") {
+      ok = e2dc::train::loadTrainerConfigFile(value, &config, &error);
+    } else {
+      ok = e2dc::train::setTrainerOption(key, value, &config, &error);
+    }
+    if (!ok) return fail(error, 2);
+  }
+  if (checkpoint.empty()) return fail("--checkpoint PATH is required (see --help)", 2);
+  opt.sampleFirstAction = firstAction == "sample";
+
+  auto trainer = e2dc::train::loadTrainedCheckpoint(config, checkpoint, &error);
+  if (!trainer) return fail(error, 1);
+  const auto& c = trainer->config();
+  std::printf(
+      "e2dc_dist_match: task %s, variant %s, checkpoint %s (%lld updates), gamma %g, start_seed "
+      "%llu, first action %s, %d rollouts\n",
+      c.task.c_str(), e2dc::rl::variantName(c.learner.variant).c_str(), checkpoint.c_str(),
+      static_cast<long long>(trainer->learner().updates()), c.learner.gamma,
+      static_cast<unsigned long long>(opt.startSeed), firstAction.c_str(), opt.rollouts);
+  std::fflush(stdout);
+
+  e2dc::train::DistMatchResult m;
+  const bool ok = e2dc::train::matchDistribution(
+      c, trainer->learner(), opt,
+      [](int done, int total) {
+        std::fprintf(stderr, "e2dc_dist_match: %d / %d rollouts\n", done, total);
+      },
+      &m, &error);
+  if (!ok) return fail(error, 1);
+
+  std::string action;
+  for (double v : m.firstAction) action += (action.empty() ? "" : " ") + std::to_string(v);
+  std::printf("first action [%s], alpha %.4f, %s returns; %lld of %d rollouts terminated",
+              action.c_str(), m.alpha, opt.soft ? "soft" : "plain",
+              static_cast<long long>(m.terminated), opt.rollouts);
+  if (m.diverged > 0) std::printf(" (%lld diverged)", static_cast<long long>(m.diverged));
+  std::printf(" before the time limit\n");
+
+  char desc[512];
+  std::snprintf(desc, sizeof(desc),
+                "task=%s variant=%s checkpoint=%s start_seed=%llu first_action=%s "
+                "rollout_seed=%llu soft=%d",
+                c.task.c_str(), e2dc::rl::variantName(c.learner.variant).c_str(),
+                checkpoint.c_str(), static_cast<unsigned long long>(opt.startSeed),
+                firstAction.c_str(), static_cast<unsigned long long>(opt.seed), opt.soft ? 1 : 0);
+  std::string csvPath = csv;
+  if (csvPath.empty() && !png.empty()) {
+    char tmp[] = "/tmp/e2dc_dist_match_XXXXXX";
+    const int fd = mkstemp(tmp);
+    if (fd < 0) return fail("cannot create a temporary CSV for the plot", 1);
+    close(fd);
+    csvPath = tmp;
+  }
+  if (!csvPath.empty() && !e2dc::train::writeMatchCsv(csvPath, m, desc, &error))
+    return fail(error, 1);
+  if (!csv.empty()) std::printf("wrote %s\n", csv.c_str());
+  if (!png.empty()) {
+    const std::string cmd =
+        quoted(python) + " " + quoted(script) + " " + quoted(csvPath) + " " + quoted(png);
+    const int rc = std::system(cmd.c_str());
+    if (csv.empty()) std::remove(csvPath.c_str());
+    if (rc != 0) return fail("the plot failed: " + cmd, 1);
+    std::printf("wrote %s\n", png.c_str());
+  }
+  std::printf("W1 %.3f | rollouts mean %.3f std %.3f (R %d) | critic mean %.3f std %.3f (N %d)\n",
+              m.w1, m.rolloutMean, m.rolloutStd, static_cast<int>(m.returns.size()), m.criticMean,
+              m.criticStd, static_cast<int>(m.quantiles.size()));
+  return 0;
+}
