@@ -34,7 +34,13 @@ def read(path):
 
 def title(meta):
     """The tool's '#' lines: a description, then key=value numbers; long lines are wrapped."""
-    words = " ".join(meta).split()
+    words = []
+    for w in " ".join(meta).split():
+        key, _, value = w.partition("=")
+        try:
+            words.append("%s=%.4g" % (key, float(value)) if "." in value else w)
+        except ValueError:
+            words.append(w)
     lines, line = [], ""
     for w in words:
         if line and len(line) + len(w) > 110:

@@ -4,6 +4,7 @@
 // state-action and the critic's quantiles there, their means and stds.
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -127,6 +128,7 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
 
   e2dc::train::DistMatchResult m;
+  const auto t0 = std::chrono::steady_clock::now();
   const bool ok = e2dc::train::matchDistribution(
       c, trainer->learner(), opt,
       [](int done, int total) {
@@ -134,6 +136,8 @@ int main(int argc, char** argv) {
       },
       &m, &error);
   if (!ok) return fail(error, 1);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::string action;
   for (double v : m.firstAction) action += (action.empty() ? "" : " ") + std::to_string(v);
@@ -141,7 +145,7 @@ int main(int argc, char** argv) {
               action.c_str(), m.alpha, opt.soft ? "soft" : "plain",
               static_cast<long long>(m.terminated), opt.rollouts);
   if (m.diverged > 0) std::printf(" (%lld diverged)", static_cast<long long>(m.diverged));
-  std::printf(" before the time limit\n");
+  std::printf(" before the time limit; %.2f s on %d thread(s)\n", seconds, m.threads);
 
   char desc[512];
   std::snprintf(desc, sizeof(desc),

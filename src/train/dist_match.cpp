@@ -107,6 +107,7 @@ bool matchDistribution(const TrainerConfig& config, const rl::Learner<float>& le
   DistMatchResult m;
   m.gamma = lc.gamma;
   m.alpha = learner.alpha();
+  m.threads = nThreads;
   // The start state and the first action, shared by every rollout and the critic.
   Worker& w0 = workers[0];
   {

@@ -5,9 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include "e2dc/rl/actor.h"
 
 namespace e2dc {
 namespace train {
@@ -33,6 +37,27 @@ TEST(RolloutSeed, DistinctPerRolloutAndSeed) {
   EXPECT_NE(rolloutSeed(0, 0), rolloutSeed(0, 1));
   EXPECT_NE(rolloutSeed(0, 1), rolloutSeed(1, 0));
   EXPECT_EQ(rolloutSeed(7, 3), rolloutSeed(7, 3));
+}
+
+// scripts/plot_dist_match.py draws the tool's CSV headless into a PNG.
+TEST(PlotScript, DrawsThePng) {
+  DistMatchResult m;
+  m.returns = {1.0, 2.0, 2.5, 3.0};
+  m.lengths = {10, 20, 25, 30};
+  m.fractions = {0.25, 0.75};
+  m.quantiles = {1.5, 2.5};
+  summarizeMatch(&m);
+  const std::string csv = tempPath("plot.csv"), png = tempPath("plot.png");
+  std::string error;
+  ASSERT_TRUE(writeMatchCsv(csv, m, "task=test", &error)) << error;
+  std::remove(png.c_str());
+  const std::string cmd = std::string("/usr/bin/python3 ") + E2DC_SOURCE_DIR +
+                          "/scripts/plot_dist_match.py " + csv + " " + png;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream in(png, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
 }
 
 // The README's cart-pole settings (small networks, e2dc), but with gamma 0.95 and soft_tau 0.02:
@@ -154,6 +179,29 @@ TEST_F(TrainedCartPole, CriticMatchesRolloutReturns) {
   }
   EXPECT_EQ(rollouts, 10);
   EXPECT_EQ(critics, 32);
+}
+
+// The critic's side is what the actor's per-action summary shows for tanh(mu) at the start state.
+TEST_F(TrainedCartPole, CriticQuantilesAreTheActorsSummary) {
+  std::string error;
+  auto trainer = loadTrainedCheckpoint(cartPoleConfig(), tempPath("cartpole.ckpt"), &error);
+  ASSERT_TRUE(trainer) << error;
+  DistMatchOptions opt;
+  opt.rollouts = 1;
+  opt.startSeed = 9;
+  opt.criticQuantiles = 16;
+  DistMatchResult m;
+  ASSERT_TRUE(matchDistribution(trainer->config(), trainer->learner(), opt, nullptr, &m, &error));
+  rl::ActorConfig ac = trainer->config().actor;
+  ac.numQuantiles = 16;
+  rl::Actor actor(trainer->learner().config(), ac);
+  actor.syncFrom(trainer->learner());
+  std::vector<float> obs(m.startObs.begin(), m.startObs.end());
+  const rl::Decision& d = actor.actDeterministic(obs.data());
+  ASSERT_EQ(d.quantiles, 16);
+  EXPECT_EQ(m.firstAction[0], static_cast<double>(d.action()[0]));
+  for (int i = 0; i < 16; ++i)
+    EXPECT_NEAR(m.quantiles[i], d.values[i], 1e-5 * std::fabs(d.values[i])) << "quantile " << i;
 }
 
 // Rollout r draws from its own generator, so the returns do not depend on the thread count. Soft

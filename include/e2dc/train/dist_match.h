@@ -37,6 +37,7 @@ struct DistMatchResult {
   std::vector<int> lengths;       // R episode lengths (steps)
   int64_t terminated = 0;         // rollouts that ended by a termination (not the time limit)
   int64_t diverged = 0;           // of those, rollouts whose simulation diverged
+  int threads = 0;                // rollout threads used
   std::vector<double> fractions;  // n midpoints (i + 0.5)/n
   std::vector<double> quantiles;  // n values of min(Z1, Z2) there, sorted
   // The comparison (population standard deviations).
