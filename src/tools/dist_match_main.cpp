@@ -165,16 +165,21 @@ int main(int argc, char** argv) {
   if (!csvPath.empty() && !e2dc::train::writeMatchCsv(csvPath, m, desc, &error))
     return fail(error, 1);
   if (!csv.empty()) std::printf("wrote %s\n", csv.c_str());
+  std::string plotError;
   if (!png.empty()) {
     const std::string cmd =
         quoted(python) + " " + quoted(script) + " " + quoted(csvPath) + " " + quoted(png);
-    const int rc = std::system(cmd.c_str());
+    std::fflush(stdout);
+    if (std::system(cmd.c_str()) != 0)
+      plotError = "the plot failed: " + cmd;
+    else
+      std::printf("wrote %s\n", png.c_str());
     if (csv.empty()) std::remove(csvPath.c_str());
-    if (rc != 0) return fail("the plot failed: " + cmd, 1);
-    std::printf("wrote %s\n", png.c_str());
   }
+  // The summary is the last line on stdout even when the plot failed.
   std::printf("W1 %.3f | rollouts mean %.3f std %.3f (R %d) | critic mean %.3f std %.3f (N %d)\n",
               m.w1, m.rolloutMean, m.rolloutStd, static_cast<int>(m.returns.size()), m.criticMean,
               m.criticStd, static_cast<int>(m.quantiles.size()));
-  return 0;
+  std::fflush(stdout);
+  return plotError.empty() ? 0 : fail(plotError, 1);
 }

@@ -59,6 +59,18 @@ std::unique_ptr<Trainer> loadTrainedCheckpoint(TrainerConfig config, const std::
   config.resume = true;
   config.csvPath.clear();  // create() would otherwise start that CSV afresh
   config.logEvery = 0;
+  // The replay buffer is loaded only to check the file: size it by the most transitions the file
+  // can hold (each is 2 obs + act + reward + terminal floats), not by replay_capacity, so that a
+  // large task's checkpoint does not allocate a buffer of a million transitions.
+  std::string why;
+  auto task = sim::makeTask(config.task, config.model, &why);
+  std::ifstream file(path, std::ios::binary | std::ios::ate);
+  if (task && file) {
+    const sim::TaskSpec& spec = task->spec();
+    const int64_t perTransition = 4 * (2 * spec.obsDim + spec.actDim + 2);
+    const int64_t fits = static_cast<int64_t>(file.tellg()) / perTransition + 1;
+    config.replayCapacity = std::min(config.replayCapacity, fits);
+  }
   auto trainer = Trainer::create(config, error);
   if (trainer && !rl::isDistributional(trainer->config().learner.variant)) {
     if (error) *error = "variant sac has a scalar critic: there are no quantiles to compare";

@@ -245,6 +245,13 @@ TEST_F(TrainedCartPole, RefusesAMismatchedConfiguration) {
   c.task = "hopper";
   EXPECT_FALSE(loadTrainedCheckpoint(c, tempPath("cartpole.ckpt"), &error));
   EXPECT_NE(error.find("obs_dim"), std::string::npos) << error;
+  // The replay buffer is sized by the file, not by replay_capacity (1e6 by default), and holds
+  // every transition of the run.
+  auto trainer = loadTrainedCheckpoint(cartPoleConfig(), tempPath("cartpole.ckpt"), &error);
+  ASSERT_TRUE(trainer) << error;
+  std::ifstream file(tempPath("cartpole.ckpt"), std::ios::binary | std::ios::ate);
+  EXPECT_LE(trainer->replay().capacity(), static_cast<int64_t>(file.tellg()) / (4 * 11) + 1);
+  EXPECT_EQ(trainer->replay().size(), trainedSteps_);
   EXPECT_FALSE(loadTrainedCheckpoint(cartPoleConfig(), tempPath("missing.ckpt"), &error));
   EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
 }
