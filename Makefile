@@ -7,7 +7,7 @@ CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -
 BIN := $(WS)/devel/lib/e2dc
 RUN_ARGS ?=
 
-.PHONY: deps build run train test unit bench format format-check clean
+.PHONY: deps build run train test unit bench study format format-check clean
 
 deps:
 	@bash scripts/install_deps.sh
@@ -36,6 +36,11 @@ test: build
 
 bench: build
 	$(BIN)/e2dc_bench --benchmark_counters_tabular=true $(BENCH_ARGS)
+
+# The learning study of docs/study (about 90 minutes on 2 cores; resumable). STUDY_ARGS go to
+# scripts/study.py, e.g. STUDY_ARGS=--report-only.
+study: build
+	bash scripts/run_study.sh $(STUDY_ARGS)
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.h')

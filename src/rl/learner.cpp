@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "e2dc/rl/fractions.h"
@@ -308,6 +309,7 @@ void Learner<T>::save(ByteWriter& w) const {
   w.put<uint32_t>(sizeof(T));
   w.put<int32_t>(static_cast<int32_t>(config_.variant));
   for (int v : {obs_, act_, config_.hidden, config_.embedDim, B_, N_, M_, K_}) w.put<int32_t>(v);
+  w.put<double>(config_.gamma);  // what the critic's returns are discounted by
   w.put<int64_t>(updates_);
   w.put<double>(logAlpha_);
   putParams(w, policy_->params());
@@ -344,6 +346,13 @@ bool Learner<T>::load(ByteReader& r, std::string* error, bool validateOnly) {
       return fail(std::string("checkpoint has ") + names[i] + " = " + std::to_string(v) +
                   ", this learner " + std::to_string(mine[i]));
     }
+  }
+  double gamma = 0;
+  if (!r.get(&gamma)) return fail("learner section is truncated");
+  if (gamma != config_.gamma) {
+    std::ostringstream s;
+    s << "checkpoint has gamma = " << gamma << ", this learner " << config_.gamma;
+    return fail(s.str());
   }
   // Read everything into temporaries first: a failure leaves the learner untouched.
   int64_t updates = 0;

@@ -9,31 +9,22 @@
 #include <fstream>
 #include <string>
 
+#include "run_command.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using e2dc::testing::CommandResult;
+using Result = CommandResult;
 
 Result check(const std::string& args) {
-  const std::string cmd = std::string("/usr/bin/python3 ") + E2DC_SOURCE_DIR +
-                          "/scripts/check_commands.py " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
+  return e2dc::testing::runCommand(std::string("/usr/bin/python3 ") + E2DC_SOURCE_DIR +
+                                   "/scripts/check_commands.py " + args);
 }
 
 bool has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
+  return e2dc::testing::contains(text, part);
 }
 
 TEST(CheckCommands, RepositoryCommandsAllComeFromInstalledDeps) {

@@ -385,6 +385,18 @@ TEST_F(CheckpointRefusal, OtherTargetActions) {
   expectRefused(file, "target_actions");
 }
 
+// The critic's values are returns discounted by gamma: another gamma is another learner.
+TEST_F(CheckpointRefusal, OtherGamma) {
+  LearnerConfig c = smallConfig(1);
+  c.gamma = 0.95;
+  Learner<float> other(c);
+  ReplayBuffer replay(3, 1, 100);
+  const std::string file = path("gamma.ckpt");
+  std::string error;
+  ASSERT_TRUE(saveCheckpoint(file, other, replay, {}, &error)) << error;
+  expectRefused(file, "gamma = 0.95, this learner 0.99");
+}
+
 // The learner section is fine but the replay section does not fit: the learner must stay as it
 // was (every section is checked before any is applied).
 TEST_F(CheckpointRefusal, BadReplaySectionLeavesLearnerUntouched) {

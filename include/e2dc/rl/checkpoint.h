@@ -15,7 +15,7 @@
 namespace e2dc {
 namespace rl {
 
-constexpr uint32_t kCheckpointFormatVersion = 1;
+constexpr uint32_t kCheckpointFormatVersion = 2;  // 2: the learner section holds gamma
 
 bool saveCheckpoint(const std::string& path, const Learner<float>& learner,
                     const ReplayBuffer& replay, const std::vector<char>& extra, std::string* error);

@@ -1,0 +1,308 @@
+#!/usr/bin/python3
+"""Learning study: variants x seeds x tasks with e2dc_train, then curves, a results table and
+distribution-matching figures.
+
+Each run is one e2dc_train process with the variant's and the task's YAML files, the protocol's
+overrides and its own seed; it writes OUT/runs/TASK/VARIANT[-TAG]/seedS.{csv,ckpt,log} and, when it
+has finished, seedS.done. As many runs go at once as --jobs (default: the machine's cores). A run
+that was cut off resumes from its checkpoint (bit for bit); a finished one is skipped, so calling
+the study again only does what is missing.
+
+  study.py --out docs/study --tasks hopper,halfcheetah --variants sac,iqn,e2dc --seeds 0,1 \
+           --steps 50000 [--set key=value ...] [--extra TAG:key=value,...] [--report-only]
+
+After the runs (or with --report-only): OUT/curves_TASK.png (mean +- std over seeds of the
+deterministic evaluation return against steps), OUT/results.md (the table: final evaluation mean
++- std over seeds per task and variant, with the protocol) and, when e2dc_dist_match is built, the
+W1 between each final checkpoint's critic and Monte-Carlo returns (OUT/w1_TASK_VARIANT_seedS.png
+and a W1 table in results.md).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def find_binary(name, given=None):
+    candidates = [given] if given else []
+    candidates += [os.path.join(ROOT, ".ws", "devel", "lib", "e2dc", name)]
+    for c in candidates:
+        if c and os.path.isfile(c) and os.access(c, os.X_OK):
+            return c
+    return None
+
+
+class Run:
+    def __init__(self, out, task, variant, seed, tag, settings):
+        self.task, self.variant, self.seed, self.tag = task, variant, seed, tag
+        self.settings = settings  # ordered (key, value): the protocol's, then the extra's
+        self.label = variant + ("-" + tag if tag else "")
+        self.dir = os.path.join(out, "runs", task, self.label)
+        base = os.path.join(self.dir, "seed%d" % seed)
+        self.csv, self.ckpt, self.log, self.done = (base + e for e in (".csv", ".ckpt", ".log",
+                                                                        ".done"))
+
+    def command(self, train):
+        cmd = [train, "--config", os.path.join(ROOT, "config", "variants", self.variant + ".yaml"),
+               "--config", os.path.join(ROOT, "config", "tasks", self.task + ".yaml")]
+        for k, v in self.settings:
+            cmd += ["--" + k, v]
+        cmd += ["--seed", str(self.seed), "--csv", self.csv, "--checkpoint", self.ckpt]
+        if os.path.exists(self.ckpt):
+            cmd += ["--resume", "true"]
+        return cmd
+
+
+def parse_pairs(items):
+    out = []
+    for item in items:
+        for kv in item.split(","):
+            if not kv:
+                continue
+            if "=" not in kv:
+                sys.exit("study: expected key=value, got '%s'" % kv)
+            k, v = kv.split("=", 1)
+            out.append((k.strip(), v.strip()))
+    return out
+
+
+def execute(run, train, progress):
+    if os.path.exists(run.done):
+        progress("skip (done)", run)
+        return True
+    os.makedirs(run.dir, exist_ok=True)
+    cmd = run.command(train)
+    progress("start" + (" (resume)" if "--resume" in cmd else ""), run)
+    t0 = time.time()
+    with open(run.log, "a") as log:
+        log.write("# %s\n" % " ".join(cmd))
+        log.flush()
+        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+    if rc != 0:
+        progress("FAILED (exit %d, see %s)" % (rc, run.log), run)
+        return False
+    with open(run.done, "w") as f:
+        json.dump({"wall_s": round(time.time() - t0, 1), "command": cmd}, f)
+        f.write("\n")
+    progress("done in %.0f s" % (time.time() - t0), run)
+    return True
+
+
+def read_curve(path):
+    """steps -> (eval mean, wall_s); a resumed run may repeat a row: the last one wins."""
+    rows = {}
+    if not os.path.exists(path):
+        return rows
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            try:
+                rows[int(r["steps"])] = (float(r["eval_mean"]), float(r.get("wall_s") or "nan"))
+            except (KeyError, ValueError):
+                continue
+    return dict(sorted(rows.items()))
+
+
+def mean_std(xs):
+    m = sum(xs) / len(xs)
+    return m, math.sqrt(sum((x - m) ** 2 for x in xs) / len(xs))
+
+
+def report(out, runs, args, dist_match):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    tasks = list(dict.fromkeys(r.task for r in runs))
+    labels = list(dict.fromkeys(r.label for r in runs))
+    lines = ["# Study results", "",
+             "Protocol: `%s`" % " ".join(sys.argv[1:]) if not args.protocol_note else
+             args.protocol_note, ""]
+    table = {}
+    for task in tasks:
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        for label in labels:
+            curves = [read_curve(r.csv) for r in runs if r.task == task and r.label == label]
+            curves = [c for c in curves if c]
+            if not curves:
+                continue
+            common = sorted(set.intersection(*(set(c) for c in curves)))
+            if not common:
+                continue
+            ms = [mean_std([c[s][0] for c in curves]) for s in common]
+            m = [x[0] for x in ms]
+            sd = [x[1] for x in ms]
+            ax.plot(common, m, label="%s (%d seeds)" % (label, len(curves)))
+            ax.fill_between(common, [a - b for a, b in zip(m, sd)], [a + b for a, b in zip(m, sd)],
+                            alpha=0.2)
+            last = common[-1]
+            finals = [c[last][0] for c in curves]
+            walls = [c[last][1] for c in curves]
+            table[(task, label)] = (last, mean_std(finals), len(curves),
+                                    sum(walls) / len(walls))
+        ax.set_title(task)
+        ax.set_xlabel("environment steps")
+        ax.set_ylabel("evaluation return (deterministic, mean of episodes)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "curves_%s.png" % task), dpi=110)
+        plt.close(fig)
+
+    lines += ["| task | " + " | ".join(labels) + " |", "|---|" + "---|" * len(labels)]
+    for task in tasks:
+        cells = []
+        for label in labels:
+            if (task, label) in table:
+                last, (m, sd), n, wall = table[(task, label)]
+                cells.append("%.1f +- %.1f (%g K steps, %d seeds, %.0f s/run)" %
+                             (m, sd, last / 1000, n, wall))
+            else:
+                cells.append("-")
+        lines.append("| %s | %s |" % (task, " | ".join(cells)))
+    lines.append("")
+    lines.append("Each cell: final deterministic evaluation return, mean +- population std over "
+                 "seeds, at the last step every seed reached, and the mean wall time per run.")
+    lines.append("")
+
+    if dist_match:
+        lines += ["## Distribution matching (final checkpoints)", "",
+                  "| task | run | W1 | rollouts mean | rollouts std | critic mean | critic std |",
+                  "|---|---|---|---|---|---|---|"]
+        for r in runs:
+            if not os.path.exists(r.done) or not os.path.exists(r.ckpt):
+                continue
+            name = "w1_%s_%s_seed%d" % (r.task, r.label, r.seed)
+            res = os.path.join(out, name + ".txt")
+            if not os.path.exists(res):
+                cmd = [dist_match, "--config",
+                       os.path.join(ROOT, "config", "variants", r.variant + ".yaml"), "--config",
+                       os.path.join(ROOT, "config", "tasks", r.task + ".yaml")]
+                for k, v in r.settings:
+                    cmd += ["--" + k, v]
+                cmd += ["--seed", str(r.seed), "--checkpoint", r.ckpt,
+                        "--rollouts", str(args.rollouts),
+                        "--csv", os.path.join(out, name + ".csv"),
+                        "--png", os.path.join(out, name + ".png")]
+                p = subprocess.run(cmd, capture_output=True, text=True)
+                if p.returncode != 0:
+                    print("study: %s failed: %s" % (name, p.stderr.strip()[-400:]))
+                    continue
+                with open(res, "w") as f:
+                    f.write(p.stdout)
+            with open(res) as f:
+                final = [l for l in f.read().splitlines() if l.startswith("W1 ")]
+            if not final:
+                continue
+            nums = parse_w1(final[-1])
+            if nums:
+                lines.append("| %s | %s seed %d | %.1f | %.1f | %.1f | %.1f | %.1f |" %
+                             ((r.task, r.label, r.seed) + nums))
+        lines.append("")
+    with open(os.path.join(out, "results.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+def parse_w1(line):
+    """'W1 12.3 | rollouts mean 95.1 std 3.2 (R 500) | critic mean 90.0 std 4.1 (N 64)'"""
+    try:
+        parts = [p.strip() for p in line.split("|")]
+        w1 = float(parts[0].split()[1])
+        r = parts[1].split()
+        c = parts[2].split()
+        return (w1, float(r[2]), float(r[4]), float(c[2]), float(c[4]))
+    except (IndexError, ValueError):
+        return None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--tasks", default="hopper,halfcheetah")
+    ap.add_argument("--variants", default="sac,iqn,e2dc")
+    ap.add_argument("--seeds", default="0,1")
+    ap.add_argument("--steps", type=int, default=None, help="environment steps per run")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE[,...]",
+                    help="e2dc_train settings for every run (after the YAML files)")
+    ap.add_argument("--set-for", action="append", default=[], metavar="V1+V2:KEY=VALUE[,...]",
+                    help="settings for the named variants only (e.g. iqn+e2dc:num_quantiles=16)")
+    ap.add_argument("--extra", action="append", default=[], metavar="TAG:VARIANT:TASK:K=V,...",
+                    help="an additional arm: VARIANT on TASK with these settings, labelled "
+                         "VARIANT-TAG (e.g. sampled:e2dc:hopper:ucb_fractions=sampled)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--train", default=None, help="path of e2dc_train")
+    ap.add_argument("--dist-match", default=None, help="path of e2dc_dist_match")
+    ap.add_argument("--rollouts", type=int, default=100)
+    ap.add_argument("--report-only", action="store_true")
+    ap.add_argument("--no-dist-match", action="store_true")
+    ap.add_argument("--protocol-note", default="", help="the protocol line of results.md")
+    args = ap.parse_args()
+
+    train = find_binary("e2dc_train", args.train)
+    if not train:
+        sys.exit("study: e2dc_train not found (make build, or --train PATH)")
+    dist_match = None if args.no_dist_match else find_binary("e2dc_dist_match", args.dist_match)
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+
+    common = parse_pairs(args.set)
+    if args.steps is not None:
+        common.append(("steps", str(args.steps)))
+    common.append(("log_every", "0"))
+    per_variant = {}
+    for item in args.set_for:
+        if ":" not in item:
+            sys.exit("study: --set-for wants V1+V2:KEY=VALUE,..., got '%s'" % item)
+        names, kvs = item.split(":", 1)
+        for v in names.split("+"):
+            per_variant.setdefault(v, []).extend(parse_pairs([kvs]))
+
+    def settings(variant, more=()):
+        return common + per_variant.get(variant, []) + list(more)
+
+    seeds = [int(s) for s in args.seeds.split(",") if s]
+    runs = []
+    for task in [t for t in args.tasks.split(",") if t]:
+        for variant in [v for v in args.variants.split(",") if v]:
+            for seed in seeds:
+                runs.append(Run(out, task, variant, seed, "", settings(variant)))
+    for extra in args.extra:
+        try:
+            tag, variant, task, kvs = extra.split(":", 3)
+        except ValueError:
+            sys.exit("study: --extra wants TAG:VARIANT:TASK:K=V,..., got '%s'" % extra)
+        for seed in seeds:
+            runs.append(Run(out, task, variant, seed, tag, settings(variant, parse_pairs([kvs]))))
+
+    # Task by task (an extra arm beside its task), so that a cut-off study has whole tasks.
+    order = list(dict.fromkeys([t for t in args.tasks.split(",") if t] + [r.task for r in runs]))
+    runs.sort(key=lambda r: order.index(r.task))
+
+    lock = threading.Lock()
+    finished = [0]
+
+    def progress(what, run):
+        with lock:
+            if what.startswith("done") or what.startswith("skip") or "FAILED" in what:
+                finished[0] += 1
+            print("study [%d/%d] %s %s seed %d: %s" % (finished[0], len(runs), run.task, run.label,
+                                                       run.seed, what), flush=True)
+
+    ok = True
+    if not args.report_only:
+        with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+            ok = all(pool.map(lambda r: execute(r, train, progress), runs))
+    report(out, runs, args, dist_match)
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
