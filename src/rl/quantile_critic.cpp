@@ -37,6 +37,14 @@ QuantileCritic<T>::QuantileCritic(int obsDim, int actDim, int hidden, int embedD
   g_.resize(R * H);
   dG_.resize(R * H);
   dMerged_.resize(R * H);
+  // The oneDNN products for the row counts this critic runs: all base rows, and one base row's
+  // fractions (a single decision, the actor's precomputed embedding).
+  const int perBase = std::max(1, maxRows / std::max(1, maxBase));
+  baseLinear_.prepare(maxBase);
+  for (int rows : {maxRows, perBase}) {
+    tau_.prepare(rows);
+    mergeLinear_.prepare(rows);
+  }
 }
 
 template <class T>

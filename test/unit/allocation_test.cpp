@@ -1,12 +1,16 @@
 // Hot paths allocate nothing: learner updates and UCB decisions run with a counting malloc hook
 // switched on around them (the first call is a warm-up, as workspaces are sized once), on one
-// thread and on two.
+// thread and on two. oneDNN 2.6 builds a small argument map inside every primitive execute (its
+// exec_ctx_t), which no caller can avoid: allocations made while a thread is inside that call
+// (nn::inOneDnnCall()) are counted apart and printed; every other allocation must be zero.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <vector>
 
+#include "e2dc/nn/matmul.h"
 #include "e2dc/rl/actor.h"
 #include "e2dc/rl/learner.h"
 #include "e2dc/rl/replay_buffer.h"
@@ -19,9 +23,14 @@ extern "C" void* __libc_memalign(size_t, size_t);
 
 namespace {
 std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
+std::atomic<long> allocations{0}, libraryAllocations{0};
 void note() {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
+  if (!counting.load(std::memory_order_relaxed)) return;
+  if (e2dc::nn::inOneDnnCall()) {
+    libraryAllocations.fetch_add(1);
+  } else {
+    allocations.fetch_add(1);
+  }
 }
 }  // namespace
 
@@ -55,6 +64,7 @@ namespace {
 struct Counting {
   Counting() {
     allocations = 0;
+    libraryAllocations = 0;
     counting = true;
   }
   ~Counting() { counting = false; }
@@ -106,6 +116,8 @@ TEST_P(NoAllocation, LearnerUpdate) {
   }
   setThreads(1);
   EXPECT_EQ(seen, 0) << "allocations in 3 updates";
+  std::printf("allocations inside oneDNN's execute calls in 3 updates: %ld\n",
+              libraryAllocations.load());
 }
 
 TEST_P(NoAllocation, Decision) {
@@ -125,6 +137,8 @@ TEST_P(NoAllocation, Decision) {
     seen = allocations;
   }
   EXPECT_EQ(seen, 0) << "allocations in 6 decisions";
+  std::printf("allocations inside oneDNN's execute calls in 6 decisions: %ld\n",
+              libraryAllocations.load());
 }
 
 // The hook does count: a vector allocation inside the guard is seen.

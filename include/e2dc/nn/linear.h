@@ -1,7 +1,12 @@
 // Fully connected layer y = x W^T + b on row-major blocks (rows x in) -> (rows x out).
 // W is (out x in) as in PyTorch, so weight snapshots read the same way.
+// In float, the large products (rows >= 32, in and out >= 16) run on oneDNN matmul primitives
+// (nn::MatMul), one set per row count, created the first time a row count is seen (or by
+// prepare()) for the core's thread count and the network's precision (ParamSet::precision());
+// double and the small products run on Eigen.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "e2dc/nn/param_set.h"
@@ -10,11 +15,16 @@
 namespace e2dc {
 namespace nn {
 
+struct LinearKernels;
+
 template <class T>
 class Linear {
  public:
-  Linear() = default;
+  Linear();
   Linear(ParamSet<T>* params, const std::string& name, int in, int out);
+  Linear(Linear&&) noexcept;
+  Linear& operator=(Linear&&) noexcept;
+  ~Linear();
 
   int in() const { return in_; }
   int out() const { return out_; }
@@ -29,16 +39,22 @@ class Linear {
   void initDefault(Rng& rng);
   void setBias(T value);
 
+  // Creates the oneDNN products for blocks of `rows` rows now (at the current thread count and
+  // precision), so that the first forward/backward with that many rows allocates nothing.
+  void prepare(int rows);
+
   // y (rows x out) = x (rows x in) W^T + b.
   void forward(const T* x, int rows, T* y) const;
-  // Given dy (rows x out): accumulates dW += dy^T x and db += colsum(dy) when paramGrad, and writes
-  // dx (rows x in) = dy W when dx is not null.
+  // Given dy (rows x out), with x the input of the last forward(), unchanged since: accumulates
+  // dW += dy^T x and db += colsum(dy) when paramGrad, and writes dx (rows x in) = dy W when dx is
+  // not null.
   void backward(const T* x, const T* dy, int rows, T* dx, bool paramGrad);
 
  private:
   ParamSet<T>* ps_ = nullptr;
   int in_ = 0, out_ = 0;
   size_t wOff_ = 0, bOff_ = 0;
+  std::unique_ptr<LinearKernels> kernels_;  // float only
 };
 
 }  // namespace nn

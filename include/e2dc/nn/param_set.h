@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "e2dc/nn/matmul.h"
 #include "e2dc/util/aligned_vector.h"
 
 namespace e2dc {
@@ -55,11 +56,17 @@ class ParamSet {
   bool sameLayout(const ParamSet& other) const { return layout_ == other.layout_; }
   bool allFinite() const;
 
+  // The precision of this network's large float products (nn::Linear on oneDNN): bfloat16 feeds
+  // them bf16 copies of their operands; the values, gradients and everything else stay as they are.
+  Precision precision() const { return precision_; }
+  void setPrecision(Precision p) { precision_ = p; }
+
  private:
   std::vector<TensorInfo> layout_;
   AlignedVector<T> value_, grad_;
   size_t size_ = 0;
   bool finalized_ = false;
+  Precision precision_ = Precision::kFloat;
 };
 
 }  // namespace nn

@@ -27,6 +27,8 @@ class TauEmbedding {
   int embedDim() const { return embed_; }
   int hidden() const { return linear_.out(); }
   void init(Rng& rng);
+  // Linear::prepare() for blocks of `rows` fractions.
+  void prepare(int rows) { linear_.prepare(rows); }
 
   static void cosineFeatures(const T* tau, int rows, int embedDim, T* cosines);
   void forward(const T* tau, int rows, const Buffers& b) const;
