@@ -53,28 +53,45 @@ int main(int argc, char** argv) {
 
   std::printf("\n==== e2dc benchmark summary (one run; ratios are within this run) ====\n");
   const char* dims[] = {"halfcheetah", "humanoid"};
+  const char* libs[] = {"Eigen", "oneDNN f32", "oneDNN bf16"};
+  const char* precisions[] = {"float", "bfloat16"};
+  auto gemmRate = [&](int lib, int t) {
+    return counter(reporter.find("BM_Gemm/" + std::to_string(lib) + "/" + std::to_string(t)),
+                   "GFLOP_per_s");
+  };
+  for (int t = 1; t <= 2; ++t)
+    for (int lib = 0; lib < 3; ++lib)
+      if (gemmRate(lib, t) > 0)
+        std::printf("GEMM 16384x256x256 %-11s %d thread(s): %6.1f GFLOP/s\n", libs[lib], t,
+                    gemmRate(lib, t));
   for (int t = 1; t <= 2; ++t) {
-    const auto* gemm = reporter.find("BM_MergeGemm/" + std::to_string(t));
-    const double gemmRate = counter(gemm, "GFLOP_per_s");
-    if (gemm) std::printf("merge GEMM 16384x256x256, %d thread(s): %.1f GFLOP/s\n", t, gemmRate);
     for (int d = 0; d < 2; ++d) {
-      const auto* u =
-          reporter.find("BM_LearnerUpdate/" + std::to_string(d) + "/" + std::to_string(t));
-      if (!u) continue;
-      const double rate = counter(u, "GFLOP_per_s");
-      std::printf(
-          "update %-11s %d thread(s): %.2f updates/s, %.1f GFLOP/update, %.1f GFLOP/s, "
-          "%.0f%% of the same-run GEMM rate\n",
-          dims[d], t, counter(u, "updates_per_s"), counter(u, "GFLOP_per_update"), rate,
-          gemmRate > 0 ? 100 * rate / gemmRate : 0.0);
+      double floatUpdates = 0;
+      for (int p = 0; p < 2; ++p) {
+        const auto* u = reporter.find("BM_LearnerUpdate/" + std::to_string(d) + "/" +
+                                      std::to_string(t) + "/" + std::to_string(p));
+        if (!u) continue;
+        // The yardstick: the same-run oneDNN GEMM of the update's precision.
+        const double rate = counter(u, "GFLOP_per_s"), gemm = gemmRate(1 + p, t);
+        const double ups = counter(u, "updates_per_s");
+        if (p == 0) floatUpdates = ups;
+        std::printf(
+            "update %-11s %d thread(s) %-8s: %5.2f updates/s, %.1f GFLOP/update, %6.1f GFLOP/s, "
+            "%3.0f%% of the same-run oneDNN %s GEMM rate",
+            dims[d], t, precisions[p], ups, counter(u, "GFLOP_per_update"), rate,
+            gemm > 0 ? 100 * rate / gemm : 0.0, p == 0 ? "f32" : "bf16");
+        if (p == 1 && floatUpdates > 0)
+          std::printf(", %.2fx the float updates/s", ups / floatUpdates);
+        std::printf("\n");
+      }
     }
   }
   if (const auto* ucb = reporter.find("BM_UcbDecision")) {
-    const double gemm1 = counter(reporter.find("BM_MergeGemm/1"), "GFLOP_per_s");
+    const double gemm1 = gemmRate(1, 1);
     const double bound = gemm1 > 0 ? counter(ucb, "GFLOP_per_decision") / gemm1 : 0;
     std::printf(
         "UCB decision (humanoid dims, L 12, N 64, 1 thread): %.0f us; FLOP-bound time at "
-        "the 1-thread GEMM rate %.0f us; ratio %.2f\n",
+        "the 1-thread oneDNN f32 GEMM rate %.0f us; ratio %.2f\n",
         ucb->realSeconds * 1e6, bound * 1e6, bound > 0 ? ucb->realSeconds / bound : 0.0);
   }
   for (const auto& kv : reporter.results) {

@@ -1,13 +1,16 @@
-// Learner update, merge-layer GEMM and UCB decision benchmarks at the paper's settings.
+// Learner update, GEMM reference and UCB decision benchmarks at the paper's settings.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
+#include "e2dc/nn/matmul.h"
 #include "e2dc/nn/matrix.h"
 #include "e2dc/rl/actor.h"
 #include "e2dc/rl/learner.h"
 #include "e2dc/rl/replay_buffer.h"
+#include "e2dc/util/aligned_vector.h"
 #include "e2dc/util/threads.h"
 #include "flops.h"
 
@@ -22,6 +25,9 @@ struct Dims {
 };
 const Dims kDims[] = {{"halfcheetah", 17, 6}, {"humanoid", 376, 17}};
 
+const e2dc::nn::Precision kPrecisions[] = {e2dc::nn::Precision::kFloat,
+                                           e2dc::nn::Precision::kBfloat16};
+
 LearnerConfig paperConfig(const Dims& d, int threads) {
   LearnerConfig c;
   applyVariant(Variant::kE2dc, &c, nullptr);
@@ -31,11 +37,13 @@ LearnerConfig paperConfig(const Dims& d, int threads) {
   return c;
 }
 
+// Args: dims (0 halfcheetah, 1 humanoid), threads, precision (0 float, 1 bfloat16).
 void BM_LearnerUpdate(benchmark::State& state) {
   const Dims& d = kDims[state.range(0)];
   const int threads = static_cast<int>(state.range(1));
   e2dc::setThreads(threads);
   LearnerConfig c = paperConfig(d, threads);
+  c.precision = kPrecisions[state.range(2)];
   Learner<float> learner(c);
   ReplayBuffer replay(d.obs, d.act, 4096);
   Rng rng(1);
@@ -59,35 +67,64 @@ void BM_LearnerUpdate(benchmark::State& state) {
   state.counters["GFLOP_per_update"] = flops / 1e9;
   state.counters["GFLOP_per_s"] =
       benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
-  state.SetLabel(std::string(d.name) + " threads " + std::to_string(threads));
+  state.SetLabel(std::string(d.name) + " threads " + std::to_string(threads) + " " +
+                 precisionName(c.precision));
   e2dc::setThreads(1);
 }
 BENCHMARK(BM_LearnerUpdate)
-    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->ArgsProduct({{0, 1}, {1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
     ->UseRealTime();
 
-// The merge layer's product: (B*N x H) by (H x H), plain Eigen float GEMM.
-void BM_MergeGemm(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
+// The update's dominant product, the merge layer's (B*N x H) by (H x H) = 16384x256x256, as the
+// yardsticks: Eigen's float GEMM (its own parallel GEMM) and oneDNN's matmul in f32 and bf16 (the
+// kernels nn::Linear runs). Args: library (0 Eigen, 1 oneDNN f32, 2 oneDNN bf16), threads.
+void BM_Gemm(benchmark::State& state) {
+  const int lib = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
   e2dc::setThreads(threads);
-  Eigen::setNbThreads(threads);  // the plain Eigen baseline uses Eigen's own parallel GEMM
   const int rows = 256 * 64, H = 256;
   e2dc::nn::RowMat<float> X = e2dc::nn::RowMat<float>::Random(rows, H);
   e2dc::nn::RowMat<float> W = e2dc::nn::RowMat<float>::Random(H, H);
   e2dc::nn::RowMat<float> Y(rows, H);
-  for (auto _ : state) {
-    Y.noalias() = X * W.transpose();
-    benchmark::DoNotOptimize(Y.data());
+  std::string label = "16384x256 * 256x256 threads " + std::to_string(threads);
+  if (lib == 0) {
+    Eigen::setNbThreads(threads);
+    for (auto _ : state) {
+      Y.noalias() = X * W.transpose();
+      benchmark::DoNotOptimize(Y.data());
+    }
+    Eigen::setNbThreads(1);
+    label += " Eigen";
+  } else {
+    e2dc::nn::MatMulShape s;
+    s.m = rows, s.k = H, s.n = H, s.transB = true;
+    s.precision = lib == 2 ? e2dc::nn::Precision::kBfloat16 : e2dc::nn::Precision::kFloat;
+    e2dc::nn::MatMul mm(s);
+    e2dc::AlignedVector<unsigned char> scratch(mm.scratchpadBytes() + 64);
+    e2dc::AlignedVector<uint16_t> xb(X.size()), wb(W.size());
+    e2dc::nn::toBfloat16(X.data(), X.size(), xb.data());
+    e2dc::nn::toBfloat16(W.data(), W.size(), wb.data());
+    const void* a = lib == 2 ? static_cast<const void*>(xb.data()) : X.data();
+    const void* b = lib == 2 ? static_cast<const void*>(wb.data()) : W.data();
+    for (auto _ : state) {
+      mm.run(a, b, nullptr, Y.data(), scratch.data());
+      benchmark::DoNotOptimize(Y.data());
+    }
+    label += std::string(" oneDNN ") + (lib == 2 ? "bf16 " : "f32 ") + mm.implementation();
   }
   const double flops = 2.0 * rows * H * H;
   state.counters["GFLOP_per_s"] =
       benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
-  state.SetLabel("16384x256 * 256x256 threads " + std::to_string(threads));
+  state.SetLabel(label);
   e2dc::setThreads(1);
 }
-BENCHMARK(BM_MergeGemm)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_Gemm)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
 
 void BM_UcbDecision(benchmark::State& state) {
   e2dc::setThreads(1);

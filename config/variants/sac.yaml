@@ -15,7 +15,8 @@ auto_alpha: true        # tune the temperature towards target_entropy (E2DC does
 alpha: 0.2              # initial temperature (the fixed one with auto_alpha: false)
 target_entropy: auto    # auto: -act_dim
 huber_kappa: 1.0        # kappa of the quantile Huber loss
-threads: 1              # threads of the learner's matrix products (learner_node; 1 = serial)
+threads: auto           # threads of the learner (trainer, learner_node): auto = the machine's cores, or a number
+precision: float        # the learner's large products: float, or bfloat16 (bf16 operands, f32 accumulation)
 seed: 0                 # network initialisation and sampling; launch files pass seed:= here
 # The target and the critic.
 target_quantiles: 1     # M: fractions per next action in the target

@@ -51,7 +51,7 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
       rl::variantName(lc_.variant).c_str(), obsDim, actDim, lc_.batchSize, ratio_,
       static_cast<long>(learningStarts_), static_cast<long>(pushEvery_),
       checkpoint_.empty() ? "(none)" : checkpoint_.c_str(), static_cast<long>(checkpointEvery_),
-      lc_.threads);
+      threads());
 }
 
 LearnerNode::Agent& LearnerNode::agent(const std::string& id) {

@@ -48,6 +48,20 @@ std::string fractionTypeName(FractionType f) {
   return f == FractionType::kIqn ? "iqn" : "fix";
 }
 
+bool parsePrecision(const std::string& name, nn::Precision* out) {
+  if (name == "float")
+    *out = nn::Precision::kFloat;
+  else if (name == "bfloat16")
+    *out = nn::Precision::kBfloat16;
+  else
+    return false;
+  return true;
+}
+
+std::string precisionName(nn::Precision p) {
+  return p == nn::Precision::kFloat ? "float" : "bfloat16";
+}
+
 void applyVariant(Variant v, LearnerConfig* learner, ActorConfig* actor) {
   if (learner) {
     learner->variant = v;
@@ -115,7 +129,7 @@ bool validate(const LearnerConfig& c, std::string* error) {
   if (!std::isnan(c.targetEntropy) && !std::isfinite(c.targetEntropy))
     return fail(error, bad("target_entropy", c.targetEntropy, "must be finite (or unset)"));
   if (!(c.huberKappa > 0)) return fail(error, bad("huber_kappa", c.huberKappa, "must be > 0"));
-  if (c.threads < 1) return fail(error, bad("threads", c.threads, "must be >= 1"));
+  if (c.threads < 0) return fail(error, bad("threads", c.threads, "must be >= 1 (or 0/auto)"));
   return true;
 }
 

@@ -49,6 +49,10 @@ Learner<T>::Learner(const LearnerConfig& config)
     critic_[c] = makeCritic<T>(config, B_, B_ * N_);
     targetCritic_[c] = makeCritic<T>(config, BK, BK * M_);
   }
+  // bfloat16: the large float products of every network take bf16 copies of their operands.
+  for (auto* p : {&policy_->params(), &targetPolicy_->params(), &critic_[0]->params(),
+                  &critic_[1]->params(), &targetCritic_[0]->params(), &targetCritic_[1]->params()})
+    p->setPrecision(config.precision);
   // Initialise in a fixed order from the seed, then copy into the targets.
   policy_->init(rng_);
   for (int c = 0; c < 2; ++c) critic_[c]->init(rng_);

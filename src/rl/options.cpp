@@ -52,13 +52,26 @@ bool setOption(const std::string& key, const std::string& value, LearnerConfig* 
     }
     return true;
   }
+  if (key == "precision") {
+    if (!parsePrecision(value, &L->precision)) {
+      if (e) *e = "precision = '" + value + "' is not one of float, bfloat16";
+      return false;
+    }
+    return true;
+  }
   if (key == "hidden") return setInt(key, value, &L->hidden, e);
   if (key == "embed_dim") return setInt(key, value, &L->embedDim, e);
   if (key == "batch_size") return setInt(key, value, &L->batchSize, e);
   if (key == "num_quantiles") return setInt(key, value, &L->numQuantiles, e);
   if (key == "target_quantiles") return setInt(key, value, &L->targetQuantiles, e);
   if (key == "target_actions") return setInt(key, value, &L->targetActions, e);
-  if (key == "threads") return setInt(key, value, &L->threads, e);
+  if (key == "threads") {
+    if (value == "auto") {
+      L->threads = 0;
+      return true;
+    }
+    return setInt(key, value, &L->threads, e);
+  }
   if (key == "gamma") return parseDouble(key, value, &L->gamma, e);
   if (key == "soft_tau") return parseDouble(key, value, &L->softTau, e);
   if (key == "policy_lr") return parseDouble(key, value, &L->policyLr, e);
@@ -109,7 +122,8 @@ std::vector<std::pair<std::string, std::string>> listOptions(const LearnerConfig
           {"target_entropy", std::isnan(L.targetEntropy) ? "auto" : str(L.targetEntropy)},
           {"target_policy", L.targetPolicy ? "true" : "false"},
           {"huber_kappa", str(L.huberKappa)},
-          {"threads", str(L.threads)},
+          {"threads", L.threads == 0 ? "auto" : str(L.threads)},
+          {"precision", precisionName(L.precision)},
           {"seed", str(L.seed)},
           {"ucb", A.ucb ? "true" : "false"},
           {"ucb_candidates", str(A.candidates)},

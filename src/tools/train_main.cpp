@@ -7,6 +7,7 @@
 
 #include "e2dc/rl/options.h"
 #include "e2dc/train/trainer.h"
+#include "e2dc/util/threads.h"
 
 using e2dc::train::Progress;
 
@@ -64,7 +65,8 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(c.learner.seed), static_cast<long long>(c.steps),
       static_cast<long long>(c.warmupSteps), c.learner.batchSize, c.learner.hidden,
       c.learner.numQuantiles, c.learner.targetQuantiles, c.learner.targetActions,
-      c.actor.ucb ? "on" : "off", c.actor.candidates, c.actor.lambda, c.learner.threads);
+      c.actor.ucb ? "on" : "off", c.actor.candidates, c.actor.lambda,
+      c.learner.threads > 0 ? c.learner.threads : e2dc::hardwareThreads());
   std::fflush(stdout);
   const bool ok = trainer->run(
       [](const Progress& p) {

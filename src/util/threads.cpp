@@ -11,8 +11,12 @@ namespace {
 int gThreads = 1;
 }
 
+int hardwareThreads() {
+  return std::max(1, omp_get_num_procs());
+}
+
 void setThreads(int n) {
-  gThreads = std::max(1, n);
+  gThreads = n <= 0 ? hardwareThreads() : n;
   omp_set_num_threads(gThreads);
   // The core splits its products across threads itself (nn::Linear); Eigen stays serial, so its
   // parallel GEMM never allocates packing buffers on the heap.

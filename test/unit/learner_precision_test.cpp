@@ -2,7 +2,9 @@
 // (vectorised LayerNorm and exp, the cosine recurrence, split products) reassociate float sums, so
 // its bits differ from a double run; what must hold is that it tracks the reference: after several
 // updates from one seed and one batch, its weights agree to a stated tolerance. Two threads against
-// one likewise.
+// one likewise. In bfloat16 the large products take bf16 operands (8-bit mantissas) with f32
+// accumulation, everything else staying f32: its deviation from the reference is measured and
+// bounded here too, and each precision is bit-identical run to run for a seed and a thread count.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,8 +66,11 @@ double relativeDifference(const A& a, const B& b) {
 
 class Precision : public ::testing::TestWithParam<Variant> {};
 
-TEST_P(Precision, FloatPathTracksTheDoubleReference) {
-  const LearnerConfig c = config(GetParam());
+// Ten updates of the float learner in precision p and of the double reference, from one seed and
+// one batch: their relative weight difference (printed) and *alphaDiff, the temperatures'.
+double deviationFromDouble(Variant v, nn::Precision p, double* alphaDiff) {
+  LearnerConfig c = config(v);
+  c.precision = p;
   Learner<float> f(c);
   Learner<double> d(c);
   BatchData<float> bf(c);
@@ -75,12 +80,19 @@ TEST_P(Precision, FloatPathTracksTheDoubleReference) {
     d.update(bd.view);
   }
   const double rel = relativeDifference(f.snapshot(), d.snapshot());
+  *alphaDiff = std::fabs(f.alpha() - d.alpha());
+  std::printf("%s vs double, %s: %.2e\n", precisionName(p).c_str(), variantName(v).c_str(), rel);
+  return rel;
+}
+
+TEST_P(Precision, FloatPathTracksTheDoubleReference) {
+  double alphaDiff = 0;
+  const double rel = deviationFromDouble(GetParam(), nn::Precision::kFloat, &alphaDiff);
   RecordProperty("relative_difference", std::to_string(rel));
-  std::printf("float vs double, %s: %.2e\n", variantName(GetParam()).c_str(), rel);
-  // Measured ~4e-7. Ten Adam steps of 3e-4 move weights by ~3e-3 relative, so a changed result
+  // Measured ~5e-7. Ten Adam steps of 3e-4 move weights by ~3e-3 relative, so a changed result
   // (not just rounding) shows far above this bound.
   EXPECT_LT(rel, 1e-5) << variantName(GetParam());
-  EXPECT_NEAR(f.alpha(), d.alpha(), 1e-6);
+  EXPECT_LT(alphaDiff, 1e-6);
 }
 
 TEST_P(Precision, TwoThreadsTrackOne) {
@@ -97,6 +109,37 @@ TEST_P(Precision, TwoThreadsTrackOne) {
   const double rel = relativeDifference(two.snapshot(), one.snapshot());
   std::printf("two threads vs one, %s: %.2e\n", variantName(GetParam()).c_str(), rel);
   EXPECT_LT(rel, 1e-6) << variantName(GetParam());  // measured ~1.5e-8
+}
+
+TEST_P(Precision, BfloatPathTracksTheDoubleReference) {
+  double alphaDiff = 0;
+  const double rel = deviationFromDouble(GetParam(), nn::Precision::kBfloat16, &alphaDiff);
+  RecordProperty("relative_difference", std::to_string(rel));
+  // Measured 1.9e-3 (iqn, e2dc) and 6.1e-3 (sac): bf16 operands round to 2^-9 relative, about the
+  // size of ten Adam steps' movement, so this bounds the drift rather than checking the step.
+  EXPECT_LT(rel, 1e-2) << variantName(GetParam());
+  EXPECT_LT(alphaDiff, 1e-4);
+}
+
+TEST_P(Precision, EachPrecisionIsBitIdenticalForASeedAndThreads) {
+  for (nn::Precision p : {nn::Precision::kFloat, nn::Precision::kBfloat16}) {
+    for (int t : {1, 2}) {
+      setThreads(t);
+      LearnerConfig c = config(GetParam());
+      c.precision = p;
+      Learner<float> a(c), b(c);
+      BatchData<float> batch(c);
+      for (int i = 0; i < 3; ++i) {
+        a.update(batch.view);
+        b.update(batch.view);
+      }
+      const auto sa = a.snapshot(), sb = b.snapshot();
+      ASSERT_EQ(sa.data.size(), sb.data.size());
+      for (size_t i = 0; i < sa.data.size(); ++i)
+        ASSERT_EQ(sa.data[i], sb.data[i]) << precisionName(p) << " threads " << t << " at " << i;
+    }
+  }
+  setThreads(1);
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, Precision,

@@ -15,6 +15,7 @@ namespace {
 struct Case {
   const char* variant;
   int64_t budget;  // environment steps
+  const char* precision = "float";
 };
 
 class CartPoleLearning : public ::testing::TestWithParam<Case> {};
@@ -24,6 +25,7 @@ TEST_P(CartPoleLearning, SolvesWithinBudget) {
   TrainerConfig c;
   std::string error;
   ASSERT_TRUE(setTrainerOption("variant", k.variant, &c, &error)) << error;
+  ASSERT_TRUE(setTrainerOption("precision", k.precision, &c, &error)) << error;
   c.task = "cartpole";
   c.learner.hidden = 32;
   c.learner.embedDim = 16;
@@ -41,6 +43,7 @@ TEST_P(CartPoleLearning, SolvesWithinBudget) {
     c.learner.batchSize = 256;
   }
   c.learner.seed = 0;
+  c.learner.threads = 1;  // the documented results are one thread's
   c.steps = k.budget;
   c.warmupSteps = 1000;
   c.evalEvery = 1000;
@@ -58,15 +61,18 @@ TEST_P(CartPoleLearning, SolvesWithinBudget) {
   EXPECT_GE(last.mean, 950.0) << k.variant << " did not solve the cart-pole in " << k.budget
                               << " steps; evaluations " << curve;
   RecordProperty("solved_at_steps", std::to_string(last.steps));
-  std::printf("%s: evaluation %.1f at %lld steps (budget %lld)\n", k.variant, last.mean,
-              static_cast<long long>(last.steps), static_cast<long long>(k.budget));
+  std::printf("%s %s: evaluation %.1f at %lld steps (budget %lld)\n", k.variant, k.precision,
+              last.mean, static_cast<long long>(last.steps), static_cast<long long>(k.budget));
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, CartPoleLearning,
                          ::testing::Values(Case{"sac", 40000}, Case{"iqn", 40000},
-                                           Case{"e2dc", 40000}),
+                                           Case{"e2dc", 40000}, Case{"sac", 40000, "bfloat16"},
+                                           Case{"iqn", 40000, "bfloat16"},
+                                           Case{"e2dc", 40000, "bfloat16"}),
                          [](const ::testing::TestParamInfo<Case>& i) {
-                           return std::string(i.param.variant);
+                           const std::string p = i.param.precision;
+                           return std::string(i.param.variant) + (p == "float" ? "" : "_" + p);
                          });
 
 }  // namespace

@@ -105,6 +105,8 @@ TEST(SetOption, EveryKeySetsItsField) {
       {"target_policy", "false", [](auto& l, auto&) { return !l.targetPolicy; }},
       {"huber_kappa", "2", [](auto& l, auto&) { return l.huberKappa == 2.0; }},
       {"threads", "4", [](auto& l, auto&) { return l.threads == 4; }},
+      {"precision", "bfloat16",
+       [](auto& l, auto&) { return l.precision == nn::Precision::kBfloat16; }},
       {"seed", "12345", [](auto& l, auto&) { return l.seed == 12345u; }},
       {"ucb", "false", [](auto&, auto& a) { return !a.ucb; }},
       {"ucb_candidates", "20", [](auto&, auto& a) { return a.candidates == 20; }},
@@ -128,6 +130,11 @@ TEST(SetOption, EveryKeySetsItsField) {
   EXPECT_DOUBLE_EQ(targetEntropyOf(l), -6.0);
   set("fractions", "iqn", &l, &a);
   EXPECT_EQ(l.fractions, FractionType::kIqn);
+  // threads "auto" (the default) is 0: the machine's cores at setThreads().
+  EXPECT_EQ(LearnerConfig().threads, 0);
+  set("threads", "3", &l, &a);
+  set("threads", "auto", &l, &a);
+  EXPECT_EQ(l.threads, 0);
 }
 
 TEST(SetOption, UnknownKeyIsNamedAndNotKnown) {
@@ -280,7 +287,7 @@ TEST(Validate, LearnerRejectsNamingTheKey) {
       {"alpha", [inf](LearnerConfig* c) { c->alpha = inf; }},
       {"target_entropy", [inf](LearnerConfig* c) { c->targetEntropy = -inf; }},
       {"huber_kappa", [](LearnerConfig* c) { c->huberKappa = 0; }},
-      {"threads", [](LearnerConfig* c) { c->threads = 0; }},
+      {"threads", [](LearnerConfig* c) { c->threads = -1; }},
   };
   for (const Case& k : cases) {
     LearnerConfig c = validLearner();

@@ -7,6 +7,8 @@
 #include <limits>
 #include <string>
 
+#include "e2dc/nn/matmul.h"
+
 namespace e2dc {
 namespace rl {
 
@@ -17,6 +19,8 @@ bool parseVariant(const std::string& name, Variant* out);
 std::string variantName(Variant v);
 bool parseFractionType(const std::string& name, FractionType* out);
 std::string fractionTypeName(FractionType f);
+bool parsePrecision(const std::string& name, nn::Precision* out);  // float | bfloat16
+std::string precisionName(nn::Precision p);
 
 inline bool isDistributional(Variant v) {
   return v != Variant::kSac;
@@ -44,8 +48,10 @@ struct LearnerConfig {
   bool targetPolicy =
       true;  // draw next actions from a target policy (DSAC) or the online one (SAC)
   double huberKappa = 1.0;
-  int threads = 1;
+  int threads = 0;  // the learner's threads; 0 = auto: the machine's cores (setThreads)
   uint64_t seed = 0;
+  // The float learner's large products: f32, or bf16 operands with f32 accumulation.
+  nn::Precision precision = nn::Precision::kFloat;
 };
 
 struct ActorConfig {

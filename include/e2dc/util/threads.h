@@ -3,7 +3,9 @@
 
 namespace e2dc {
 
+// n <= 0 (the `threads: auto` setting) means the machine's cores.
 void setThreads(int n);
 int threads();
+int hardwareThreads();
 
 }  // namespace e2dc
