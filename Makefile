@@ -36,6 +36,8 @@ test: build
 
 bench: build
 	$(BIN)/e2dc_bench --benchmark_counters_tabular=true $(BENCH_ARGS)
+	@bash scripts/stack_bench.sh auto float
+	@bash scripts/stack_bench.sh auto bfloat16
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.h')
