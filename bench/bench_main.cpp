@@ -86,13 +86,22 @@ int main(int argc, char** argv) {
       }
     }
   }
-  if (const auto* ucb = reporter.find("BM_UcbDecision")) {
+  if (const auto* ucb = reporter.find("BM_UcbDecision/0")) {
     const double gemm1 = gemmRate(1, 1);
     const double bound = gemm1 > 0 ? counter(ucb, "GFLOP_per_decision") / gemm1 : 0;
     std::printf(
-        "UCB decision (humanoid dims, L 12, N 64, 1 thread): %.0f us; FLOP-bound time at "
-        "the 1-thread oneDNN f32 GEMM rate %.0f us; ratio %.2f\n",
-        ucb->realSeconds * 1e6, bound * 1e6, bound > 0 ? ucb->realSeconds / bound : 0.0);
+        "UCB decision (humanoid dims, L 12, N 64, 1 thread): %.0f us (p99 %.0f us); FLOP-bound "
+        "time at the 1-thread oneDNN f32 GEMM rate %.0f us; ratio %.2f\n",
+        ucb->realSeconds * 1e6, counter(ucb, "p99_us"), bound * 1e6,
+        bound > 0 ? ucb->realSeconds / bound : 0.0);
+    if (const auto* loaded = reporter.find("BM_UcbDecision/1")) {
+      std::printf(
+          "UCB decision with a learner updating on %.0f thread(s) in another process: %.0f us "
+          "(p99 %.0f us, max %.0f us), %.2fx the idle latency\n",
+          counter(loaded, "load_threads"), loaded->realSeconds * 1e6, counter(loaded, "p99_us"),
+          counter(loaded, "max_us"),
+          ucb->realSeconds > 0 ? loaded->realSeconds / ucb->realSeconds : 0);
+    }
   }
   for (const auto& kv : reporter.results) {
     if (kv.first.rfind("BM_EnvStep/", 0) != 0) continue;

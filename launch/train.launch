@@ -19,8 +19,10 @@
   <arg name="overrides" default=""/>           <!-- a flat YAML loaded last into every node -->
   <arg name="output" default="screen"/>        <!-- node output: screen or log -->
 
+  <!-- The learner uses every core (threads: auto) at nice 10, so the simulators and agents on
+       this machine preempt it and stay responsive (make bench measures the decision latency). -->
   <node if="$(arg learner)" name="learner" pkg="e2dc" type="learner_node" output="$(arg output)"
-        required="true">
+        required="true" launch-prefix="nice -n 10">
     <rosparam command="load" file="$(find e2dc)/config/variants/$(arg variant).yaml"/>
     <rosparam command="load" file="$(find e2dc)/config/tasks/$(arg task).yaml"/>
     <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
