@@ -19,6 +19,7 @@
   <depend>tf2_ros</depend>
   <depend>eigen</depend>
   <depend>mujoco</depend>
+  <depend>libdnnl-dev</depend>  <!-- oneDNN, the Debian package (scripts/install_deps.sh) -->
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>
