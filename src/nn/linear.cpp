@@ -107,6 +107,7 @@ LinearKernels::Set& kernelSet(LinearKernels& k, int rows, int in, int out, Preci
   for (auto& s : k.sets)
     if (s.rows == rows && s.threads == t && s.precision == precision) return s;
   if (k.sets.size() >= LinearKernels::kMaxSets) k.sets.erase(k.sets.begin());
+  k.sets.reserve(LinearKernels::kMaxSets);  // references to a set stay valid while it is kept
   LinearKernels::Set s;
   s.rows = rows;
   s.threads = t;

@@ -1,8 +1,9 @@
 // Hot paths allocate nothing: learner updates and UCB decisions run with a counting malloc hook
 // switched on around them (the first call is a warm-up, as workspaces are sized once), on one
-// thread and on two. oneDNN 2.6 builds a small argument map inside every primitive execute (its
-// exec_ctx_t), which no caller can avoid: allocations made while a thread is inside that call
-// (nn::inOneDnnCall()) are counted apart and printed; every other allocation must be zero.
+// thread and on two, in both precisions. oneDNN 2.6 builds a small argument map inside every
+// primitive execute (its exec_ctx_t), which no caller can avoid: allocations made while a thread is
+// inside that call (nn::inOneDnnCall()) are counted apart and printed; every other allocation must
+// be zero.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -86,10 +87,11 @@ LearnerConfig config(Variant v) {
   return c;
 }
 
-class NoAllocation : public ::testing::TestWithParam<std::tuple<Variant, int>> {};
+class NoAllocation : public ::testing::TestWithParam<std::tuple<Variant, int, nn::Precision>> {};
 
 TEST_P(NoAllocation, LearnerUpdate) {
-  const LearnerConfig c = config(std::get<0>(GetParam()));
+  LearnerConfig c = config(std::get<0>(GetParam()));
+  c.precision = std::get<2>(GetParam());
   setThreads(std::get<1>(GetParam()));
   Learner<float> learner(c);
   ReplayBuffer replay(c.obsDim, c.actDim, 512);
@@ -122,6 +124,7 @@ TEST_P(NoAllocation, LearnerUpdate) {
 
 TEST_P(NoAllocation, Decision) {
   if (std::get<1>(GetParam()) != 1) GTEST_SKIP() << "the agent decides on one thread";
+  if (std::get<2>(GetParam()) != nn::Precision::kFloat) GTEST_SKIP() << "the agent acts in float";
   const LearnerConfig c = config(std::get<0>(GetParam()));
   ActorConfig ac;
   applyVariant(c.variant, nullptr, &ac);
@@ -153,10 +156,11 @@ TEST(NoAllocationHook, CountsAnAllocation) {
   EXPECT_GE(seen, 2);
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, NoAllocation,
-                         ::testing::Combine(::testing::Values(Variant::kSac, Variant::kIqn,
-                                                              Variant::kE2dc),
-                                            ::testing::Values(1, 2)));
+INSTANTIATE_TEST_SUITE_P(
+    Variants, NoAllocation,
+    ::testing::Combine(::testing::Values(Variant::kSac, Variant::kIqn, Variant::kE2dc),
+                       ::testing::Values(1, 2),
+                       ::testing::Values(nn::Precision::kFloat, nn::Precision::kBfloat16)));
 
 }  // namespace
 }  // namespace rl
