@@ -1,6 +1,7 @@
 // Entry point of e2dc_bench (`make bench`): runs every benchmark, then prints one summary line per
 // figure, all from this one run, so ratios compare numbers measured side by side.
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <cstdio>
 #include <map>
@@ -59,12 +60,14 @@ int main(int argc, char** argv) {
     return counter(reporter.find("BM_Gemm/" + std::to_string(lib) + "/" + std::to_string(t)),
                    "GFLOP_per_s");
   };
-  for (int t = 1; t <= 2; ++t)
+  std::vector<int> threadCounts = {1, 2};
+  if (omp_get_num_procs() > 2) threadCounts.push_back(omp_get_num_procs());
+  for (int t : threadCounts)
     for (int lib = 0; lib < 3; ++lib)
       if (gemmRate(lib, t) > 0)
         std::printf("GEMM 16384x256x256 %-11s %d thread(s): %6.1f GFLOP/s\n", libs[lib], t,
                     gemmRate(lib, t));
-  for (int t = 1; t <= 2; ++t) {
+  for (int t : threadCounts) {
     for (int d = 0; d < 2; ++d) {
       double floatUpdates = 0;
       for (int p = 0; p < 2; ++p) {

@@ -38,6 +38,13 @@ const Dims kDims[] = {{"halfcheetah", 17, 6}, {"humanoid", 376, 17}};
 const e2dc::nn::Precision kPrecisions[] = {e2dc::nn::Precision::kFloat,
                                            e2dc::nn::Precision::kBfloat16};
 
+// 1 and 2 threads, and every core (threads: auto) where the machine has more.
+std::vector<int64_t> threadCounts() {
+  std::vector<int64_t> t = {1, 2};
+  if (e2dc::hardwareThreads() > 2) t.push_back(e2dc::hardwareThreads());
+  return t;
+}
+
 LearnerConfig paperConfig(const Dims& d, int threads) {
   LearnerConfig c;
   applyVariant(Variant::kE2dc, &c, nullptr);
@@ -82,7 +89,7 @@ void BM_LearnerUpdate(benchmark::State& state) {
   e2dc::setThreads(1);
 }
 BENCHMARK(BM_LearnerUpdate)
-    ->ArgsProduct({{0, 1}, {1, 2}, {0, 1}})
+    ->ArgsProduct({{0, 1}, threadCounts(), {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
     ->UseRealTime();
@@ -131,7 +138,7 @@ void BM_Gemm(benchmark::State& state) {
   e2dc::setThreads(1);
 }
 BENCHMARK(BM_Gemm)
-    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->ArgsProduct({{0, 1, 2}, threadCounts()})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)
     ->UseRealTime();
@@ -152,7 +159,7 @@ void BM_UcbDecision(benchmark::State& state) {
   std::vector<float> obs(d.obs);
   for (auto& v : obs) v = static_cast<float>(rng.normal());
   pid_t load = -1;
-  const int loadThreads = std::min(2, e2dc::hardwareThreads());
+  const int loadThreads = e2dc::hardwareThreads();
   if (underLoad) {
     // As train.launch starts learner_node: at nice 10 (see launch/train.launch).
     char exe[4096] = {0};

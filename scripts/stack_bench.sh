@@ -4,7 +4,7 @@
 # learner's updates/s over a fixed number of updates, against the core benchmark's
 # (BM_LearnerUpdate, halfcheetah dims) at the same threads and precision.
 #   bash scripts/stack_bench.sh [threads (auto)] [precision (float)] [updates (20)]
-# The core benchmark has 1 and 2 threads only.
+# The core benchmark has 1 and 2 threads and every core (auto).
 set -eo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 WS="${E2DC_WS:-$ROOT/.ws}"
