@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "e2dc/nn/matmul.h"
@@ -172,6 +173,32 @@ void Linear<T>::forward(const T* x, int rows, T* y) const {
     Yb.noalias() = X.middleRows(r0, r1 - r0) * W.transpose();
     Yb.rowwise() += b;
   });
+}
+
+template <class T>
+uint16_t* Linear<T>::bf16Input(int rows) {
+  if constexpr (std::is_same_v<T, float>) {
+    if (onOneDnn(rows, in_, out_) && ps_->precision() == Precision::kBfloat16) {
+      kernelSet(*kernels_, rows, in_, out_, Precision::kBfloat16);
+      return kernels_->xb.data();
+    }
+  }
+  return nullptr;
+}
+
+template <class T>
+void Linear<T>::forwardBf16(const T* x, int rows, T* y) {
+  if constexpr (std::is_same_v<T, float>) {
+    LinearKernels& k = *kernels_;
+    const auto& s = kernelSet(k, rows, in_, out_, Precision::kBfloat16);
+    toBfloat16(weight(), static_cast<size_t>(in_) * out_, k.wb.data());
+    k.xbSource = x;
+    k.xbRows = rows;
+    s.forward.run(k.xb.data(), k.wb.data(), bias(), y, k.scratch.data());
+  } else {
+    (void)x, (void)rows, (void)y;
+    throw std::logic_error("Linear::forwardBf16: no bfloat16 products in double");
+  }
 }
 
 template <class T>

@@ -127,16 +127,7 @@ void MatMul::run(const void* a, const void* b, const float* bias, float* c,
 void toBfloat16(const float* x, size_t n, uint16_t* out) {
   const long long N = static_cast<long long>(n);
 #pragma omp parallel for schedule(static) if (N >= (1 << 16))
-  for (long long i = 0; i < N; ++i) {
-    uint32_t u;
-    std::memcpy(&u, x + i, 4);
-    // NaN stays a (quiet) NaN; everything else rounds to nearest even.
-    if ((u & 0x7fffffffu) > 0x7f800000u) {
-      out[i] = static_cast<uint16_t>((u >> 16) | 0x40);
-    } else {
-      out[i] = static_cast<uint16_t>((u + 0x7fffu + ((u >> 16) & 1u)) >> 16);
-    }
-  }
+  for (long long i = 0; i < N; ++i) out[i] = toBfloat16(x[i]);
 }
 
 bool inOneDnnCall() {

@@ -103,15 +103,26 @@ void QuantileCritic<T>::head(int nBase, int nFrac, const T* emb, T* out) {
   const bool shared = sharedEmbedding_;
   T* merged = merged_.data();
   const T* h = h_.data();
+  // In bfloat16 the merge goes straight into the product's bf16 input: one pass fewer.
+  uint16_t* mergedBf16 = mergeLinear_.bf16Input(rows);
 #pragma omp parallel for schedule(static) if (rows >= 1024)
   for (int r = 0; r < rows; ++r) {
     const int b = r / nFrac;
     const T* e = emb + static_cast<size_t>(shared ? r % nFrac : r) * H;
     const T* hb = h + static_cast<size_t>(b) * H;
-    T* m = merged + static_cast<size_t>(r) * H;
-    for (int i = 0; i < H; ++i) m[i] = e[i] * hb[i];
+    if (mergedBf16) {
+      uint16_t* m = mergedBf16 + static_cast<size_t>(r) * H;
+      for (int i = 0; i < H; ++i) m[i] = nn::toBfloat16(static_cast<float>(e[i] * hb[i]));
+    } else {
+      T* m = merged + static_cast<size_t>(r) * H;
+      for (int i = 0; i < H; ++i) m[i] = e[i] * hb[i];
+    }
   }
-  mergeLinear_.forward(merged, rows, headXhat_.data());
+  if (mergedBf16) {
+    mergeLinear_.forwardBf16(merged, rows, headXhat_.data());
+  } else {
+    mergeLinear_.forward(merged, rows, headXhat_.data());
+  }
   mergeNorm_.forward(headXhat_.data(), headRstd_.data(), rows, g_.data());
   out_.forward(g_.data(), rows, out);
 }

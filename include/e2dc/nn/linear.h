@@ -45,6 +45,11 @@ class Linear {
 
   // y (rows x out) = x (rows x in) W^T + b.
   void forward(const T* x, int rows, T* y) const;
+  // When this product runs in bfloat16 for `rows` rows: the (rows x in) buffer of its bf16 input,
+  // which a caller may fill (toBfloat16) instead of writing x in f32, then call
+  // forwardBf16(x, rows, y), x naming the input for backward(); else null.
+  uint16_t* bf16Input(int rows);
+  void forwardBf16(const T* x, int rows, T* y);
   // Given dy (rows x out), with x the input of the last forward(), unchanged since: accumulates
   // dW += dy^T x and db += colsum(dy) when paramGrad, and writes dx (rows x in) = dy W when dx is
   // not null.

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 
 namespace e2dc {
@@ -48,7 +49,14 @@ class MatMul {
   std::unique_ptr<Impl> impl_;
 };
 
-// Round-to-nearest-even float -> bfloat16 (the bit pattern), n values, threaded for large n.
+// Round-to-nearest-even float -> bfloat16 (the bit pattern); NaN stays a quiet NaN.
+inline uint16_t toBfloat16(float x) {
+  uint32_t u;
+  std::memcpy(&u, &x, 4);
+  if ((u & 0x7fffffffu) > 0x7f800000u) return static_cast<uint16_t>((u >> 16) | 0x40);
+  return static_cast<uint16_t>((u + 0x7fffu + ((u >> 16) & 1u)) >> 16);
+}
+// The same for n values, threaded for large n.
 void toBfloat16(const float* x, size_t n, uint16_t* out);
 
 // True while some thread is inside a oneDNN execute call of MatMul::run (for the malloc-hook test,
