@@ -36,6 +36,8 @@ test: build
 
 bench: build
 	$(BIN)/e2dc_bench --benchmark_counters_tabular=true $(BENCH_ARGS)
+	@bash scripts/stack_bench.sh auto float
+	@bash scripts/stack_bench.sh auto bfloat16
 
 # The learning study of docs/study (about 90 minutes on 2 cores; resumable). STUDY_ARGS go to
 # scripts/study.py, e.g. STUDY_ARGS=--report-only.

@@ -1,15 +1,28 @@
-// Learner update, merge-layer GEMM and UCB decision benchmarks at the paper's settings.
+// Learner update, GEMM reference and UCB decision benchmarks at the paper's settings.
 #include <benchmark/benchmark.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <thread>
 #include <vector>
 
+#include "e2dc/nn/matmul.h"
 #include "e2dc/nn/matrix.h"
 #include "e2dc/rl/actor.h"
 #include "e2dc/rl/learner.h"
 #include "e2dc/rl/replay_buffer.h"
+#include "e2dc/util/aligned_vector.h"
 #include "e2dc/util/threads.h"
 #include "flops.h"
+
+extern "C" char** environ;
 
 namespace {
 
@@ -22,6 +35,16 @@ struct Dims {
 };
 const Dims kDims[] = {{"halfcheetah", 17, 6}, {"humanoid", 376, 17}};
 
+const e2dc::nn::Precision kPrecisions[] = {e2dc::nn::Precision::kFloat,
+                                           e2dc::nn::Precision::kBfloat16};
+
+// 1 and 2 threads, and every core (threads: auto) where the machine has more.
+std::vector<int64_t> threadCounts() {
+  std::vector<int64_t> t = {1, 2};
+  if (e2dc::hardwareThreads() > 2) t.push_back(e2dc::hardwareThreads());
+  return t;
+}
+
 LearnerConfig paperConfig(const Dims& d, int threads) {
   LearnerConfig c;
   applyVariant(Variant::kE2dc, &c, nullptr);
@@ -31,11 +54,13 @@ LearnerConfig paperConfig(const Dims& d, int threads) {
   return c;
 }
 
+// Args: dims (0 halfcheetah, 1 humanoid), threads, precision (0 float, 1 bfloat16).
 void BM_LearnerUpdate(benchmark::State& state) {
   const Dims& d = kDims[state.range(0)];
   const int threads = static_cast<int>(state.range(1));
   e2dc::setThreads(threads);
   LearnerConfig c = paperConfig(d, threads);
+  c.precision = kPrecisions[state.range(2)];
   Learner<float> learner(c);
   ReplayBuffer replay(d.obs, d.act, 4096);
   Rng rng(1);
@@ -59,37 +84,71 @@ void BM_LearnerUpdate(benchmark::State& state) {
   state.counters["GFLOP_per_update"] = flops / 1e9;
   state.counters["GFLOP_per_s"] =
       benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
-  state.SetLabel(std::string(d.name) + " threads " + std::to_string(threads));
+  state.SetLabel(std::string(d.name) + " threads " + std::to_string(threads) + " " +
+                 precisionName(c.precision));
   e2dc::setThreads(1);
 }
 BENCHMARK(BM_LearnerUpdate)
-    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->ArgsProduct({{0, 1}, threadCounts(), {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
     ->UseRealTime();
 
-// The merge layer's product: (B*N x H) by (H x H), plain Eigen float GEMM.
-void BM_MergeGemm(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
+// The update's dominant product, the merge layer's (B*N x H) by (H x H) = 16384x256x256, as the
+// yardsticks: Eigen's float GEMM (its own parallel GEMM) and oneDNN's matmul in f32 and bf16 (the
+// kernels nn::Linear runs). Args: library (0 Eigen, 1 oneDNN f32, 2 oneDNN bf16), threads.
+void BM_Gemm(benchmark::State& state) {
+  const int lib = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
   e2dc::setThreads(threads);
-  Eigen::setNbThreads(threads);  // the plain Eigen baseline uses Eigen's own parallel GEMM
   const int rows = 256 * 64, H = 256;
   e2dc::nn::RowMat<float> X = e2dc::nn::RowMat<float>::Random(rows, H);
   e2dc::nn::RowMat<float> W = e2dc::nn::RowMat<float>::Random(H, H);
   e2dc::nn::RowMat<float> Y(rows, H);
-  for (auto _ : state) {
-    Y.noalias() = X * W.transpose();
-    benchmark::DoNotOptimize(Y.data());
+  std::string label = "16384x256 * 256x256 threads " + std::to_string(threads);
+  if (lib == 0) {
+    Eigen::setNbThreads(threads);
+    for (auto _ : state) {
+      Y.noalias() = X * W.transpose();
+      benchmark::DoNotOptimize(Y.data());
+    }
+    Eigen::setNbThreads(1);
+    label += " Eigen";
+  } else {
+    e2dc::nn::MatMulShape s;
+    s.m = rows, s.k = H, s.n = H, s.transB = true;
+    s.precision = lib == 2 ? e2dc::nn::Precision::kBfloat16 : e2dc::nn::Precision::kFloat;
+    e2dc::nn::MatMul mm(s);
+    e2dc::AlignedVector<unsigned char> scratch(mm.scratchpadBytes() + 64);
+    e2dc::AlignedVector<uint16_t> xb(X.size()), wb(W.size());
+    e2dc::nn::toBfloat16(X.data(), X.size(), xb.data());
+    e2dc::nn::toBfloat16(W.data(), W.size(), wb.data());
+    const void* a = lib == 2 ? static_cast<const void*>(xb.data()) : X.data();
+    const void* b = lib == 2 ? static_cast<const void*>(wb.data()) : W.data();
+    for (auto _ : state) {
+      mm.run(a, b, nullptr, Y.data(), scratch.data());
+      benchmark::DoNotOptimize(Y.data());
+    }
+    label += std::string(" oneDNN ") + (lib == 2 ? "bf16 " : "f32 ") + mm.implementation();
   }
   const double flops = 2.0 * rows * H * H;
   state.counters["GFLOP_per_s"] =
       benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
-  state.SetLabel("16384x256 * 256x256 threads " + std::to_string(threads));
+  state.SetLabel(label);
   e2dc::setThreads(1);
 }
-BENCHMARK(BM_MergeGemm)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_Gemm)
+    ->ArgsProduct({{0, 1, 2}, threadCounts()})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
 
+// The agent's decision (humanoid dims, one thread); with range(0) = 1, while a learner runs
+// updates on every core in another process (this binary's halfcheetah float update benchmark), as
+// learner_node does beside the agent and the simulator. Counters: the mean and the 99th percentile
+// and worst latency (us).
 void BM_UcbDecision(benchmark::State& state) {
+  const bool underLoad = state.range(0) == 1;
   e2dc::setThreads(1);
   const Dims& d = kDims[1];
   LearnerConfig c = paperConfig(d, 1);
@@ -99,13 +158,65 @@ void BM_UcbDecision(benchmark::State& state) {
   Rng rng(2);
   std::vector<float> obs(d.obs);
   for (auto& v : obs) v = static_cast<float>(rng.normal());
-  for (auto _ : state) benchmark::DoNotOptimize(actor.act(obs.data(), rng).chosen);
+  pid_t load = -1;
+  const int loadThreads = e2dc::hardwareThreads();
+  if (underLoad) {
+    // As train.launch starts learner_node: at nice 10 (see launch/train.launch).
+    char exe[4096] = {0};
+    if (readlink("/proc/self/exe", exe, sizeof(exe) - 1) <= 0) {
+      state.SkipWithError("cannot find this executable");
+      return;
+    }
+    const std::string filter =
+        "--benchmark_filter=BM_LearnerUpdate/0/" + std::to_string(loadThreads) + "/0/";
+    std::string minTime = "--benchmark_min_time=600";
+    char* argv[] = {const_cast<char*>("nice"),
+                    const_cast<char*>("-n"),
+                    const_cast<char*>("10"),
+                    exe,
+                    const_cast<char*>(filter.c_str()),
+                    const_cast<char*>(minTime.c_str()),
+                    nullptr};
+    posix_spawn_file_actions_t io;
+    posix_spawn_file_actions_init(&io);
+    posix_spawn_file_actions_addopen(&io, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
+    if (posix_spawnp(&load, "nice", &io, nullptr, argv, environ) != 0) load = -1;
+    posix_spawn_file_actions_destroy(&io);
+    if (load < 0) {
+      state.SkipWithError("could not start the learner process");
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::seconds(4));  // its learner is built and updating
+  }
+  std::vector<double> us;
+  us.reserve(1 << 16);
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(actor.act(obs.data(), rng).chosen);
+    us.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  }
+  if (load > 0) {
+    kill(load, SIGKILL);
+    waitpid(load, nullptr, 0);
+  }
+  std::sort(us.begin(), us.end());
   const double flops = e2dc::bench::decisionFlops(c, ac);
   state.counters["GFLOP_per_decision"] = flops / 1e9;
   state.counters["GFLOP_per_s"] =
       benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
-  state.SetLabel("humanoid L 12 N 64");
+  state.counters["p99_us"] = us.empty() ? 0 : us[us.size() * 99 / 100];
+  state.counters["max_us"] = us.empty() ? 0 : us.back();
+  state.counters["load_threads"] = underLoad ? loadThreads : 0;
+  state.SetLabel(underLoad ? "humanoid L 12 N 64, a learner updating on every core beside it"
+                           : "humanoid L 12 N 64");
 }
-BENCHMARK(BM_UcbDecision)->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_UcbDecision)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
 
 }  // namespace
