@@ -11,3 +11,4 @@ warmup_steps: 200
 push_every: 50
 stats_period: 0.25
 resend_period: 0.5
+threads: 1              # tiny products gain nothing from a second thread; the agents need the other core

@@ -79,7 +79,8 @@ TrainerConfig cartPoleConfig() {
   c.actor.candidates = 8;
   c.actor.lambda = 1;
   c.warmupSteps = 1000;
-  c.steps = 30000;  // with the references' alpha from 1, seed 0 solves at 17000 steps
+  c.learner.threads = 1;  // one thread: the same bits on any machine
+  c.steps = 30000;        // with the references' alpha from 1, seed 0 solves at 15000 steps
   c.evalEvery = 1000;
   c.evalEpisodes = 5;
   c.logEvery = 0;
@@ -116,8 +117,8 @@ int64_t TrainedCartPole::trainedSteps_ = 0;
 // all of its 1000 steps, so its discounted return is near 1/(1 - 0.95) = 20. The critic, trained
 // on the soft targets of those transitions (and the min of two critics, which errs low), must put
 // its quantiles in the same ballpark: W1, which bounds the difference of the means, below a fifth
-// of the rollouts' mean (measured: W1 0.44 against a mean of 20.0 with 100 rollouts, trained
-// 17000 steps with alpha from 1; 1.7 at 6000 steps when alpha started at 0.2).
+// of the rollouts' mean (measured: W1 0.75 against a mean of 20.0 with 100 rollouts, trained
+// 14000 steps with alpha from 1 on oneDNN; 1.7 at 6000 steps when alpha started at 0.2).
 TEST_F(TrainedCartPole, CriticMatchesRolloutReturns) {
   ASSERT_GE(bestEval_, 950.0) << "the cart-pole did not solve within " << trainedSteps_
                               << " steps; the comparison below assumes a solved task";
