@@ -144,9 +144,11 @@ def report(out, runs, args, dist_match):
                             alpha=0.2)
             last = common[-1]
             finals = [c[last][0] for c in curves]
-            walls = [c[last][1] for c in curves]
-            table[(task, label)] = (last, mean_std(finals), len(curves),
-                                    sum(walls) / len(walls))
+            # A single evaluation is noisy: also the mean of each seed's last five.
+            tail = common[-5:]
+            recent = [sum(c[s][0] for s in tail) / len(tail) for c in curves]
+            table[(task, label)] = (last, mean_std(finals), len(curves), mean_std(recent),
+                                    tail[0])
         ax.set_title(task)
         ax.set_xlabel("environment steps")
         ax.set_ylabel("evaluation return (deterministic, mean of episodes)")
@@ -156,20 +158,24 @@ def report(out, runs, args, dist_match):
         fig.savefig(os.path.join(out, "curves_%s.png" % task), dpi=110)
         plt.close(fig)
 
-    lines += ["| task | " + " | ".join(labels) + " |", "|---|" + "---|" * len(labels)]
-    for task in tasks:
-        cells = []
-        for label in labels:
-            if (task, label) in table:
-                last, (m, sd), n, wall = table[(task, label)]
-                cells.append("%.1f +- %.1f (%g K steps, %d seeds, %.0f s/run)" %
-                             (m, sd, last / 1000, n, wall))
-            else:
-                cells.append("-")
-        lines.append("| %s | %s |" % (task, " | ".join(cells)))
-    lines.append("")
-    lines.append("Each cell: final deterministic evaluation return, mean +- population std over "
-                 "seeds, at the last step every seed reached, and the mean wall time per run.")
+    for title, pick in (("Final evaluation", lambda v: (v[1], "%g K steps, %d seeds" %
+                                                           (v[0] / 1000, v[2]))),
+                        ("Mean of the last five evaluations",
+                         lambda v: (v[3], "%g-%g K steps" % (v[4] / 1000, v[0] / 1000)))):
+        lines += ["### " + title, "", "| task | " + " | ".join(labels) + " |",
+                  "|---|" + "---|" * len(labels)]
+        for task in tasks:
+            cells = []
+            for label in labels:
+                if (task, label) in table:
+                    (m, sd), what = pick(table[(task, label)])
+                    cells.append("%.1f +- %.1f (%s)" % (m, sd, what))
+                else:
+                    cells.append("-")
+            lines.append("| %s | %s |" % (task, " | ".join(cells)))
+        lines.append("")
+    lines.append("Returns of the deterministic policy (mean over the evaluation's episodes), mean "
+                 "+- population std over seeds, at the last step every seed of the arm reached.")
     lines.append("")
 
     if dist_match:
