@@ -66,6 +66,12 @@ void Linear<T>::initDefault(Rng& rng) {
 }
 
 template <class T>
+void Linear<T>::initRlkitHidden(Rng& rng) {
+  initUniform(rng, 1.0 / std::sqrt(static_cast<double>(out_)), 0.0);
+  setBias(T(0.1));
+}
+
+template <class T>
 void Linear<T>::setBias(T value) {
   T* b = bias();
   for (int i = 0; i < out_; ++i) b[i] = value;

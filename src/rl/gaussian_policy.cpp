@@ -37,13 +37,9 @@ GaussianPolicy<T>::GaussianPolicy(int obsDim, int actDim, int hidden, int maxRow
 
 template <class T>
 void GaussianPolicy<T>::init(Rng& rng) {
-  // rlkit's fanin_init takes weight.size(0), the OUTPUT width, as fan-in: 1/sqrt(hidden) for both
-  // hidden layers whatever obs_dim is.
-  const double bound = 1.0 / std::sqrt(static_cast<double>(hidden_));
-  l1_.initUniform(rng, bound, 0.0);
-  l1_.setBias(T(0.1));
-  l2_.initUniform(rng, bound, 0.0);
-  l2_.setBias(T(0.1));
+  // Both hidden layers U(+-1/sqrt(hidden)) whatever obs_dim is (rlkit's fanin_init).
+  l1_.initRlkitHidden(rng);
+  l2_.initRlkitHidden(rng);
   mean_.initUniform(rng, 1e-3, 1e-3);
   logStd_.initUniform(rng, 1e-3, 1e-3);
 }

@@ -27,13 +27,9 @@ ScalarCritic<T>::ScalarCritic(int obsDim, int actDim, int hidden, int maxBase)
 
 template <class T>
 void ScalarCritic<T>::init(Rng& rng) {
-  // rlkit's FlattenMlp: fanin_init (bound 1/sqrt of the output width) and biases 0.1 on the hidden
-  // layers, the last layer U(+-3e-3).
-  const double bound = 1.0 / std::sqrt(static_cast<double>(hidden_));
-  l1_.initUniform(rng, bound, 0.0);
-  l1_.setBias(T(0.1));
-  l2_.initUniform(rng, bound, 0.0);
-  l2_.setBias(T(0.1));
+  // rlkit's FlattenMlp: fanin_init hidden layers with biases 0.1, the last layer U(+-3e-3).
+  l1_.initRlkitHidden(rng);
+  l2_.initRlkitHidden(rng);
   l3_.initUniform(rng, 3e-3, 3e-3);
 }
 

@@ -37,6 +37,9 @@ class Linear {
   void initUniform(Rng& rng, double wBound, double bBound);
   // PyTorch's default: both ~ U(+-1/sqrt(in)).
   void initDefault(Rng& rng);
+  // rlkit's hidden layers: fanin_init, whose "fan-in" is weight.size(0), the OUTPUT width, so
+  // W ~ U(+-1/sqrt(out)); biases 0.1.
+  void initRlkitHidden(Rng& rng);
   void setBias(T value);
 
   // Creates the oneDNN products for blocks of `rows` rows now (at the current thread count and
