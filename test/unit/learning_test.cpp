@@ -1,8 +1,8 @@
 // Learning: e2dc, iqn and sac each solve the cart-pole (deterministic evaluation return >= 950 of
 // 1000, mean of 10 episodes) within a stated step budget, with small networks. A run is
 // deterministic for its seed on a given machine, so these are not flaky. The budget has a margin:
-// with the reference's initialisation and temperature (alpha from 1) seed 0 solved at 11K (sac),
-// 14K (iqn) and 10K (e2dc) steps.
+// with the reference's initialisation and temperature (alpha from 1), one thread, seed 0 solved at
+// 11K (sac), 16K (iqn) and 9K (e2dc) steps in float and 25K, 15K and 17K in bfloat16.
 #include <gtest/gtest.h>
 
 #include <string>
