@@ -57,7 +57,7 @@ WRAPPERS = {
     "time": (set(), 0),
     "command": (set(), 0),
 }
-ROS_TOOL = re.compile(r"^(ros\w*|catkin\w*|rqt\w*|dynparam|rostest)$")
+ROS_TOOL = re.compile(r"^(ros\w*|catkin\w*|rqt\w*)$")
 NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_+.-]*$")
 
 

@@ -1,93 +1,81 @@
 #include "e2dc/rl/config.h"
 
 #include <cmath>
+#include <cstddef>
 #include <sstream>
 
 namespace e2dc {
 namespace rl {
 
 namespace {
-struct VariantName {
-  Variant v;
+// Each named setting's values and their names, in the order error messages list them.
+template <class E>
+struct Named {
+  E value;
   const char* name;
 };
-const VariantName kVariants[] = {{Variant::kSac, "sac"},
-                                 {Variant::kIqn, "iqn"},
-                                 {Variant::kIqnMtv, "iqn_mtv"},
-                                 {Variant::kIqnUcb, "iqn_ucb"},
-                                 {Variant::kE2dc, "e2dc"}};
-}  // namespace
+const Named<Variant> kVariants[] = {{Variant::kSac, "sac"},
+                                    {Variant::kIqn, "iqn"},
+                                    {Variant::kIqnMtv, "iqn_mtv"},
+                                    {Variant::kIqnUcb, "iqn_ucb"},
+                                    {Variant::kE2dc, "e2dc"}};
+const Named<FractionType> kFractionTypes[] = {{FractionType::kIqn, "iqn"},
+                                              {FractionType::kFix, "fix"}};
+const Named<TemperatureLoss> kTemperatureLosses[] = {{TemperatureLoss::kDsac, "dsac"},
+                                                     {TemperatureLoss::kSac, "sac"}};
+const Named<UcbFractions> kUcbFractions[] = {{UcbFractions::kFixed, "fixed"},
+                                             {UcbFractions::kSampled, "sampled"}};
+const Named<nn::Precision> kPrecisions[] = {{nn::Precision::kFloat, "float"},
+                                            {nn::Precision::kBfloat16, "bfloat16"}};
 
-bool parseVariant(const std::string& name, Variant* out) {
-  for (const auto& vn : kVariants) {
-    if (name == vn.name) {
-      *out = vn.v;
+template <class E, size_t n>
+bool parseNamed(const Named<E> (&table)[n], const std::string& name, E* out) {
+  for (const auto& t : table) {
+    if (name == t.name) {
+      *out = t.value;
       return true;
     }
   }
   return false;
 }
 
-std::string variantName(Variant v) {
-  for (const auto& vn : kVariants)
-    if (vn.v == v) return vn.name;
+template <class E, size_t n>
+std::string nameOf(const Named<E> (&table)[n], E value) {
+  for (const auto& t : table)
+    if (t.value == value) return t.name;
   return "?";
 }
+}  // namespace
 
+bool parseVariant(const std::string& name, Variant* out) {
+  return parseNamed(kVariants, name, out);
+}
+std::string variantName(Variant v) {
+  return nameOf(kVariants, v);
+}
 bool parseFractionType(const std::string& name, FractionType* out) {
-  if (name == "iqn")
-    *out = FractionType::kIqn;
-  else if (name == "fix")
-    *out = FractionType::kFix;
-  else
-    return false;
-  return true;
+  return parseNamed(kFractionTypes, name, out);
 }
-
 std::string fractionTypeName(FractionType f) {
-  return f == FractionType::kIqn ? "iqn" : "fix";
+  return nameOf(kFractionTypes, f);
 }
-
 bool parseTemperatureLoss(const std::string& name, TemperatureLoss* out) {
-  if (name == "dsac")
-    *out = TemperatureLoss::kDsac;
-  else if (name == "sac")
-    *out = TemperatureLoss::kSac;
-  else
-    return false;
-  return true;
+  return parseNamed(kTemperatureLosses, name, out);
 }
-
 std::string temperatureLossName(TemperatureLoss t) {
-  return t == TemperatureLoss::kDsac ? "dsac" : "sac";
+  return nameOf(kTemperatureLosses, t);
 }
-
 bool parseUcbFractions(const std::string& name, UcbFractions* out) {
-  if (name == "fixed")
-    *out = UcbFractions::kFixed;
-  else if (name == "sampled")
-    *out = UcbFractions::kSampled;
-  else
-    return false;
-  return true;
+  return parseNamed(kUcbFractions, name, out);
 }
-
 std::string ucbFractionsName(UcbFractions f) {
-  return f == UcbFractions::kFixed ? "fixed" : "sampled";
+  return nameOf(kUcbFractions, f);
 }
-
 bool parsePrecision(const std::string& name, nn::Precision* out) {
-  if (name == "float")
-    *out = nn::Precision::kFloat;
-  else if (name == "bfloat16")
-    *out = nn::Precision::kBfloat16;
-  else
-    return false;
-  return true;
+  return parseNamed(kPrecisions, name, out);
 }
-
 std::string precisionName(nn::Precision p) {
-  return p == nn::Precision::kFloat ? "float" : "bfloat16";
+  return nameOf(kPrecisions, p);
 }
 
 void applyVariant(Variant v, LearnerConfig* learner, ActorConfig* actor) {

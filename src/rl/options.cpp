@@ -29,6 +29,15 @@ bool setInt(const std::string& k, const std::string& v, int* out, std::string* e
   return true;
 }
 
+// A named setting: the parser takes the value or the error lists the choices.
+template <class E>
+bool setNamed(const std::string& k, const std::string& v, bool (*parse)(const std::string&, E*),
+              const char* choices, E* out, std::string* e) {
+  if (parse(v, out)) return true;
+  if (e) *e = k + " = '" + v + "' is not one of " + choices;
+  return false;
+}
+
 }  // namespace
 
 bool setOption(const std::string& key, const std::string& value, LearnerConfig* L, ActorConfig* A,
@@ -45,20 +54,10 @@ bool setOption(const std::string& key, const std::string& value, LearnerConfig* 
     applyVariant(v, L, A);
     return true;
   }
-  if (key == "fractions") {
-    if (!parseFractionType(value, &L->fractions)) {
-      if (e) *e = "fractions = '" + value + "' is not one of iqn, fix";
-      return false;
-    }
-    return true;
-  }
-  if (key == "precision") {
-    if (!parsePrecision(value, &L->precision)) {
-      if (e) *e = "precision = '" + value + "' is not one of float, bfloat16";
-      return false;
-    }
-    return true;
-  }
+  if (key == "fractions")
+    return setNamed(key, value, parseFractionType, "iqn, fix", &L->fractions, e);
+  if (key == "precision")
+    return setNamed(key, value, parsePrecision, "float, bfloat16", &L->precision, e);
   if (key == "hidden") return setInt(key, value, &L->hidden, e);
   if (key == "embed_dim") return setInt(key, value, &L->embedDim, e);
   if (key == "batch_size") return setInt(key, value, &L->batchSize, e);
@@ -79,13 +78,8 @@ bool setOption(const std::string& key, const std::string& value, LearnerConfig* 
   if (key == "alpha_lr") return parseDouble(key, value, &L->alphaLr, e);
   if (key == "alpha") return parseDouble(key, value, &L->alpha, e);
   if (key == "initial_alpha") return parseDouble(key, value, &L->initialAlpha, e);
-  if (key == "temperature_loss") {
-    if (!parseTemperatureLoss(value, &L->temperatureLoss)) {
-      if (e) *e = "temperature_loss = '" + value + "' is not one of dsac, sac";
-      return false;
-    }
-    return true;
-  }
+  if (key == "temperature_loss")
+    return setNamed(key, value, parseTemperatureLoss, "dsac, sac", &L->temperatureLoss, e);
   if (key == "target_entropy") {
     if (value == "auto") {
       L->targetEntropy = std::numeric_limits<double>::quiet_NaN();
@@ -105,13 +99,8 @@ bool setOption(const std::string& key, const std::string& value, LearnerConfig* 
   if (key == "ucb_candidates") return setInt(key, value, &A->candidates, e);
   if (key == "ucb_lambda") return parseDouble(key, value, &A->lambda, e);
   if (key == "summary_quantiles") return setInt(key, value, &A->numQuantiles, e);
-  if (key == "ucb_fractions") {
-    if (!parseUcbFractions(value, &A->fractions)) {
-      if (e) *e = "ucb_fractions = '" + value + "' is not one of fixed, sampled";
-      return false;
-    }
-    return true;
-  }
+  if (key == "ucb_fractions")
+    return setNamed(key, value, parseUcbFractions, "fixed, sampled", &A->fractions, e);
   if (known) *known = false;
   if (e) *e = "unknown setting '" + key + "'";
   return false;
