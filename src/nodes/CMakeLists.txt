@@ -2,7 +2,6 @@
 add_library(e2dc_nodes
   params.cpp
   conversions.cpp
-  weights_file.cpp
   sim_node.cpp
   agent_node.cpp
   learner_node.cpp

@@ -6,7 +6,7 @@
 #include "conversions.h"
 #include "e2dc/rl/checkpoint.h"
 #include "e2dc/util/threads.h"
-#include "weights_file.h"
+#include "e2dc/rl/weights_file.h"
 
 namespace e2dc {
 namespace nodes {
@@ -69,16 +69,11 @@ void AgentNode::loadInitialWeights(const std::string& checkpoint, const std::str
   if (path.empty()) return;
   rl::WeightSnapshot snap;
   if (fileExists(path)) {
-    require(loadWeightsFile(path, &snap, &error), error);
+    require(rl::loadWeightsFile(path, &snap, &error), error);
   } else {
     require(!checkpoint.empty(), "weights file '" + path + "' does not exist");
-    // No weights file beside it (e.g. a trainer's checkpoint): read the whole checkpoint.
-    int64_t capacity = 0;
-    require(getInt(pnh_, "replay_capacity", 1000000, 1, INT64_MAX, &capacity, &error), error);
-    rl::Learner<float> learner(lc_);
-    rl::ReplayBuffer replay(lc_.obsDim, lc_.actDim, capacity);
-    require(rl::loadCheckpoint(checkpoint, &learner, &replay, nullptr, &error), error);
-    snap = learner.snapshot();
+    // No weights file beside it (e.g. a trainer's checkpoint): the copy at the checkpoint's front.
+    require(rl::loadCheckpointWeights(checkpoint, &snap, &error), error);
     path = checkpoint;
   }
   if (snap.version == 0) snap.version = 1;  // version 0 is the initial weights; take it anyway

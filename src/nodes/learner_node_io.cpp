@@ -8,7 +8,7 @@
 #include "e2dc/rl/checkpoint.h"
 #include "e2dc/util/binary_io.h"
 #include "learner_node.h"
-#include "weights_file.h"
+#include "e2dc/rl/weights_file.h"
 
 namespace e2dc {
 namespace nodes {
@@ -117,7 +117,7 @@ bool LearnerNode::saveCheckpoint() {
   std::string error;
   const rl::WeightSnapshot snap = learner_->snapshot();
   if (!rl::saveCheckpoint(checkpoint_, *learner_, *replay_, extra.bytes(), &error) ||
-      !saveWeightsFile(checkpoint_ + ".weights", snap, &error)) {
+      !rl::saveWeightsFile(checkpoint_ + ".weights", snap, &error)) {
     ROS_ERROR("learner_node: checkpoint not written: %s", error.c_str());
     return false;
   }

@@ -1,9 +1,10 @@
 // Checkpoints of a whole learner: networks, targets, Adam moments, temperature, counters, generator
 // state and the replay buffer, plus an opaque block for the caller (the trainer's episode state).
-// File layout (little-endian):
-//   "E2DCCKPT" | u32 format version | u32 0 | u64 payload bytes | u64 FNV-1a of payload | payload
-// A file that is truncated, corrupted, of another format version or of other sizes is refused with
-// a message saying which, and nothing is changed. Saving writes a temporary file and renames it.
+// The container is util/container_file.h's ("E2DCCKPT"); payload = the agent's weights as a whole
+// weights file (rl/weights_file.h, so loadCheckpointWeights reads only the front of the file) |
+// learner | replay | caller block. A file that is truncated, corrupted, of another format version
+// or of other sizes is refused with a message saying which, and nothing is changed. Saving writes
+// a temporary file, flushes it and renames it.
 #pragma once
 
 #include <string>
@@ -15,13 +16,22 @@
 namespace e2dc {
 namespace rl {
 
-constexpr uint32_t kCheckpointFormatVersion = 2;  // 2: the learner section holds gamma
+// 2: the learner section holds gamma; 3: the shared container, weights first.
+constexpr uint32_t kCheckpointFormatVersion = 3;
+
+std::vector<char> encodeCheckpoint(const Learner<float>& learner, const ReplayBuffer& replay,
+                                   const std::vector<char>& extra);
+bool decodeCheckpoint(const char* data, size_t size, Learner<float>* learner,
+                      ReplayBuffer* replay, std::vector<char>* extra, std::string* error);
 
 bool saveCheckpoint(const std::string& path, const Learner<float>& learner,
                     const ReplayBuffer& replay, const std::vector<char>& extra, std::string* error);
 
 bool loadCheckpoint(const std::string& path, Learner<float>* learner, ReplayBuffer* replay,
                     std::vector<char>* extra, std::string* error);
+
+// The weights an agent acts with, read from the front of a checkpoint: no Learner, no replay.
+bool loadCheckpointWeights(const std::string& path, WeightSnapshot* snap, std::string* error);
 
 }  // namespace rl
 }  // namespace e2dc
