@@ -2,7 +2,8 @@
 # of every node by launch/train.launch, after the variant's and the task's files.
 # learner_node
 push_every: 200           # push the weights to every agent's set_weights every this many updates
-checkpoint_every: 10000   # write the checkpoint every this many updates (0: only at shutdown)
+checkpoint_every_updates: 0  # write the checkpoint every this many updates (0: not by count)
+checkpoint_period: 300    # ... and after this many seconds of training (0: not by time); always at shutdown
 utd_slack: 10             # transitions the agents may run ahead of the update-to-data ratio
 stats_period: 1.0         # seconds between e2dc/LearnerStats messages on /learner/stats
 # agent_node

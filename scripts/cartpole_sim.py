@@ -72,9 +72,9 @@ class CartPole:
 
 class CartPoleSimNode:
     def __init__(self):
-        self.lockstep = rospy.get_param("~mode", "lockstep") == "lockstep"
-        if rospy.get_param("~mode", "lockstep") not in ("lockstep", "realtime"):
-            raise ValueError("~mode must be lockstep or realtime")
+        self.lockstep = rospy.get_param("~sim_mode", "lockstep") == "lockstep"
+        if rospy.get_param("~sim_mode", "lockstep") not in ("lockstep", "realtime"):
+            raise ValueError("~sim_mode must be lockstep or realtime")
         self.task = CartPole(int(rospy.get_param("~seed", 0)), int(rospy.get_param("~max_steps", 1000)))
         self.resend_period = float(rospy.get_param("~resend_period", 1.0))
         ns = rospy.get_namespace().strip("/")

@@ -22,7 +22,7 @@ from e2dc.msg import QuantileSummary  # noqa: E402
 
 def render(msg, path):
     """Draws one summary into path; returns the number of candidates drawn."""
-    L, N, A = msg.candidates, msg.num_quantiles, msg.action_dim
+    L, N, A = msg.candidates, msg.summary_quantiles, msg.action_dim
     fig, ax = plt.subplots(figsize=(8, 5), dpi=100)
     if N == 0:
         ax.bar(range(L), msg.mean)
@@ -42,8 +42,9 @@ def render(msg, path):
         ax.set_xlabel("fraction tau")
         ax.set_ylabel("return quantile Z(s, a, tau)")
         ax.legend(fontsize=6, loc="upper left")
-    ax.set_title("episode %d step %d, policy version %d, %s lambda %.1f" % (
-        msg.episode, msg.step, msg.policy_version, "UCB" if msg.ucb else "no UCB", msg.ucb_lambda))
+    level = {"ucb": " lambda %g" % msg.lambda_, "cvar": " risk level %g" % msg.risk_level}
+    ax.set_title("episode %d step %d, policy version %d, rule %s%s" % (
+        msg.episode, msg.step, msg.policy_version, msg.rule, level.get(msg.rule, "")))
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path)

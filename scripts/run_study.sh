@@ -11,7 +11,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 exec /usr/bin/python3 "$ROOT/scripts/study.py" --out "${STUDY_OUT:-$ROOT/docs/study}" \
   --tasks hopper,halfcheetah,walker2d --variants sac,iqn,e2dc --seeds 0,1 --steps 30000 \
   --set warmup_steps=5000,eval_every=2500,eval_episodes=5,hidden=64,batch_size=128 \
-  --set replay_capacity=50000,checkpoint_every=10000,threads=1 \
+  --set replay_capacity=50000,checkpoint_every_updates=10000,threads=1 \
   --set-for iqn+e2dc:embed_dim=32,num_quantiles=16,summary_quantiles=16 \
   --set-for iqn:target_quantiles=32 \
   --set-for e2dc:target_quantiles=8,target_actions=4 \

@@ -18,14 +18,14 @@
       <rosparam command="load" file="$(find e2dc)/config/tasks/$(arg task).yaml"/>
       <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
       <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
-      <param name="mode" value="$(arg mode)"/>
+      <param name="sim_mode" value="$(arg mode)"/>
       <param name="seed" value="$(eval int(seed) * 1000 + int(index))"/>
     </node>
     <node if="$(eval sim == 'python')" name="sim" pkg="e2dc" type="cartpole_sim.py"
           output="$(arg output)" required="true">
       <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
       <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
-      <param name="mode" value="$(arg mode)"/>
+      <param name="sim_mode" value="$(arg mode)"/>
       <param name="seed" value="$(eval int(seed) * 1000 + int(index))"/>
     </node>
     <node name="agent" pkg="e2dc" type="agent_node" output="$(arg output)" required="true">
@@ -35,7 +35,7 @@
       <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
       <param name="seed" value="$(arg seed)"/>
       <param name="actor_index" value="$(arg index)"/>
-      <param name="mode" value="$(arg agent_mode)"/>
+      <param name="agent_mode" value="$(arg agent_mode)"/>
       <param name="checkpoint" value="$(arg checkpoint)"/>
       <param name="throttle" value="$(eval agent_mode == 'train' and mode == 'lockstep')"/>
     </node>

@@ -4,51 +4,36 @@
 #include <stdexcept>
 
 #include "conversions.h"
+#include "e2dc/Action.h"
+#include "e2dc/QuantileSummary.h"
+#include "e2dc/Transition.h"
 #include "e2dc/rl/checkpoint.h"
-#include "e2dc/util/threads.h"
 #include "e2dc/rl/weights_file.h"
+#include "e2dc/util/threads.h"
 
 namespace e2dc {
 namespace nodes {
 
-namespace {
-bool fileExists(const std::string& path) {
-  return std::ifstream(path).good();
-}
-}  // namespace
-
 AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   std::string error;
-  int obsDim = 0, actDim = 0;
-  require(loadDims(pnh_, &obsDim, &actDim, &error), error);
-  require(loadRlConfig(pnh_, obsDim, actDim, &lc_, &ac_, &error), error);
-  const std::string mode = getString(pnh_, "mode", "train");
-  require(mode == "train" || mode == "eval",
-          pnh_.resolveName("mode") + " = '" + mode + "' is not train or eval");
-  eval_ = mode == "eval";
-  int64_t index = 0, threads = 1;
-  require(getInt(pnh_, "warmup_steps", 10000, 0, INT64_MAX, &warmupSteps_, &error), error);
-  require(getInt(pnh_, "actor_index", 0, 0, 1 << 20, &index, &error), error);
-  require(getInt(pnh_, "actor_threads", 1, 1, 256, &threads, &error), error);
-  require(getBool(pnh_, "throttle", !eval_, &throttle_, &error), error);
-  require(getBool(pnh_, "publish_transitions", !eval_, &publishTransitions_, &error), error);
-  require(getBool(pnh_, "log_episodes", eval_, &logEpisodes_, &error), error);
-  if (eval_) warmupSteps_ = 0;
-  setThreads(static_cast<int>(threads));
-  actor_ = std::make_unique<rl::Actor>(lc_, ac_);
-  // Networks start from the shared seed (version 0 means the same weights as the learner's);
-  // the sampling stream differs per actor.
-  rng_.reseed(lc_.seed * 0x9E3779B97F4A7C15ULL + 0x1000003ULL * static_cast<uint64_t>(index + 1));
-  loadInitialWeights(getString(pnh_, "checkpoint", ""), getString(pnh_, "weights_file", ""));
+  require(loadSettings(pnh_, train::kAgentNode, &settings_, &error), error);
+  setThreads(static_cast<int>(settings_.agent.actorThreads));
+  try {
+    loop_ = std::make_unique<train::AgentLoop>(settings_);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());
+  }
+  logEpisodes_ = train::resolve(settings_.agent.logEpisodes, loop_->eval());
+  loadInitialWeights(settings_.loop.checkpoint, settings_.agent.weightsFile);
 
   agentId_ = ros::this_node::getNamespace();
-  const std::string learnerNs = getString(pnh_, "learner_ns", "/learner");
+  const std::string& learnerNs = settings_.agent.learnerNs;
   const auto noDelay = ros::TransportHints().tcpNoDelay();
   actionPub_ = nh_.advertise<Action>("action", 10);
   summaryPub_ = nh_.advertise<QuantileSummary>("quantiles", 10);
-  if (publishTransitions_)
+  if (loop_->publishesTransitions())
     transitionPub_ = nh_.advertise<Transition>(ros::names::append(learnerNs, "transitions"), 1000);
-  if (throttle_)
+  if (loop_->throttled())
     progressSub_ = nh_.subscribe(ros::names::append(learnerNs, "progress"), 10,
                                  &AgentNode::onProgress, this, noDelay);
   weightsSrv_ = nh_.advertiseService("set_weights", &AgentNode::onSetWeights, this);
@@ -56,11 +41,17 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   // Picks up a held action when the allowance or the learner's subscription changed silently.
   retryTimer_ =
       nh_.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) { tryAct(); });
+  const rl::ActorConfig& ac = settings_.actor;
   ROS_INFO("agent_node %s: variant %s, obs %d, act %d, %s%s, warm-up %ld, weights version %lu",
-           agentId_.c_str(), rl::variantName(lc_.variant).c_str(), obsDim, actDim,
-           eval_ ? "deterministic (eval)" : (ac_.ucb ? "UCB" : "one policy sample"),
-           throttle_ ? ", throttled by the learner" : "", static_cast<long>(warmupSteps_),
-           static_cast<unsigned long>(actor_->version()));
+           agentId_.c_str(), rl::variantName(settings_.learner.variant).c_str(),
+           settings_.learner.obsDim, settings_.learner.actDim,
+           loop_->eval() ? (settings_.agent.evalCandidates ? "eval, best of L samples by selection"
+                                                           : "deterministic (eval)")
+           : ac.ucb      ? ("L candidates scored by " + rl::selectionName(ac.selection)).c_str()
+                         : "one policy sample",
+           loop_->throttled() ? ", throttled by the learner" : "",
+           static_cast<long>(loop_->eval() ? 0 : settings_.loop.warmupSteps),
+           static_cast<unsigned long>(loop_->actor().version()));
 }
 
 void AgentNode::loadInitialWeights(const std::string& checkpoint, const std::string& weightsFile) {
@@ -68,7 +59,7 @@ void AgentNode::loadInitialWeights(const std::string& checkpoint, const std::str
   if (path.empty() && !checkpoint.empty()) path = checkpoint + ".weights";
   if (path.empty()) return;
   rl::WeightSnapshot snap;
-  if (fileExists(path)) {
+  if (std::ifstream(path).good()) {
     require(rl::loadWeightsFile(path, &snap, &error), error);
   } else {
     require(!checkpoint.empty(), "weights file '" + path + "' does not exist");
@@ -77,133 +68,106 @@ void AgentNode::loadInitialWeights(const std::string& checkpoint, const std::str
     path = checkpoint;
   }
   if (snap.version == 0) snap.version = 1;  // version 0 is the initial weights; take it anyway
-  require(actor_->loadWeights(snap, &error), path + ": " + error);
+  require(loop_->actor().loadWeights(snap, &error), path + ": " + error);
   ROS_INFO("agent_node: weights version %lu from %s", static_cast<unsigned long>(snap.version),
            path.c_str());
 }
 
 void AgentNode::onObservation(const Observation::ConstPtr& msg) {
-  std::string why = checkVector("observation", msg->observation, lc_.obsDim);
-  if (why.empty()) why = checkFinite("reward", msg->reward);
-  if (!why.empty()) {
+  train::ObservationView o;
+  o.episode = msg->episode;
+  o.step = msg->step;
+  o.obs = msg->observation.data();
+  o.obsSize = msg->observation.size();
+  o.applied = msg->applied_action.data();
+  o.appliedSize = msg->applied_action.size();
+  o.reward = msg->reward;
+  o.terminal = msg->terminal;
+  o.truncated = msg->truncated;
+  std::string why;
+  const train::ObservationResult r = loop_->onObservation(o, &why);
+  if (r.refused) {
     if (obsRefusals_.count())
       ROS_WARN("agent_node %s: refusing observation episode %lu step %u: %s (%ld refused so far)",
                agentId_.c_str(), static_cast<unsigned long>(msg->episode), msg->step, why.c_str(),
                static_cast<long>(obsRefusals_.total()));
     return;
   }
-  if (haveLast_ && msg->episode == lastEpisode_ && msg->step == lastStep_) {
-    // A resent observation: answer again if we already did (the action may have been lost).
-    if (acted_) actionPub_.publish(lastActionMsg_);
-    tryAct();
-    return;
+  if (r.resent) {
+    // Answer again if we already did (the action may have been lost).
+    if (const train::ActionRecord* a = loop_->lastAction()) publishAction(*a);
   }
-  const bool applied = checkVector("", msg->applied_action, lc_.actDim).empty();
-  const bool continues = haveLast_ && (acted_ || applied) && msg->episode == lastEpisode_ &&
-                         msg->step == lastStep_ + 1;
-  if (continues) {
-    episodeReturn_ += msg->reward;
-    if (publishTransitions_) publishTransition(*msg);
-  } else if (msg->step == 0) {
-    episodeReturn_ = 0;
+  if (r.transition) {
+    const train::TransitionRecord& t = loop_->transition();
+    Transition m;
+    m.header.stamp = ros::Time::now();
+    m.agent = agentId_;
+    m.seq = t.seq;
+    m.episode = t.episode;
+    m.step = t.step;
+    m.observation = t.obs;
+    m.action = t.action;
+    m.reward = t.reward;
+    m.next_observation = t.nextObs;
+    m.terminal = t.terminal;
+    m.truncated = t.truncated;
+    m.policy_version = t.policyVersion;
+    transitionPub_.publish(m);
   }
-  if (continues && (msg->terminal || msg->truncated) && logEpisodes_)
+  if (r.episodeEnded && logEpisodes_)
     ROS_INFO("agent_node %s: episode %lu return %.2f in %u steps%s", agentId_.c_str(),
-             static_cast<unsigned long>(msg->episode), episodeReturn_, msg->step,
+             static_cast<unsigned long>(msg->episode), r.episodeReturn, msg->step,
              msg->terminal ? "" : " (time limit)");
-  haveLast_ = true;
-  lastEpisode_ = msg->episode;
-  lastStep_ = msg->step;
-  lastObs_ = msg->observation;
-  acted_ = false;
-  // The episode's last observation needs no action: the simulator resets by itself.
-  pending_ = !(msg->terminal || msg->truncated);
   tryAct();
-}
-
-void AgentNode::publishTransition(const Observation& next) {
-  Transition t;
-  t.header.stamp = ros::Time::now();
-  t.agent = agentId_;
-  t.seq = static_cast<uint64_t>(++seq_);
-  t.episode = next.episode;
-  t.step = next.step;
-  t.observation = lastObs_;
-  // The simulator says which action it applied (in realtime mode it may not be ours).
-  t.action =
-      checkVector("", next.applied_action, lc_.actDim).empty() ? next.applied_action : lastAction_;
-  t.reward = next.reward;
-  t.next_observation = next.observation;
-  t.terminal = next.terminal;
-  t.truncated = next.truncated;
-  t.policy_version = lastActionMsg_.policy_version;
-  transitionPub_.publish(t);
 }
 
 void AgentNode::onProgress(const Progress::ConstPtr& msg) {
-  progress_ = *msg;
-  haveProgress_ = true;
-  // A learner that does not list us has not heard from us (it just started, or was relaunched and
-  // lost what was in flight): nothing of ours is then on its way to it.
-  listed_ = false;
+  train::LearnerProgress p;
+  p.updates = msg->updates;
+  p.transitions = msg->transitions;
+  p.allowed = msg->allowed_transitions;
   for (size_t i = 0; i < msg->agents.size() && i < msg->last_seq.size(); ++i) {
     if (msg->agents[i] == agentId_) {
-      lastAckSeq_ = static_cast<int64_t>(msg->last_seq[i]);
-      listed_ = true;
+      p.listed = true;
+      p.lastSeq = msg->last_seq[i];
     }
   }
+  loop_->onProgress(p);
   tryAct();
 }
 
-bool AgentNode::mayProceed() const {
-  if (!throttle_) return true;
-  if (!haveProgress_) return false;  // wait for the learner before collecting anything
-  // A transition published before the learner's subscription connects would be lost for good.
-  if (publishTransitions_ && transitionPub_.getNumSubscribers() == 0) return false;
-  // Transitions on their way to the learner count against the allowance too.
-  const int64_t inFlight = listed_ ? std::max<int64_t>(0, seq_ - lastAckSeq_) : 0;
-  return static_cast<int64_t>(progress_.transitions) + inFlight <
-         static_cast<int64_t>(progress_.allowed_transitions);
+void AgentNode::tryAct() {
+  const bool listening = !loop_->publishesTransitions() || transitionPub_.getNumSubscribers() > 0;
+  if (const train::ActionRecord* a = loop_->act(listening)) publishAction(*a);
 }
 
-void AgentNode::tryAct() {
-  if (!pending_ || !mayProceed()) return;
-  pending_ = false;
-  const rl::Decision& d =
-      eval_ ? actor_->actDeterministic(lastObs_.data()) : actor_->act(lastObs_.data(), rng_);
-  const bool random = seq_ < warmupSteps_;
-  Action& a = lastActionMsg_;
-  a.header.stamp = ros::Time::now();
-  a.episode = lastEpisode_;
-  a.step = lastStep_;
-  a.policy_version = actor_->version();
-  a.random = random;
-  if (random) {
-    a.action.resize(lc_.actDim);
-    for (auto& x : a.action) x = static_cast<float>(rng_.uniform(-1.0, 1.0));
-  } else {
-    a.action.assign(d.action(), d.action() + lc_.actDim);
-  }
-  lastAction_ = a.action;
-  acted_ = true;
-  actionPub_.publish(a);
-
-  summary_.header.stamp = a.header.stamp;
-  summary_.episode = lastEpisode_;
-  summary_.step = lastStep_;
-  summary_.policy_version = a.policy_version;
-  summary_.ucb = !eval_ && ac_.ucb;
-  summary_.random = random;
-  decisionToSummary(d, ac_.lambda, &summary_);
-  summaryPub_.publish(summary_);
+void AgentNode::publishAction(const train::ActionRecord& a) {
+  Action m;
+  m.header.stamp = ros::Time::now();
+  m.episode = a.episode;
+  m.step = a.step;
+  m.policy_version = a.policyVersion;
+  m.random = a.random;
+  m.action = a.action;
+  actionPub_.publish(m);
+  if (summaryPub_.getNumSubscribers() == 0) return;
+  QuantileSummary s;
+  s.header.stamp = m.header.stamp;
+  s.episode = a.episode;
+  s.step = a.step;
+  s.policy_version = a.policyVersion;
+  s.random = a.random;
+  decisionToSummary(*a.decision, &s);
+  summaryPub_.publish(s);
 }
 
 bool AgentNode::onSetWeights(SetWeights::Request& req, SetWeights::Response& res) {
   rl::WeightSnapshot snap;
   std::string why;
-  res.accepted = requestToSnapshot(req, &snap, &why) && actor_->loadWeights(snap, &why);
+  rl::Actor& actor = loop_->actor();
+  res.accepted = requestToSnapshot(req, &snap, &why) && actor.loadWeights(snap, &why);
   res.reason = res.accepted ? "" : why;
-  res.version = actor_->version();
+  res.version = actor.version();
   if (!res.accepted && weightRefusals_.count())
     ROS_WARN("agent_node %s: refusing weights version %lu: %s (%ld refused so far)",
              agentId_.c_str(), static_cast<unsigned long>(req.version), why.c_str(),

@@ -6,28 +6,6 @@
 namespace e2dc {
 namespace nodes {
 
-std::string checkVector(const char* what, const std::vector<float>& v, size_t expected) {
-  std::ostringstream s;
-  if (v.size() != expected) {
-    s << what << " has " << v.size() << " values, expected " << expected;
-    return s.str();
-  }
-  for (size_t i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(v[i])) {
-      s << what << "[" << i << "] is " << v[i] << " (not finite)";
-      return s.str();
-    }
-  }
-  return "";
-}
-
-std::string checkFinite(const char* what, double x) {
-  if (std::isfinite(x)) return "";
-  std::ostringstream s;
-  s << what << " is " << x << " (not finite)";
-  return s.str();
-}
-
 void snapshotToRequest(const rl::WeightSnapshot& snap, SetWeights::Request* req) {
   req->version = snap.version;
   const size_t n = snap.layout.size();
@@ -66,16 +44,19 @@ bool requestToSnapshot(const SetWeights::Request& req, rl::WeightSnapshot* snap,
   return true;
 }
 
-void decisionToSummary(const rl::Decision& d, double lambda, QuantileSummary* msg) {
+void decisionToSummary(const rl::Decision& d, QuantileSummary* msg) {
   msg->candidates = static_cast<uint32_t>(d.candidates);
   msg->action_dim = static_cast<uint32_t>(d.actDim);
-  msg->num_quantiles = static_cast<uint32_t>(d.quantiles);
+  msg->summary_quantiles = static_cast<uint32_t>(d.quantiles);
   msg->chosen = static_cast<uint32_t>(d.chosen);
-  msg->ucb_lambda = static_cast<float>(lambda);
-  msg->actions = d.actions;
-  msg->mean = d.mean;
-  msg->std = d.stdDev;
-  msg->score = d.score;
+  msg->rule = rl::ruleName(d.rule);
+  msg->lambda = static_cast<float>(d.lambda);
+  msg->risk_level = static_cast<float>(d.riskLevel);
+  const size_t L = static_cast<size_t>(d.candidates);
+  msg->actions.assign(d.actions.begin(), d.actions.begin() + L * d.actDim);
+  msg->mean.assign(d.mean.begin(), d.mean.begin() + L);
+  msg->std.assign(d.stdDev.begin(), d.stdDev.begin() + L);
+  msg->score.assign(d.score.begin(), d.score.begin() + L);
   if (d.quantiles > 0) {
     msg->fractions = d.fractions;
     msg->values.assign(d.values.begin(),

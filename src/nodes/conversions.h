@@ -9,13 +9,15 @@
 #include "e2dc/SetWeights.h"
 #include "e2dc/rl/actor.h"
 #include "e2dc/rl/weight_snapshot.h"
+#include "e2dc/util/check_values.h"
 
 namespace e2dc {
 namespace nodes {
 
 // "" when v has `expected` finite values; else why not, naming `what` and the first bad index.
-std::string checkVector(const char* what, const std::vector<float>& v, size_t expected);
-std::string checkFinite(const char* what, double x);
+inline std::string checkVector(const char* what, const std::vector<float>& v, size_t expected) {
+  return checkValues(what, v.data(), v.size(), expected);
+}
 
 void snapshotToRequest(const rl::WeightSnapshot& snap, SetWeights::Request* req);
 // Refuses a request whose layout arrays disagree in length; the layout itself is the actor's to
@@ -24,7 +26,7 @@ bool requestToSnapshot(const SetWeights::Request& req, rl::WeightSnapshot* snap,
                        std::string* error);
 
 // Fills everything of the summary that the decision holds (not the header, episode, step, flags).
-void decisionToSummary(const rl::Decision& d, double lambda, QuantileSummary* msg);
+void decisionToSummary(const rl::Decision& d, QuantileSummary* msg);
 
 }  // namespace nodes
 }  // namespace e2dc

@@ -1,6 +1,7 @@
-// Parameter loading shared by the nodes: ROS parameters of any scalar type read as the strings the
-// core's option table parses, so a key means the same in config/*.yaml, the trainer and here.
-// Every function fills *error naming the bad key and value; the node refuses to start with it.
+// The nodes' private ROS parameters, read through the core's settings table (train/settings.h):
+// each parameter's XmlRpc value goes to the table typed (no round trip through text), so a key
+// means the same in config/*.yaml, e2dc_train's flags and here. Every message names the
+// parameter; a node refuses to start with it.
 #pragma once
 
 #include <ros/ros.h>
@@ -10,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "e2dc/rl/config.h"
+#include "e2dc/train/settings.h"
 
 namespace e2dc {
 namespace nodes {
@@ -20,33 +21,15 @@ inline void require(bool ok, const std::string& error) {
   if (!ok) throw std::runtime_error(error);
 }
 
-// The value of a private parameter as text (ints, doubles, bools and strings). False if absent.
-bool paramText(const ros::NodeHandle& pnh, const std::string& key, std::string* out);
+// Reads every private parameter of the node: a key of the table is applied (the variant's defaults
+// first), another program's key is ignored, a key of no program is logged as unknown. Then the
+// observation and action sizes (the task registry's; the MJCF's when `model` is set) and one
+// validate() for `program`.
+bool loadSettings(const ros::NodeHandle& pnh, unsigned program, train::Settings* out,
+                  std::string* error);
 
-// Fills the learner and actor configuration from private parameters: "variant" first (it sets the
-// variant's defaults), then every other key of rl::listOptions that is set; then validates.
-// obsDim/actDim come from dims(). The actor keys are checked too.
-bool loadRlConfig(const ros::NodeHandle& pnh, int obsDim, int actDim, rl::LearnerConfig* learner,
-                  rl::ActorConfig* actor, std::string* error);
-
-// The core task: the `task` parameter, or when only `model` (an MJCF path) is set, the model
-// file's name without .xml (models/hopper.xml -> hopper); cartpole when neither is set.
-std::string taskName(const ros::NodeHandle& pnh);
-
-// Observation and action sizes: the `obs_dim` / `act_dim` parameters when set (> 0), else those of
-// the core task named by `task` (default cartpole) with the optional MJCF `model`.
-bool loadDims(const ros::NodeHandle& pnh, int* obsDim, int* actDim, std::string* error);
-
-// Typed parameters with a default and a range; false with *error for a wrong type or range.
-bool getInt(const ros::NodeHandle& pnh, const std::string& key, int64_t def, int64_t lo, int64_t hi,
-            int64_t* out, std::string* error);
-bool getDouble(const ros::NodeHandle& pnh, const std::string& key, double def, double lo, double hi,
-               double* out, std::string* error);
-bool getBool(const ros::NodeHandle& pnh, const std::string& key, bool def, bool* out,
-             std::string* error);
-std::string getString(const ros::NodeHandle& pnh, const std::string& key, const std::string& def);
-// A list of strings (a YAML list, or one string of space/comma separated names).
-std::vector<std::string> getStringList(const ros::NodeHandle& pnh, const std::string& key);
+// A list of names given as one string of space or comma separated names.
+std::vector<std::string> splitNames(const std::string& s);
 
 // Rate limit for refusal warnings: the first `full` are logged, then one in every `every`.
 class RefusalLog {

@@ -11,28 +11,24 @@ namespace nodes {
 
 SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   std::string error;
-  const std::string task = taskName(pnh_);
-  task_ = sim::makeTask(task, getString(pnh_, "model", ""), &error);
-  require(task_ != nullptr, pnh_.resolveName("task") + " = '" + task + "': " + error);
-
-  const std::string mode = getString(pnh_, "mode", "lockstep");
-  require(mode == "lockstep" || mode == "realtime",
-          pnh_.resolveName("mode") + " = '" + mode + "' is not lockstep or realtime");
-  lockstep_ = mode == "lockstep";
-  int64_t seed = 0;
-  double factor = 1.0;
-  require(getInt(pnh_, "seed", 0, 0, INT64_MAX, &seed, &error), error);
-  require(getDouble(pnh_, "realtime_factor", 1.0, 1e-3, 1e3, &factor, &error), error);
-  require(getDouble(pnh_, "resend_period", 1.0, 0.0, 3600.0, &resendPeriod_, &error), error);
-  require(getDouble(pnh_, "tf_period", 0.02, 0.0, 3600.0, &tfPeriod_, &error), error);
-  rng_.reseed(static_cast<uint64_t>(seed));
+  train::Settings settings;
+  require(loadSettings(pnh_, train::kSimNode, &settings, &error), error);
+  task_ = sim::makeTask(settings.task.task, settings.task.model, &error);
+  require(task_ != nullptr, pnh_.resolveName("task") + " = '" + settings.task.task + "': " + error);
+  const train::SimSettings& sim = settings.sim;
+  lockstep_ = sim.mode == train::SimMode::kLockstep;
+  const std::string mode = lockstep_ ? "lockstep" : "realtime";
+  const double factor = sim.realtimeFactor;
+  resendPeriod_ = sim.resendPeriod;
+  tfPeriod_ = sim.tfPeriod;
+  rng_.reseed(settings.learner.seed);
 
   // Frames: <world_frame> -> <base_frame>; the default base frame carries the namespace so that
   // several simulators can share one tf tree.
-  worldFrame_ = getString(pnh_, "world_frame", "world");
+  worldFrame_ = sim.worldFrame;
   std::string ns = ros::this_node::getNamespace();
   while (!ns.empty() && ns.front() == '/') ns.erase(ns.begin());
-  baseFrame_ = getString(pnh_, "base_frame", (ns.empty() ? "" : ns + "/") + "base");
+  baseFrame_ = sim.baseFrame.empty() ? (ns.empty() ? "" : ns + "/") + "base" : sim.baseFrame;
 
   const sim::TaskSpec& spec = task_->spec();
   obs_.resize(spec.obsDim);

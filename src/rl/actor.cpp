@@ -15,14 +15,11 @@ Actor::Actor(const LearnerConfig& learner, const ActorConfig& actor)
       actorConfig_(actor),
       obs_(learner.obsDim),
       act_(learner.actDim),
-      L_(actor.ucb ? actor.candidates : 1),
+      L_(actor.candidates),
       N_(isDistributional(learner.variant) ? actor.numQuantiles : 1) {
   std::string error;
-  if (!validate(learner, &error) || !validate(actor, &error))
+  if (!validate(learner, actor, &error))
     throw std::invalid_argument("actor configuration: " + error);
-  if (actor.ucb && !isDistributional(learner.variant))
-    throw std::invalid_argument("actor configuration: UCB needs a quantile critic, variant " +
-                                variantName(learner.variant) + " has none");
   policy_ = std::make_unique<GaussianPolicy<float>>(obs_, act_, learner.hidden, L_);
   for (int c = 0; c < 2; ++c) {
     if (isDistributional(learner.variant)) {
@@ -58,23 +55,44 @@ Actor::Actor(const LearnerConfig& learner, const ActorConfig& actor)
   z1_.resize(static_cast<size_t>(L_) * N_);
   z2_.resize(static_cast<size_t>(L_) * N_);
   for (int c = 0; c < 2; ++c) {
-    emb_[c].resize(static_cast<size_t>(N_) * learner.hidden);
-    if (actor.fractions == UcbFractions::kSampled)
-      drawnEmb_[c].resize(static_cast<size_t>(N_) * learner.hidden);
+    const size_t width = static_cast<size_t>(critic_[c]->embeddingWidth());
+    emb_[c].resize(static_cast<size_t>(N_) * width);
+    if (actor.fractions == UcbFractions::kSampled) drawnEmb_[c].resize(N_ * width);
   }
   embedFixedFractions();
 }
 
-QuantileCritic<float>* Actor::quantileCritic(int c) {
-  return isDistributional(learnerConfig_.variant)
-             ? static_cast<QuantileCritic<float>*>(critic_[c].get())
-             : nullptr;
+const char* ruleName(Rule r) {
+  switch (r) {
+    case Rule::kUcb:
+      return "ucb";
+    case Rule::kMean:
+      return "mean";
+    case Rule::kCvar:
+      return "cvar";
+    case Rule::kSample:
+      return "sample";
+    case Rule::kDeterministic:
+      return "deterministic";
+  }
+  return "?";
 }
 
 void Actor::embedFixedFractions() {
   for (int c = 0; c < 2; ++c)
-    if (QuantileCritic<float>* q = quantileCritic(c))
-      q->embedFractions(fixedFractions_.data(), N_, emb_[c].data());
+    critic_[c]->embedFractions(fixedFractions_.data(), N_, emb_[c].data());
+}
+
+bool Actor::setSelection(bool ucb, Selection selection, double lambda, double riskLevel,
+                         std::string* error) {
+  ActorConfig next = actorConfig_;
+  next.ucb = ucb;
+  next.selection = selection;
+  next.lambda = lambda;
+  next.riskLevel = riskLevel;
+  if (!validate(learnerConfig_, next, error)) return false;
+  actorConfig_ = next;
+  return true;
 }
 
 Actor::~Actor() = default;
@@ -112,19 +130,15 @@ void Actor::syncFrom(const Learner<float>& learner) {
   embedFixedFractions();
 }
 
-void Actor::summarize(int L, const AlignedVector<float>* embedding) {
+void Actor::summarize(int L, Rule rule, const AlignedVector<float>* embedding) {
   for (int l = 0; l < L; ++l)
     std::copy(decision_.actions.data() + static_cast<size_t>(l) * act_,
               decision_.actions.data() + static_cast<size_t>(l + 1) * act_,
               sa_.data() + static_cast<size_t>(l) * (obs_ + act_) + obs_);
-  if (isDistributional(learnerConfig_.variant)) {
-    for (int c = 0; c < 2; ++c)
-      quantileCritic(c)->forwardWithEmbedding(sa_.data(), embedding[c].data(), L, N_,
-                                              c == 0 ? z1_.data() : z2_.data());
-  } else {
-    critic_[0]->forward(sa_.data(), nullptr, L, 1, z1_.data());
-    critic_[1]->forward(sa_.data(), nullptr, L, 1, z2_.data());
-  }
+  const int nFrac = critic_[0]->isQuantile() ? N_ : 1;
+  for (int c = 0; c < 2; ++c)
+    critic_[c]->forwardWithEmbedding(sa_.data(), embedding[c].data(), L, nFrac,
+                                     c == 0 ? z1_.data() : z2_.data());
   const size_t n = static_cast<size_t>(L) * N_;
   for (size_t i = 0; i < n; ++i) decision_.values[i] = std::min(z1_[i], z2_[i]);
   // An IQN critic need not be monotone in tau; sorting each candidate's values is the monotone
@@ -132,39 +146,59 @@ void Actor::summarize(int L, const AlignedVector<float>* embedding) {
   for (int l = 0; l < L; ++l)
     std::sort(decision_.values.begin() + static_cast<size_t>(l) * N_,
               decision_.values.begin() + static_cast<size_t>(l + 1) * N_);
-  const double lambda = actorConfig_.ucb ? actorConfig_.lambda : 0.0;
+  const Selection scoring = rule == Rule::kMean   ? Selection::kMean
+                            : rule == Rule::kCvar ? Selection::kCvar
+                            : rule == Rule::kUcb  ? Selection::kUcb
+                                                  : Selection::kMean;
+  decision_.rule = rule;
+  decision_.lambda = rule == Rule::kUcb ? actorConfig_.lambda : 0.0;
+  decision_.riskLevel = rule == Rule::kCvar ? actorConfig_.riskLevel : 0.0;
   decision_.candidates = L;
-  decision_.chosen = selectUcb(decision_.values.data(), L, N_, lambda, decision_.mean.data(),
-                               decision_.stdDev.data(), decision_.score.data());
+  decision_.chosen = selectCandidate(scoring, decision_.values.data(), L, N_, decision_.lambda,
+                                     actorConfig_.riskLevel, decision_.mean.data(),
+                                     decision_.stdDev.data(), decision_.score.data());
 }
 
-const Decision& Actor::act(const float* obs, Rng& rng) {
-  for (int l = 0; l < L_; ++l) {
+const Decision& Actor::decide(const float* obs, Rng& rng, bool candidates, bool drawFractions) {
+  const int L = candidates ? L_ : 1;
+  for (int l = 0; l < L; ++l) {
     std::copy(obs, obs + obs_, obsRep_.data() + static_cast<size_t>(l) * obs_);
     std::copy(obs, obs + obs_, sa_.data() + static_cast<size_t>(l) * (obs_ + act_));
   }
-  for (auto& e : eps_) e = static_cast<float>(rng.normal());
-  policy_->sample(obsRep_.data(), eps_.data(), L_, decision_.actions.data(), logProb_.data());
-  if (actorConfig_.fractions == UcbFractions::kSampled && quantileCritic(0)) {
+  for (int i = 0; i < L * act_; ++i) eps_[i] = static_cast<float>(rng.normal());
+  policy_->sample(obsRep_.data(), eps_.data(), L, decision_.actions.data(), logProb_.data());
+  const Rule rule = !candidates                                  ? Rule::kSample
+                    : actorConfig_.selection == Selection::kMean ? Rule::kMean
+                    : actorConfig_.selection == Selection::kCvar ? Rule::kCvar
+                                                                 : Rule::kUcb;
+  if (drawFractions && critic_[0]->isQuantile()) {
     // Fresh fractions tau ~ U(0, 1) for this decision; sorted, so that the sorted values line up
     // with them as a quantile function. Mean and std are the plain sample ones.
     for (float& t : decision_.fractions) t = static_cast<float>(rng.uniform(0.0, 1.0));
     std::sort(decision_.fractions.begin(), decision_.fractions.end());
     for (int c = 0; c < 2; ++c)
-      quantileCritic(c)->embedFractions(decision_.fractions.data(), N_, drawnEmb_[c].data());
-    summarize(L_, drawnEmb_);
+      critic_[c]->embedFractions(decision_.fractions.data(), N_, drawnEmb_[c].data());
+    summarize(L, rule, drawnEmb_);
   } else {
-    summarize(L_, emb_);
+    std::copy(fixedFractions_.begin(), fixedFractions_.end(), decision_.fractions.begin());
+    summarize(L, rule, emb_);
   }
   return decision_;
+}
+
+const Decision& Actor::act(const float* obs, Rng& rng) {
+  return decide(obs, rng, actorConfig_.ucb, actorConfig_.fractions == UcbFractions::kSampled);
+}
+
+const Decision& Actor::actCandidates(const float* obs, Rng& rng) {
+  return decide(obs, rng, true, false);
 }
 
 const Decision& Actor::actDeterministic(const float* obs) {
   std::copy(obs, obs + obs_, sa_.data());
   policy_->deterministic(obs, 1, decision_.actions.data());
-  if (actorConfig_.fractions == UcbFractions::kSampled)
-    std::copy(fixedFractions_.begin(), fixedFractions_.end(), decision_.fractions.begin());
-  summarize(1, emb_);
+  std::copy(fixedFractions_.begin(), fixedFractions_.end(), decision_.fractions.begin());
+  summarize(1, Rule::kDeterministic, emb_);
   return decision_;
 }
 

@@ -29,8 +29,8 @@ std::vector<char> encodeCheckpoint(const Learner<float>& learner, const ReplayBu
   return encodeContainer(kCheckpoint, p.data(), p.size());
 }
 
-bool decodeCheckpoint(const char* data, size_t size, Learner<float>* learner,
-                      ReplayBuffer* replay, std::vector<char>* extra, std::string* error) {
+bool decodeCheckpoint(const char* data, size_t size, Learner<float>* learner, ReplayBuffer* replay,
+                      std::vector<char>* extra, std::string* error) {
   const char* payload = nullptr;
   size_t have = 0;
   if (!decodeContainer(kCheckpoint, data, size, &payload, &have, error)) return false;

@@ -25,6 +25,8 @@ const Named<TemperatureLoss> kTemperatureLosses[] = {{TemperatureLoss::kDsac, "d
                                                      {TemperatureLoss::kSac, "sac"}};
 const Named<UcbFractions> kUcbFractions[] = {{UcbFractions::kFixed, "fixed"},
                                              {UcbFractions::kSampled, "sampled"}};
+const Named<Selection> kSelections[] = {
+    {Selection::kUcb, "ucb"}, {Selection::kMean, "mean"}, {Selection::kCvar, "cvar"}};
 const Named<nn::Precision> kPrecisions[] = {{nn::Precision::kFloat, "float"},
                                             {nn::Precision::kBfloat16, "bfloat16"}};
 
@@ -76,6 +78,13 @@ bool parsePrecision(const std::string& name, nn::Precision* out) {
 }
 std::string precisionName(nn::Precision p) {
   return nameOf(kPrecisions, p);
+}
+
+bool parseSelection(const std::string& name, Selection* out) {
+  return parseNamed(kSelections, name, out);
+}
+std::string selectionName(Selection s) {
+  return nameOf(kSelections, s);
 }
 
 void applyVariant(Variant v, LearnerConfig* learner, ActorConfig* actor) {
@@ -136,20 +145,6 @@ bool validate(const LearnerConfig& c, std::string* error) {
     return fail(error, bad("target_actions", c.targetActions, "must be > 0"));
   if (c.variant == Variant::kSac && c.targetQuantiles != 1)
     return fail(error, bad("target_quantiles", c.targetQuantiles, "must be 1 for variant sac"));
-  if (!(c.gamma >= 0 && c.gamma <= 1))
-    return fail(error, bad("gamma", c.gamma, "must be in [0, 1]"));
-  if (!(c.softTau > 0 && c.softTau <= 1))
-    return fail(error, bad("soft_tau", c.softTau, "must be in (0, 1]"));
-  if (!(c.policyLr > 0)) return fail(error, bad("policy_lr", c.policyLr, "must be > 0"));
-  if (!(c.criticLr > 0)) return fail(error, bad("critic_lr", c.criticLr, "must be > 0"));
-  if (!(c.alphaLr > 0)) return fail(error, bad("alpha_lr", c.alphaLr, "must be > 0"));
-  if (!(c.alpha > 0) || !std::isfinite(c.alpha))
-    return fail(error, bad("alpha", c.alpha, "must be finite and > 0"));
-  if (!(c.initialAlpha > 0) || !std::isfinite(c.initialAlpha))
-    return fail(error, bad("initial_alpha", c.initialAlpha, "must be finite and > 0"));
-  if (!std::isnan(c.targetEntropy) && !std::isfinite(c.targetEntropy))
-    return fail(error, bad("target_entropy", c.targetEntropy, "must be finite (or unset)"));
-  if (!(c.huberKappa > 0)) return fail(error, bad("huber_kappa", c.huberKappa, "must be > 0"));
   if (c.threads < 0) return fail(error, bad("threads", c.threads, "must be >= 1 (or 0/auto)"));
   return true;
 }
@@ -157,8 +152,23 @@ bool validate(const LearnerConfig& c, std::string* error) {
 bool validate(const ActorConfig& c, std::string* error) {
   if (c.candidates < 1) return fail(error, bad("ucb_candidates", c.candidates, "must be >= 1"));
   if (!std::isfinite(c.lambda)) return fail(error, bad("ucb_lambda", c.lambda, "must be finite"));
+  if (!(c.riskLevel > 0 && c.riskLevel <= 1))
+    return fail(error, bad("risk_level", c.riskLevel, "must be in (0, 1]"));
   if (c.numQuantiles < 1)
     return fail(error, bad("summary_quantiles", c.numQuantiles, "must be >= 1"));
+  return true;
+}
+
+bool needsQuantiles(const ActorConfig& c) {
+  return c.ucb && c.selection != Selection::kMean;
+}
+
+bool validate(const LearnerConfig& learner, const ActorConfig& actor, std::string* error) {
+  if (!validate(learner, error) || !validate(actor, error)) return false;
+  if (needsQuantiles(actor) && !isDistributional(learner.variant))
+    return fail(error, "ucb with selection " + selectionName(actor.selection) +
+                           " needs a quantile critic; variant " + variantName(learner.variant) +
+                           " has none (use selection: mean or ucb: false)");
   return true;
 }
 

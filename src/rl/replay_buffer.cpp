@@ -1,5 +1,7 @@
 #include "e2dc/rl/replay_buffer.h"
 
+#include "e2dc/util/check_values.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -23,24 +25,11 @@ ReplayBuffer::ReplayBuffer(int obsDim, int actDim, int64_t capacity)
 }
 
 static bool checkVector(const char* what, const float* v, int len, int want, std::string* error) {
-  if (len != want) {
-    if (error) {
-      *error = std::string(what) + " has " + std::to_string(len) + " values, expected " +
-               std::to_string(want);
-    }
-    return false;
-  }
-  for (int i = 0; i < len; ++i) {
-    if (!std::isfinite(v[i])) {
-      if (error) {
-        std::ostringstream s;
-        s << what << "[" << i << "] is " << v[i] << " (not finite)";
-        *error = s.str();
-      }
-      return false;
-    }
-  }
-  return true;
+  const std::string why =
+      checkValues(what, v, static_cast<size_t>(std::max(len, 0)), static_cast<size_t>(want));
+  if (why.empty() && len >= 0) return true;
+  if (error) *error = why.empty() ? std::string(what) + " has a negative size" : why;
+  return false;
 }
 
 bool ReplayBuffer::add(const float* obs, int obsLen, const float* action, int actLen, float reward,
@@ -48,12 +37,9 @@ bool ReplayBuffer::add(const float* obs, int obsLen, const float* action, int ac
   if (!checkVector("observation", obs, obsLen, obsDim_, error)) return false;
   if (!checkVector("action", action, actLen, actDim_, error)) return false;
   if (!checkVector("next observation", nextObs, nextObsLen, obsDim_, error)) return false;
-  if (!std::isfinite(reward)) {
-    if (error) {
-      std::ostringstream s;
-      s << "reward is " << reward << " (not finite)";
-      *error = s.str();
-    }
+  const std::string badReward = checkFinite("reward", reward);
+  if (!badReward.empty()) {
+    if (error) *error = badReward;
     return false;
   }
   const size_t i = static_cast<size_t>(head_);

@@ -23,6 +23,7 @@ using Factory = std::function<std::unique_ptr<Task>(MjModelPtr, std::string*)>;
 struct Entry {
   const char* name;
   const char* modelFile;
+  int obsDim, actDim;  // of the task's own model (task_registry_test checks them against it)
   Factory make;
 };
 
@@ -41,21 +42,31 @@ Factory antFactory(bool contactForces) {
 
 const std::vector<Entry>& registry() {
   static const std::vector<Entry> entries = {
-      {"cartpole", "cartpole.xml", factory<CartPoleTask>()},
-      {"halfcheetah", "halfcheetah.xml", factory<HalfCheetahTask>()},
-      {"hopper", "hopper.xml", factory<HopperTask>()},
-      {"walker2d", "walker2d.xml", factory<Walker2dTask>()},
-      {"ant", "ant.xml", antFactory(false)},
+      {"cartpole", "cartpole.xml", 4, 1, factory<CartPoleTask>()},
+      {"halfcheetah", "halfcheetah.xml", 17, 6, factory<HalfCheetahTask>()},
+      {"hopper", "hopper.xml", 11, 3, factory<HopperTask>()},
+      {"walker2d", "walker2d.xml", 17, 6, factory<Walker2dTask>()},
+      {"ant", "ant.xml", 27, 8, antFactory(false)},
       // The ant with the 111-value observation (clipped contact forces) and the contact cost.
-      {"ant_contact", "ant.xml", antFactory(true)},
-      {"humanoid", "humanoid.xml", factory<HumanoidTask>()},
-      {"humanoidstandup", "humanoidstandup.xml", factory<HumanoidStandupTask>()},
-      {"swimmer", "swimmer.xml", factory<SwimmerTask>()},
+      {"ant_contact", "ant.xml", 111, 8, antFactory(true)},
+      {"humanoid", "humanoid.xml", 376, 17, factory<HumanoidTask>()},
+      {"humanoidstandup", "humanoidstandup.xml", 376, 17, factory<HumanoidStandupTask>()},
+      {"swimmer", "swimmer.xml", 8, 2, factory<SwimmerTask>()},
   };
   return entries;
 }
 
 }  // namespace
+
+bool taskDims(const std::string& name, int* obsDim, int* actDim) {
+  for (const auto& e : registry()) {
+    if (name != e.name) continue;
+    *obsDim = e.obsDim;
+    *actDim = e.actDim;
+    return true;
+  }
+  return false;
+}
 
 std::string modelDirectory() {
   const char* env = std::getenv("E2DC_MODEL_DIR");

@@ -10,8 +10,8 @@
 #include <cstring>
 #include <string>
 
-#include "e2dc/rl/options.h"
 #include "e2dc/train/dist_match.h"
+#include "e2dc/train/settings.h"
 #include "e2dc/util/flat_yaml.h"
 
 namespace {
@@ -60,12 +60,8 @@ int main(int argc, char** argv) {
   std::string script = std::string(E2DC_MODEL_DIR) + "/../scripts/plot_dist_match.py";
   std::string python = "/usr/bin/python3";
   std::string error;
-  // Apply --variant before everything else so that explicit flags override its defaults.
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::strcmp(argv[i], "--variant") == 0 &&
-        !e2dc::train::setTrainerOption("variant", argv[i + 1], &config, &error))
-      return fail(error, 2);
-  }
+  // The tool's own flags here; every other one goes to the settings table (variant first).
+  e2dc::train::SettingsBuilder settings(e2dc::train::kTrainer);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {
@@ -107,13 +103,14 @@ int main(int argc, char** argv) {
                                              : opt.threads;
       dst = static_cast<int>(n);
     } else if (key == "config") {
-      ok = e2dc::train::loadTrainerConfigFile(value, &config, &error);
+      ok = settings.addFile(value, &error);
     } else {
-      ok = e2dc::train::setTrainerOption(key, value, &config, &error);
+      ok = settings.addText(key, value, a, &error);
     }
     if (!ok) return fail(error, 2);
   }
   if (checkpoint.empty()) return fail("--checkpoint PATH is required (see --help)", 2);
+  config = settings.build();
   opt.sampleFirstAction = firstAction == "sample";
 
   auto trainer = e2dc::train::loadTrainedCheckpoint(config, checkpoint, &error);
@@ -122,7 +119,7 @@ int main(int argc, char** argv) {
   std::printf(
       "e2dc_dist_match: task %s, variant %s, checkpoint %s (%lld updates), gamma %g, start_seed "
       "%llu, first action %s, %d rollouts\n",
-      c.task.c_str(), e2dc::rl::variantName(c.learner.variant).c_str(), checkpoint.c_str(),
+      c.task.task.c_str(), e2dc::rl::variantName(c.learner.variant).c_str(), checkpoint.c_str(),
       static_cast<long long>(trainer->learner().updates()), c.learner.gamma,
       static_cast<unsigned long long>(opt.startSeed), firstAction.c_str(), opt.rollouts);
   std::fflush(stdout);
@@ -151,7 +148,7 @@ int main(int argc, char** argv) {
   std::snprintf(desc, sizeof(desc),
                 "task=%s variant=%s checkpoint=%s start_seed=%llu first_action=%s "
                 "rollout_seed=%llu soft=%d",
-                c.task.c_str(), e2dc::rl::variantName(c.learner.variant).c_str(),
+                c.task.task.c_str(), e2dc::rl::variantName(c.learner.variant).c_str(),
                 checkpoint.c_str(), static_cast<unsigned long long>(opt.startSeed),
                 firstAction.c_str(), static_cast<unsigned long long>(opt.seed), opt.soft ? 1 : 0);
   std::string csvPath = csv;

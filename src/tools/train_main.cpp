@@ -1,11 +1,12 @@
 // e2dc_train: the single-process trainer. Every setting is a flag `--key value` (the keys of
-// config/*.yaml); `--config FILE` applies a YAML file first, in the order given.
+// config/*.yaml and of train/settings.h's table); `--config FILE` applies a YAML file, in order.
+// `--settings-markdown` prints the table of every program's settings (the README's).
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
 
-#include "e2dc/rl/options.h"
+#include "e2dc/train/settings.h"
 #include "e2dc/train/trainer.h"
 #include "e2dc/util/threads.h"
 
@@ -14,44 +15,35 @@ using e2dc::train::Progress;
 static void usage() {
   std::printf(
       "usage: e2dc_train [--config FILE]... [--KEY VALUE]...\n"
-      "  trainer keys: task model steps warmup_steps updates_per_step eval_every eval_episodes\n"
-      "                replay_capacity log_every csv checkpoint checkpoint_every resume "
-      "stop_return\n"
-      "  learner/actor keys (defaults shown for variant e2dc):\n");
-  e2dc::train::TrainerConfig c;
-  for (const auto& kv : e2dc::rl::listOptions(c.learner, c.actor))
-    std::printf("    %-18s %s\n", kv.first.c_str(), kv.second.c_str());
+      "  Files and flags apply in order, except that the variant's defaults come first whatever\n"
+      "  its position. The settings e2dc_train reads (the README's table lists every "
+      "program's):\n\n");
+  for (const auto& i : e2dc::train::settingsTable()) {
+    if (!(i.programs & e2dc::train::kTrainer)) continue;
+    std::string kind = i.type + (i.unit.empty() ? "" : ", " + i.unit);
+    if (!i.range.empty()) kind += ", " + i.range;
+    std::printf("  --%-24s %s\n  %-26s (%s; default %s)\n", i.key.c_str(), i.doc.c_str(), "",
+                kind.c_str(), i.defaultValue.empty() ? "''" : i.defaultValue.c_str());
+  }
 }
 
 int main(int argc, char** argv) {
-  e2dc::train::TrainerConfig config;
   std::string error;
-  // Apply --variant before everything else so that explicit flags override its defaults.
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::strcmp(argv[i], "--variant") == 0 &&
-        !e2dc::train::setTrainerOption("variant", argv[i + 1], &config, &error)) {
-      std::fprintf(stderr, "e2dc_train: %s\n", error.c_str());
-      return 2;
-    }
+  bool help = false;
+  if (argc == 2 && std::strcmp(argv[1], "--settings-markdown") == 0) {
+    std::printf("%s", e2dc::train::settingsMarkdown().c_str());
+    return 0;
   }
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      usage();
-      return 0;
-    }
-    if (a.rfind("--", 0) != 0 || i + 1 >= argc) {
-      std::fprintf(stderr, "e2dc_train: expected '--key value', got '%s' (see --help)\n", argv[i]);
-      return 2;
-    }
-    const std::string key = a.substr(2), value = argv[++i];
-    bool ok = key == "config" ? e2dc::train::loadTrainerConfigFile(value, &config, &error)
-                              : e2dc::train::setTrainerOption(key, value, &config, &error);
-    if (!ok) {
-      std::fprintf(stderr, "e2dc_train: %s\n", error.c_str());
-      return 2;
-    }
+  e2dc::train::SettingsBuilder builder(e2dc::train::kTrainer);
+  if (!builder.addFlags(argc, argv, &help, &error)) {
+    std::fprintf(stderr, "e2dc_train: %s\n", error.c_str());
+    return 2;
   }
+  if (help) {
+    usage();
+    return 0;
+  }
+  const e2dc::train::TrainerConfig config = builder.build();
   auto trainer = e2dc::train::Trainer::create(config, &error);
   if (!trainer) {
     std::fprintf(stderr, "e2dc_train: %s\n", error.c_str());
@@ -61,9 +53,9 @@ int main(int argc, char** argv) {
   std::printf(
       "e2dc_train: task %s, variant %s, seed %llu, %lld steps (warm-up %lld), batch %d, "
       "hidden %d, N %d, M %d x K %d, ucb %s (L %d, lambda %g), threads %d\n",
-      c.task.c_str(), e2dc::rl::variantName(c.learner.variant).c_str(),
-      static_cast<unsigned long long>(c.learner.seed), static_cast<long long>(c.steps),
-      static_cast<long long>(c.warmupSteps), c.learner.batchSize, c.learner.hidden,
+      c.task.task.c_str(), e2dc::rl::variantName(c.learner.variant).c_str(),
+      static_cast<unsigned long long>(c.learner.seed), static_cast<long long>(c.run.steps),
+      static_cast<long long>(c.loop.warmupSteps), c.learner.batchSize, c.learner.hidden,
       c.learner.numQuantiles, c.learner.targetQuantiles, c.learner.targetActions,
       c.actor.ucb ? "on" : "off", c.actor.candidates, c.actor.lambda,
       c.learner.threads > 0 ? c.learner.threads : e2dc::hardwareThreads());
@@ -89,6 +81,6 @@ int main(int argc, char** argv) {
   if (!evals.empty())
     std::printf("final evaluation at %lld steps: %.1f +- %.1f over %d episodes\n",
                 static_cast<long long>(evals.back().steps), evals.back().mean, evals.back().stdDev,
-                c.evalEpisodes);
+                static_cast<int>(c.run.evalEpisodes));
   return 0;
 }

@@ -55,21 +55,21 @@ void summarizeMatch(DistMatchResult* m) {
 
 std::unique_ptr<Trainer> loadTrainedCheckpoint(TrainerConfig config, const std::string& path,
                                                std::string* error) {
-  config.checkpointPath = path;
-  config.resume = true;
-  config.csvPath.clear();  // create() would otherwise start that CSV afresh
-  config.logEvery = 0;
+  config.loop.checkpoint = path;
+  config.loop.resume = true;
+  config.run.csv.clear();  // create() would otherwise start that CSV afresh
+  config.run.logEvery = 0;
   // The replay buffer is loaded only to check the file: size it by the most transitions the file
   // can hold (each is 2 obs + act + reward + terminal floats), not by replay_capacity, so that a
   // large task's checkpoint does not allocate a buffer of a million transitions.
   std::string why;
-  auto task = sim::makeTask(config.task, config.model, &why);
+  auto task = sim::makeTask(config.task.task, config.task.model, &why);
   std::ifstream file(path, std::ios::binary | std::ios::ate);
   if (task && file) {
     const sim::TaskSpec& spec = task->spec();
     const int64_t perTransition = 4 * (2 * spec.obsDim + spec.actDim + 2);
     const int64_t fits = static_cast<int64_t>(file.tellg()) / perTransition + 1;
-    config.replayCapacity = std::min(config.replayCapacity, fits);
+    config.loop.replayCapacity = std::min(config.loop.replayCapacity, fits);
   }
   auto trainer = Trainer::create(config, error);
   if (trainer && !rl::isDistributional(trainer->config().learner.variant)) {
@@ -99,13 +99,13 @@ bool matchDistribution(const TrainerConfig& config, const rl::Learner<float>& le
   std::vector<Worker> workers(nThreads);
   std::string why;
   for (auto& w : workers) {
-    w.task = sim::makeTask(config.task, config.model, &why);
+    w.task = sim::makeTask(config.task.task, config.task.model, &why);
     if (!w.task) return fail(why);
     const sim::TaskSpec& spec = w.task->spec();
     if (spec.obsDim != lc.obsDim || spec.actDim != lc.actDim) {
-      return fail("task " + config.task + " has obs " + std::to_string(spec.obsDim) + " / act " +
-                  std::to_string(spec.actDim) + ", the learner obs " + std::to_string(lc.obsDim) +
-                  " / act " + std::to_string(lc.actDim));
+      return fail("task " + config.task.task + " has obs " + std::to_string(spec.obsDim) +
+                  " / act " + std::to_string(spec.actDim) + ", the learner obs " +
+                  std::to_string(lc.obsDim) + " / act " + std::to_string(lc.actDim));
     }
     w.policy = std::make_unique<rl::GaussianPolicy<float>>(lc.obsDim, lc.actDim, lc.hidden, 1);
     copyParams(learner.policy().params(), &w.policy->params());

@@ -24,8 +24,8 @@ std::vector<char> encodeContainer(const ContainerKind& kind, const char* payload
   return out;
 }
 
-bool decodeContainer(const ContainerKind& kind, const char* data, size_t size,
-                     const char** payload, size_t* payloadSize, std::string* error) {
+bool decodeContainer(const ContainerKind& kind, const char* data, size_t size, const char** payload,
+                     size_t* payloadSize, std::string* error) {
   auto fail = [&](const std::string& s) {
     if (error) *error = s;
     return false;

@@ -63,10 +63,12 @@ class StackTest(unittest.TestCase):
             msgs = self.sums[ns].snapshot()
             self.assertTrue(msgs, ns)
             for m in msgs[-200:]:
-                L, N, A = m.candidates, m.num_quantiles, m.action_dim
+                L, N, A = m.candidates, m.summary_quantiles, m.action_dim
                 self.assertEqual(L, self.L)
                 self.assertEqual(N, self.N)
-                self.assertTrue(m.ucb)
+                self.assertEqual(m.rule, "ucb")
+                self.assertEqual(m.risk_level, 0.0)
+                self.assertGreater(m.lambda_, 0.0)
                 self.assertEqual(len(m.actions), L * A)
                 self.assertEqual(len(m.mean), L)
                 self.assertEqual(len(m.score), L)
@@ -78,7 +80,7 @@ class StackTest(unittest.TestCase):
                 score = np.asarray(m.score)
                 self.assertGreaterEqual(score[m.chosen], score.max() - 1e-6 * max(1, abs(score.max())),
                                         "chosen is not the argmax of the UCB score")
-                np.testing.assert_allclose(score, np.asarray(m.mean) + m.ucb_lambda * np.asarray(m.std),
+                np.testing.assert_allclose(score, np.asarray(m.mean) + m.lambda_ * np.asarray(m.std),
                                            rtol=1e-4, atol=1e-3)
                 np.testing.assert_allclose(m.mean, values.mean(axis=1), rtol=1e-4, atol=1e-3)
 

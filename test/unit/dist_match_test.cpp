@@ -67,7 +67,7 @@ TEST(PlotScript, DrawsThePng) {
 TrainerConfig cartPoleConfig() {
   TrainerConfig c;
   std::string error;
-  EXPECT_TRUE(setTrainerOption("variant", "e2dc", &c, &error)) << error;
+  EXPECT_TRUE(settingsFrom({{"variant", "e2dc"}}, kTrainer, &c, &error)) << error;
   c.learner.hidden = 32;
   c.learner.embedDim = 16;
   c.learner.batchSize = 64;
@@ -78,13 +78,13 @@ TrainerConfig cartPoleConfig() {
   c.learner.softTau = 0.02;
   c.actor.candidates = 8;
   c.actor.lambda = 1;
-  c.warmupSteps = 1000;
+  c.loop.warmupSteps = 1000;
   c.learner.threads = 1;  // one thread: the same bits on any machine
-  c.steps = 30000;        // with the references' alpha from 1, seed 0 solves at 15000 steps
-  c.evalEvery = 1000;
-  c.evalEpisodes = 5;
-  c.logEvery = 0;
-  c.stopReturn = 950;
+  c.run.steps = 30000;    // with the references' alpha from 1, seed 0 solves at 15000 steps
+  c.run.evalEvery = 1000;
+  c.run.evalEpisodes = 5;
+  c.run.logEvery = 0;
+  c.run.stopReturn = 950;
   return c;
 }
 
@@ -93,7 +93,7 @@ class TrainedCartPole : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     TrainerConfig c = cartPoleConfig();
-    c.checkpointPath = tempPath("cartpole.ckpt");
+    c.loop.checkpoint = tempPath("cartpole.ckpt");
     std::string error;
     auto t0 = std::chrono::steady_clock::now();
     auto trainer = Trainer::create(c, &error);
@@ -240,11 +240,11 @@ TEST_F(TrainedCartPole, RefusesAMismatchedConfiguration) {
   EXPECT_FALSE(loadTrainedCheckpoint(c, tempPath("cartpole.ckpt"), &error));
   EXPECT_NE(error.find("hidden"), std::string::npos) << error;
   c = cartPoleConfig();
-  ASSERT_TRUE(setTrainerOption("variant", "iqn", &c, &error));
+  ASSERT_TRUE(settingsFrom({{"variant", "iqn"}}, kTrainer, &c, &error));
   EXPECT_FALSE(loadTrainedCheckpoint(c, tempPath("cartpole.ckpt"), &error));
   EXPECT_NE(error.find("variant"), std::string::npos) << error;
   c = cartPoleConfig();
-  c.task = "hopper";
+  c.task.task = "hopper";
   EXPECT_FALSE(loadTrainedCheckpoint(c, tempPath("cartpole.ckpt"), &error));
   EXPECT_NE(error.find("obs_dim"), std::string::npos) << error;
   // The replay buffer is sized by the file, not by replay_capacity (1e6 by default), and holds
@@ -261,16 +261,16 @@ TEST_F(TrainedCartPole, RefusesAMismatchedConfiguration) {
 TEST(DistMatch, RefusesAScalarCritic) {
   TrainerConfig c;
   std::string error;
-  ASSERT_TRUE(setTrainerOption("variant", "sac", &c, &error)) << error;
+  ASSERT_TRUE(settingsFrom({{"variant", "sac"}}, kTrainer, &c, &error)) << error;
   c.learner.hidden = 8;
   c.learner.batchSize = 4;
-  c.steps = 0;
-  c.logEvery = 0;
-  c.checkpointPath = tempPath("sac.ckpt");
+  c.run.steps = 0;
+  c.run.logEvery = 0;
+  c.loop.checkpoint = tempPath("sac.ckpt");
   auto t = Trainer::create(c, &error);
   ASSERT_TRUE(t) << error;
   ASSERT_TRUE(t->run(nullptr, &error)) << error;
-  EXPECT_FALSE(loadTrainedCheckpoint(c, c.checkpointPath, &error));
+  EXPECT_FALSE(loadTrainedCheckpoint(c, c.loop.checkpoint, &error));
   EXPECT_NE(error.find("scalar"), std::string::npos) << error;
 }
 

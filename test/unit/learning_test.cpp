@@ -25,9 +25,10 @@ TEST_P(CartPoleLearning, SolvesWithinBudget) {
   const Case& k = GetParam();
   TrainerConfig c;
   std::string error;
-  ASSERT_TRUE(setTrainerOption("variant", k.variant, &c, &error)) << error;
-  ASSERT_TRUE(setTrainerOption("precision", k.precision, &c, &error)) << error;
-  c.task = "cartpole";
+  ASSERT_TRUE(
+      settingsFrom({{"variant", k.variant}, {"precision", k.precision}}, kTrainer, &c, &error))
+      << error;
+  c.task.task = "cartpole";
   c.learner.hidden = 32;
   c.learner.embedDim = 16;
   c.learner.batchSize = 64;
@@ -48,12 +49,12 @@ TEST_P(CartPoleLearning, SolvesWithinBudget) {
   }
   c.learner.seed = 0;
   c.learner.threads = 1;  // the documented results are one thread's
-  c.steps = k.budget;
-  c.warmupSteps = 1000;
-  c.evalEvery = 1000;
-  c.evalEpisodes = 10;
-  c.logEvery = 0;
-  c.stopReturn = 950;
+  c.run.steps = k.budget;
+  c.loop.warmupSteps = 1000;
+  c.run.evalEvery = 1000;
+  c.run.evalEpisodes = 10;
+  c.run.logEvery = 0;
+  c.run.stopReturn = 950;
   auto trainer = Trainer::create(c, &error);
   ASSERT_TRUE(trainer) << error;
   ASSERT_TRUE(trainer->run(nullptr, &error)) << error;

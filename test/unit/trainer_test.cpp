@@ -7,7 +7,7 @@
 #include <string>
 #include <tuple>
 
-#include "e2dc/rl/options.h"
+#include "e2dc/train/settings.h"
 
 namespace e2dc {
 namespace train {
@@ -16,8 +16,8 @@ namespace {
 TrainerConfig smallConfig(const std::string& variant) {
   TrainerConfig c;
   std::string error;
-  EXPECT_TRUE(setTrainerOption("variant", variant, &c, &error)) << error;
-  c.task = "cartpole";
+  EXPECT_TRUE(settingsFrom({{"variant", variant}}, kTrainer, &c, &error)) << error;
+  c.task.task = "cartpole";
   c.learner.hidden = 16;
   c.learner.embedDim = 8;
   c.learner.batchSize = 16;
@@ -28,11 +28,11 @@ TrainerConfig smallConfig(const std::string& variant) {
   }
   c.actor.candidates = 4;
   c.learner.seed = 3;
-  c.warmupSteps = 60;
-  c.steps = 200;
-  c.evalEvery = 0;
-  c.logEvery = 0;
-  c.replayCapacity = 150;  // smaller than the run, so the ring wraps before the checkpoint too
+  c.loop.warmupSteps = 60;
+  c.run.steps = 200;
+  c.run.evalEvery = 0;
+  c.run.logEvery = 0;
+  c.loop.replayCapacity = 150;  // smaller than the run, so the ring wraps before the checkpoint too
   return c;
 }
 
@@ -48,7 +48,7 @@ TEST_P(TrainerResume, ContinuesBitIdentically) {
   const std::string variant = std::get<0>(GetParam()), task = std::get<1>(GetParam());
   auto config = [&]() {
     TrainerConfig c = smallConfig(variant);
-    c.task = task;
+    c.task.task = task;
     return c;
   };
   std::string error;
@@ -59,15 +59,15 @@ TEST_P(TrainerResume, ContinuesBitIdentically) {
 
   const std::string path = tempPath(variant + "_" + task + ".ckpt");
   TrainerConfig first = config();
-  first.steps = 120;
-  first.checkpointPath = path;
+  first.run.steps = 120;
+  first.loop.checkpoint = path;
   auto b = Trainer::create(first, &error);
   ASSERT_TRUE(b) << error;
   ASSERT_TRUE(b->run(nullptr, &error)) << error;
 
   TrainerConfig second = config();
-  second.checkpointPath = path;
-  second.resume = true;
+  second.loop.checkpoint = path;
+  second.loop.resume = true;
   auto c = Trainer::create(second, &error);
   ASSERT_TRUE(c) << error;
   EXPECT_EQ(c->progress().steps, 120);
@@ -111,11 +111,11 @@ INSTANTIATE_TEST_SUITE_P(Variants, TrainerResume,
 TEST(Trainer, RefusesBadSettingsNamingThem) {
   TrainerConfig c = smallConfig("e2dc");
   std::string error;
-  EXPECT_FALSE(setTrainerOption("stepz", "10", &c, &error));
+  EXPECT_FALSE(settingsFrom({{"stepz", "10"}}, kTrainer, &c, &error));
   EXPECT_NE(error.find("stepz"), std::string::npos) << error;
-  EXPECT_FALSE(setTrainerOption("steps", "ten", &c, &error));
+  EXPECT_FALSE(settingsFrom({{"steps", "ten"}}, kTrainer, &c, &error));
   EXPECT_NE(error.find("steps"), std::string::npos) << error;
-  c.task = "no_such_task";
+  c.task.task = "no_such_task";
   EXPECT_FALSE(Trainer::create(c, &error));
   EXPECT_NE(error.find("no_such_task"), std::string::npos) << error;
   TrainerConfig s = smallConfig("sac");
@@ -123,8 +123,8 @@ TEST(Trainer, RefusesBadSettingsNamingThem) {
   EXPECT_FALSE(Trainer::create(s, &error));
   EXPECT_NE(error.find("ucb"), std::string::npos) << error;
   TrainerConfig r = smallConfig("e2dc");
-  r.resume = true;
-  r.checkpointPath = tempPath("missing.ckpt");
+  r.loop.resume = true;
+  r.loop.checkpoint = tempPath("missing.ckpt");
   EXPECT_FALSE(Trainer::create(r, &error));
   EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
 }
@@ -133,15 +133,15 @@ TEST(Trainer, RefusesACheckpointOfAnotherConfiguration) {
   std::string error;
   const std::string path = tempPath("other.ckpt");
   TrainerConfig c = smallConfig("e2dc");
-  c.steps = 80;
-  c.checkpointPath = path;
+  c.run.steps = 80;
+  c.loop.checkpoint = path;
   auto t = Trainer::create(c, &error);
   ASSERT_TRUE(t) << error;
   ASSERT_TRUE(t->run(nullptr, &error)) << error;
   TrainerConfig other = smallConfig("e2dc");
   other.learner.hidden = 24;
-  other.checkpointPath = path;
-  other.resume = true;
+  other.loop.checkpoint = path;
+  other.loop.resume = true;
   EXPECT_FALSE(Trainer::create(other, &error));
   EXPECT_NE(error.find("hidden"), std::string::npos) << error;
   std::remove(path.c_str());
@@ -150,15 +150,15 @@ TEST(Trainer, RefusesACheckpointOfAnotherConfiguration) {
 TEST(Trainer, WritesEvaluationsToCsv) {
   std::string error;
   TrainerConfig c = smallConfig("iqn");
-  c.steps = 100;
-  c.evalEvery = 50;
-  c.evalEpisodes = 2;
-  c.csvPath = tempPath("evals.csv");
+  c.run.steps = 100;
+  c.run.evalEvery = 50;
+  c.run.evalEpisodes = 2;
+  c.run.csv = tempPath("evals.csv");
   auto t = Trainer::create(c, &error);
   ASSERT_TRUE(t) << error;
   ASSERT_TRUE(t->run(nullptr, &error)) << error;
   ASSERT_EQ(t->evaluations().size(), 2u);
-  std::ifstream in(c.csvPath);
+  std::ifstream in(c.run.csv);
   std::string header, row1, row2;
   std::getline(in, header);
   std::getline(in, row1);
@@ -170,7 +170,7 @@ TEST(Trainer, WritesEvaluationsToCsv) {
     EXPECT_GE(e.mean, 1.0);  // every cart-pole step pays 1
     EXPECT_LE(e.mean, 1000.0);
   }
-  std::remove(c.csvPath.c_str());
+  std::remove(c.run.csv.c_str());
 }
 
 }  // namespace

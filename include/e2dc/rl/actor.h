@@ -13,22 +13,29 @@
 #include "e2dc/rl/critic.h"
 #include "e2dc/rl/gaussian_policy.h"
 #include "e2dc/rl/learner.h"
-#include "e2dc/rl/quantile_critic.h"
 #include "e2dc/rl/weight_snapshot.h"
 
 namespace e2dc {
 namespace rl {
 
+// How a decision chose its action: the best of L scored candidates (by the rule), one policy
+// sample, or the deterministic tanh(mu).
+enum class Rule { kUcb, kMean, kCvar, kSample, kDeterministic };
+const char* ruleName(Rule r);  // ucb | mean | cvar | sample | deterministic
+
 // One decision and the return distribution of each candidate action.
 struct Decision {
-  int candidates = 0;  // L (1 when not using UCB)
-  int quantiles = 0;   // N (0 for a scalar critic)
+  Rule rule = Rule::kSample;
+  double lambda = 0;     // what rule ucb scored with; 0 for the other rules
+  double riskLevel = 0;  // what rule cvar scored with; 0 for the other rules
+  int candidates = 0;    // L (1 for sample and deterministic)
+  int quantiles = 0;     // N (0 for a scalar critic)
   int actDim = 0;
   int chosen = 0;                // index of the action taken
   std::vector<float> actions;    // L x actDim, in [-1, 1]
   std::vector<float> mean;       // L
   std::vector<float> stdDev;     // L
-  std::vector<float> score;      // L: mean + lambda * std
+  std::vector<float> score;      // L: the rule's score (ucb: mean + lambda * std)
   std::vector<float> values;     // L x N quantiles of min(Z1, Z2), sorted (monotone rearrangement)
   std::vector<float> fractions;  // N, ascending: midpoints (i + 0.5) / N, or this decision's draws
   const float* action() const { return actions.data() + static_cast<size_t>(chosen) * actDim; }
@@ -53,14 +60,22 @@ class Actor {
   // without building a snapshot). The learner must have this actor's configuration.
   void syncFrom(const Learner<float>& learner);
 
-  // Exploring decision (UCB over L samples, or one sample) for obs (obsDim values).
+  // Exploring decision (L candidates scored by the selection rule, or one sample) for obs.
   const Decision& act(const float* obs, Rng& rng);
+  // The best of L policy samples by the selection rule, scored at the fixed fractions (an
+  // evaluation that picks among samples, e.g. by CVaR), whatever `ucb` says.
+  const Decision& actCandidates(const float* obs, Rng& rng);
   // The deterministic policy tanh(mu), with the same per-action summary for that one action.
   const Decision& actDeterministic(const float* obs);
 
+  // Changes how exploring decisions choose, between two decisions and without reallocating.
+  // Refuses (changing nothing) what the critic cannot score, naming why.
+  bool setSelection(bool ucb, Selection selection, double lambda, double riskLevel,
+                    std::string* error);
+
  private:
-  void summarize(int L, const AlignedVector<float>* embedding);
-  QuantileCritic<float>* quantileCritic(int c);
+  const Decision& decide(const float* obs, Rng& rng, bool candidates, bool drawFractions);
+  void summarize(int L, Rule rule, const AlignedVector<float>* embedding);
   void embedFixedFractions();
 
   LearnerConfig learnerConfig_;

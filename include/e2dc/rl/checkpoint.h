@@ -21,8 +21,8 @@ constexpr uint32_t kCheckpointFormatVersion = 3;
 
 std::vector<char> encodeCheckpoint(const Learner<float>& learner, const ReplayBuffer& replay,
                                    const std::vector<char>& extra);
-bool decodeCheckpoint(const char* data, size_t size, Learner<float>* learner,
-                      ReplayBuffer* replay, std::vector<char>* extra, std::string* error);
+bool decodeCheckpoint(const char* data, size_t size, Learner<float>* learner, ReplayBuffer* replay,
+                      std::vector<char>* extra, std::string* error);
 
 bool saveCheckpoint(const std::string& path, const Learner<float>& learner,
                     const ReplayBuffer& replay, const std::vector<char>& extra, std::string* error);

@@ -20,6 +20,10 @@ enum class TemperatureLoss { kDsac, kSac };
 // Fractions the actor scores UCB candidates at: fixed midpoints (i + 0.5) / N, or N drawn
 // uniformly per decision (the paper's samples Z^tau ~ Z(s, a)).
 enum class UcbFractions { kFixed, kSampled };
+// What scores the L candidates: the paper's mean + lambda * std, the mean alone, or the CVaR (the
+// mean of the lowest risk_level fraction of the quantiles: a risk-averse choice).
+enum class Selection { kUcb, kMean, kCvar };
+// Enum values are in the order of their names in the settings table (train/settings.cpp).
 
 bool parseVariant(const std::string& name, Variant* out);
 std::string variantName(Variant v);
@@ -31,6 +35,8 @@ bool parseUcbFractions(const std::string& name, UcbFractions* out);
 std::string ucbFractionsName(UcbFractions f);
 bool parsePrecision(const std::string& name, nn::Precision* out);  // float | bfloat16
 std::string precisionName(nn::Precision p);
+bool parseSelection(const std::string& name, Selection* out);  // ucb | mean | cvar
+std::string selectionName(Selection s);
 
 inline bool isDistributional(Variant v) {
   return v != Variant::kSac;
@@ -67,19 +73,26 @@ struct LearnerConfig {
 };
 
 struct ActorConfig {
-  bool ucb = true;        // UCB over `candidates` policy samples; else one sample
-  int candidates = 12;    // L
-  double lambda = 50.0;   // score = mean + lambda * std
-  int numQuantiles = 64;  // N fractions for the per-action summaries and the UCB score
+  bool ucb = true;      // score `candidates` policy samples by `selection`; else one sample
+  int candidates = 12;  // L
+  Selection selection = Selection::kUcb;
+  double lambda = 50.0;     // ucb: score = mean + lambda * std
+  double riskLevel = 0.25;  // cvar: the lowest fraction of quantiles averaged
+  int numQuantiles = 64;    // N fractions for the per-action summaries and the scores
   UcbFractions fractions = UcbFractions::kFixed;  // of exploring decisions; evaluation: fixed
 };
 
 // Sets what a variant fixes: critic kind, M and K, target policy, and whether the actor uses UCB.
 void applyVariant(Variant v, LearnerConfig* learner, ActorConfig* actor);
 
-// Checks sizes and ranges; fills *error naming the first bad field.
+// The invariants the learner and actor classes rely on (sizes > 0, a quantile critic where the
+// actor needs one); fills *error naming the first bad field. User input is checked, with ranges and
+// units, by the settings table (train/settings.h) before it reaches a config.
 bool validate(const LearnerConfig& c, std::string* error);
 bool validate(const ActorConfig& c, std::string* error);
+// Whether the actor's scoring needs quantiles (ucb or cvar over candidates).
+bool needsQuantiles(const ActorConfig& c);
+bool validate(const LearnerConfig& learner, const ActorConfig& actor, std::string* error);
 
 double targetEntropyOf(const LearnerConfig& c);
 

@@ -29,6 +29,13 @@ class Critic {
   // Backward through the last forward(): dOut (nBase*nFrac) -> parameter gradients accumulated
   // into params().grad() when paramGrad, and dSa (nBase x inputDim) when dSa is not null.
   virtual void backward(const T* dOut, bool paramGrad, T* dSa) = 0;
+
+  // The actor's inference path: embed n fractions once (into n x embeddingWidth() values), then
+  // forward every base row against them. A scalar critic has no embedding (width 0): it ignores
+  // the fractions and gives one value per row (nFrac must be 1).
+  virtual int embeddingWidth() const = 0;
+  virtual void embedFractions(const T* tauHat, int n, T* emb) = 0;
+  virtual void forwardWithEmbedding(const T* sa, const T* emb, int nBase, int nFrac, T* out) = 0;
 };
 
 }  // namespace rl

@@ -36,9 +36,10 @@ class QuantileCritic : public Critic<T> {
 
   // Precomputes the tau embedding of n fixed fractions (e.g. the actor's midpoints) into emb
   // (n x H), so repeated decisions skip that branch.
-  void embedFractions(const T* tauHat, int n, T* emb);
+  void embedFractions(const T* tauHat, int n, T* emb) override;
   // forward() with a precomputed embedding shared by every base row (inference only).
-  void forwardWithEmbedding(const T* sa, const T* emb, int nBase, int nFrac, T* out);
+  void forwardWithEmbedding(const T* sa, const T* emb, int nBase, int nFrac, T* out) override;
+  int embeddingWidth() const override { return hidden_; }
 
  private:
   void head(int nBase, int nFrac, const T* emb, T* out);

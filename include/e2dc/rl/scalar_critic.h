@@ -26,6 +26,12 @@ class ScalarCritic : public Critic<T> {
   void forward(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) override;
   void backward(const T* dOut, bool paramGrad, T* dSa) override;
 
+  int embeddingWidth() const override { return 0; }
+  void embedFractions(const T*, int, T*) override {}
+  void forwardWithEmbedding(const T* sa, const T*, int nBase, int, T* out) override {
+    forward(sa, nullptr, nBase, 1, out);
+  }
+
  private:
   int inputDim_, hidden_, maxBase_;
   nn::ParamSet<T> params_;

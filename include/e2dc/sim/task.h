@@ -82,6 +82,10 @@ std::unique_ptr<Task> makeTask(const std::string& name, const std::string& model
 // The MJCF file a task uses when no model is given (empty for an unknown name).
 std::string defaultModelPath(const std::string& name);
 
+// Observation and action sizes of a known task with its own model, without loading it. False
+// for an unknown name.
+bool taskDims(const std::string& name, int* obsDim, int* actDim);
+
 // The names makeTask knows, in a stable order.
 std::vector<std::string> taskNames();
 

@@ -1,7 +1,8 @@
-// The single-process trainer: one task, the actor (UCB or plain sampling), the learner and the
-// replay buffer in one loop, on the reference's schedule: uniform-random warm-up steps, then
-// `updatesPerStep` gradient steps per environment step, and a deterministic evaluation every
-// `evalEvery` steps. Saves and resumes checkpoints that continue bit for bit.
+// The single-process trainer: one task and the actor (UCB or plain sampling) feeding a
+// train::LearnerLoop (the learner, the replay buffer and the update-to-data schedule that
+// learner_node runs too): uniform-random warm-up steps, then the schedule's updates after each
+// step, and a deterministic evaluation every eval_every steps. Saves and resumes checkpoints that
+// continue bit for bit.
 #pragma once
 
 #include <cstdint>
@@ -16,36 +17,14 @@
 #include "e2dc/rl/learner.h"
 #include "e2dc/rl/replay_buffer.h"
 #include "e2dc/sim/task.h"
+#include "e2dc/train/learner_loop.h"
+#include "e2dc/train/settings.h"
 
 namespace e2dc {
 namespace train {
 
-struct TrainerConfig {
-  std::string task = "cartpole";
-  std::string model;            // MJCF override; empty: the task's own
-  int64_t steps = 100000;       // environment steps in total
-  int64_t warmupSteps = 10000;  // uniform-random actions before the first update
-  int updatesPerStep = 1;       // gradient steps per environment step after warm-up
-  int64_t evalEvery = 5000;     // 0: never
-  int evalEpisodes = 10;
-  int64_t replayCapacity = 1000000;
-  int64_t logEvery = 1000;      // progress line period in steps; 0: quiet
-  std::string csvPath;          // evaluations as CSV; empty: none
-  std::string checkpointPath;   // empty: none
-  int64_t checkpointEvery = 0;  // steps; 0: only at the end (when a path is set)
-  bool resume = false;          // start from checkpointPath
-  double stopReturn = std::numeric_limits<double>::quiet_NaN();  // stop once an eval reaches it
-  rl::LearnerConfig learner;
-  rl::ActorConfig actor;
-};
-
-// Sets a trainer key (task, model, steps, warmup_steps, updates_per_step, eval_every,
-// eval_episodes, replay_capacity, log_every, csv, checkpoint, checkpoint_every, resume,
-// stop_return) or any learner/actor key of rl::setOption.
-bool setTrainerOption(const std::string& key, const std::string& value, TrainerConfig* config,
-                      std::string* error);
-// Applies a flat YAML file's keys in order ("variant" first, so the others override it).
-bool loadTrainerConfigFile(const std::string& path, TrainerConfig* config, std::string* error);
+// The trainer reads the settings of train::kTrainer (settings.h).
+using TrainerConfig = Settings;
 
 struct Evaluation {
   int64_t steps = 0;
@@ -78,13 +57,14 @@ class Trainer {
   // Deterministic policy for n episodes on a separate copy of the task.
   Evaluation evaluate(int episodes);
 
-  bool saveCheckpoint(const std::string& path, std::string* error) const;
+  bool saveCheckpoint(const std::string& path, std::string* error);
 
   const TrainerConfig& config() const { return config_; }
   const Progress& progress() const { return progress_; }
   const std::vector<Evaluation>& evaluations() const { return evals_; }
-  rl::Learner<float>& learner() { return *learner_; }
-  rl::ReplayBuffer& replay() { return *replay_; }
+  rl::Learner<float>& learner() { return loop_->learner(); }
+  rl::ReplayBuffer& replay() { return loop_->replay(); }
+  LearnerLoop& loop() { return *loop_; }
 
  private:
   Trainer() = default;
@@ -94,11 +74,10 @@ class Trainer {
 
   TrainerConfig config_;
   std::unique_ptr<sim::Task> task_, evalTask_;
-  std::unique_ptr<rl::Learner<float>> learner_;
+  std::unique_ptr<LearnerLoop> loop_;
   std::unique_ptr<rl::Actor> actor_;
-  std::unique_ptr<rl::ReplayBuffer> replay_;
   Rng rng_, evalRng_;
-  rl::Batch<float> batch_;
+  const std::string agentName_ = "trainer";
   std::vector<double> obs_, nextObs_, actD_;
   std::vector<float> obsF_, nextObsF_, actF_;
   double episodeReturn_ = 0;

@@ -23,8 +23,8 @@ constexpr size_t kContainerHeaderBytes = 8 + 4 + 4 + 8 + 8;
 // The header for a payload of `size` bytes, followed by the payload.
 std::vector<char> encodeContainer(const ContainerKind& kind, const char* payload, size_t size);
 // Checks a whole container in memory; *payload / *size point into `data` on success.
-bool decodeContainer(const ContainerKind& kind, const char* data, size_t size,
-                     const char** payload, size_t* payloadSize, std::string* error);
+bool decodeContainer(const ContainerKind& kind, const char* data, size_t size, const char** payload,
+                     size_t* payloadSize, std::string* error);
 
 // Writes `bytes` (a whole file) to path.tmp, fsyncs it and renames it to path.
 bool writeFileAtomically(const std::string& path, const std::vector<char>& bytes,

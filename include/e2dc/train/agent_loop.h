@@ -1,0 +1,109 @@
+// The acting side of training, without ROS: what agent_node does with each observation. It
+// checks the observation, pairs it with the previous one into a transition for the learner,
+// keeps the episode's return, holds the next action while the learner's allowance is used up
+// (the throttle), and acts: uniform-random during warm-up, then by the actor (exploring in train
+// mode; deterministic, or the best of L samples by the selection rule, in eval mode).
+//
+// Warm-up: random actions while this agent has taken fewer than warmup_steps decisions, has
+// version-0 weights and the learner has made no update; so a restarted agent or one joining a
+// running learner does not redo it, and one that publishes nothing still leaves it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "e2dc/rl/actor.h"
+#include "e2dc/train/settings.h"
+#include "e2dc/util/rng.h"
+
+namespace e2dc {
+namespace train {
+
+struct ObservationView {
+  uint64_t episode = 0;
+  uint32_t step = 0;
+  const float* obs = nullptr;
+  size_t obsSize = 0;
+  const float* applied = nullptr;  // the action the simulator applied (may be empty)
+  size_t appliedSize = 0;
+  double reward = 0;
+  bool terminal = false, truncated = false;
+};
+
+struct TransitionRecord {
+  uint64_t seq = 0, episode = 0, policyVersion = 0;
+  uint32_t step = 0;
+  std::vector<float> obs, action, nextObs;
+  float reward = 0;
+  bool terminal = false, truncated = false;
+};
+
+struct ActionRecord {
+  uint64_t episode = 0, policyVersion = 0;
+  uint32_t step = 0;
+  std::vector<float> action;
+  bool random = false;
+  const rl::Decision* decision = nullptr;  // the actor's, valid until the next decision
+};
+
+// What the learner last said (its Progress message).
+struct LearnerProgress {
+  uint64_t updates = 0, transitions = 0, allowed = 0;
+  bool listed = false;   // the learner lists this agent
+  uint64_t lastSeq = 0;  // ... with this last seq received
+};
+
+struct ObservationResult {
+  bool refused = false;     // bad sizes or values (see *error)
+  bool resent = false;      // the same (episode, step) again
+  bool transition = false;  // transition() holds a new one to publish
+  bool episodeEnded = false;
+  double episodeReturn = 0;  // when episodeEnded
+};
+
+class AgentLoop {
+ public:
+  // Throws std::invalid_argument naming what is wrong with the settings.
+  explicit AgentLoop(const Settings& s);
+
+  ObservationResult onObservation(const ObservationView& o, std::string* error);
+  const TransitionRecord& transition() const { return transition_; }
+
+  void onProgress(const LearnerProgress& p);
+  // Whether the learner lets this agent take one more step (always without the throttle).
+  // `learnerListening`: the learner's transition subscription is connected.
+  bool mayProceed(bool learnerListening) const;
+  // Acts on the pending observation when there is one and the throttle allows; else null.
+  const ActionRecord* act(bool learnerListening);
+  // The answer to the current observation, once act() gave it (for a resent observation).
+  const ActionRecord* lastAction() const { return acted_ ? &action_ : nullptr; }
+
+  bool eval() const { return eval_; }
+  bool throttled() const { return throttle_; }
+  bool publishesTransitions() const { return publish_; }
+  bool inWarmup() const;
+  int64_t decisions() const { return decisions_; }
+  int64_t published() const { return seq_; }
+  rl::Actor& actor() { return *actor_; }
+
+ private:
+  Settings settings_;
+  bool eval_, throttle_, publish_, evalCandidates_;
+  std::unique_ptr<rl::Actor> actor_;
+  Rng rng_;
+  bool haveLast_ = false, acted_ = false, pending_ = false;
+  uint64_t lastEpisode_ = 0;
+  uint32_t lastStep_ = 0;
+  std::vector<float> lastObs_;
+  ActionRecord action_;
+  TransitionRecord transition_;
+  bool haveProgress_ = false;
+  LearnerProgress progress_;
+  int64_t seq_ = 0, decisions_ = 0;
+  double episodeReturn_ = 0;
+};
+
+}  // namespace train
+}  // namespace e2dc

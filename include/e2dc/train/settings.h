@@ -1,0 +1,173 @@
+// Every setting of every e2dc program, declared once: each key's type, unit, range, default,
+// one-line documentation and the programs that read it (settings.cpp's table). The trainer's
+// flags, flat YAML files and the nodes' private ROS parameters all enter through SettingsBuilder:
+// values are checked against the table as they arrive (naming where they came from), the
+// variant's defaults are applied before any other value whatever the order of the sources, and
+// validate() checks the rules between fields once, on the finished struct.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "e2dc/rl/config.h"
+
+namespace e2dc {
+namespace train {
+
+// The programs a setting is read by (a bit mask).
+enum Program : unsigned {
+  kTrainer = 1u << 0,      // e2dc_train and e2dc_dist_match
+  kLearnerNode = 1u << 1,  // learner_node
+  kAgentNode = 1u << 2,    // agent_node
+  kSimNode = 1u << 3,      // sim_node (and scripts/cartpole_sim.py)
+};
+
+struct TaskSettings {
+  std::string task = "cartpole";  // core task (sim::taskNames())
+  std::string model;              // MJCF override; empty: the task's own
+  int obsDim = 0, actDim = 0;     // 0: the task's; both set: a simulator outside the core
+};
+
+// The learner side of training, shared by e2dc_train and learner_node (train::LearnerLoop).
+struct LoopSettings {
+  int64_t replayCapacity = 1000000;    // transitions
+  int64_t warmupSteps = 10000;         // steps: uniform-random actions before the policy acts
+  int64_t learningStarts = -1;         // transitions before the first update; -1: auto
+  double updatesPerStep = 1.0;         // updates per transition after learningStarts
+  int64_t utdSlack = 10;               // transitions the agents may run ahead of the ratio
+  int64_t pushEvery = 1000;            // updates between weight pushes (learner_node)
+  std::string checkpoint;              // path; empty: none
+  int64_t checkpointEveryUpdates = 0;  // updates; 0: not by count
+  double checkpointPeriod = 300;       // seconds of training; 0: not by time
+  bool resume = false;
+  // learningStarts with auto resolved: max(warmupSteps, batch size).
+  int64_t learningStartsFor(int batchSize) const;
+};
+
+// e2dc_train only: the run's length, evaluations and output.
+struct RunSettings {
+  int64_t steps = 100000;    // environment steps in total
+  int64_t evalEvery = 5000;  // steps; 0: never
+  int64_t evalEpisodes = 10;
+  int64_t logEvery = 1000;  // steps; 0: quiet
+  std::string csv;
+  double stopReturn = std::numeric_limits<double>::quiet_NaN();  // NaN: off
+};
+
+// learner_node only: what it reports and how often.
+struct LearnerNodeSettings {
+  double statsPeriod = 1.0;  // s
+  double logPeriod = 5.0;    // s; 0: quiet
+  std::string agents;        // agent namespaces known from the start, space or comma separated
+};
+
+enum class AgentMode { kTrain, kEval };
+enum class Tristate { kAuto, kOn, kOff };
+inline bool resolve(Tristate t, bool whenAuto) {
+  return t == Tristate::kAuto ? whenAuto : t == Tristate::kOn;
+}
+
+// agent_node only.
+struct AgentSettings {
+  AgentMode mode = AgentMode::kTrain;
+  int64_t actorIndex = 0;
+  int64_t actorThreads = 1;
+  Tristate throttle = Tristate::kAuto;            // auto: on in train mode
+  Tristate publishTransitions = Tristate::kAuto;  // auto: on in train mode
+  Tristate logEpisodes = Tristate::kAuto;         // auto: on in eval mode
+  bool evalCandidates = false;  // eval mode: score ucb_candidates samples instead of tanh(mu)
+  std::string weightsFile;
+  std::string learnerNs = "/learner";
+};
+
+enum class SimMode { kLockstep, kRealtime };
+
+// sim_node (and scripts/cartpole_sim.py, which reads the same keys).
+struct SimSettings {
+  SimMode mode = SimMode::kLockstep;
+  double realtimeFactor = 1.0;
+  double resendPeriod = 1.0;  // s
+  double tfPeriod = 0.02;     // s
+  std::string worldFrame = "world";
+  std::string baseFrame;  // empty: <namespace>/base
+};
+
+struct Settings {
+  TaskSettings task;
+  rl::LearnerConfig learner;
+  rl::ActorConfig actor;
+  LoopSettings loop;
+  RunSettings run;
+  LearnerNodeSettings learnerNode;
+  AgentSettings agent;
+  SimSettings sim;
+};
+
+// A value as it arrives: text (flags, YAML) or typed (ROS parameters).
+struct SettingValue {
+  enum Kind { kText, kBool, kInt, kDouble } kind = kText;
+  std::string text;
+  bool b = false;
+  int64_t i = 0;
+  double d = 0;
+  static SettingValue ofText(const std::string& s);
+  static SettingValue ofBool(bool v);
+  static SettingValue ofInt(int64_t v);
+  static SettingValue ofDouble(double v);
+};
+
+// One row of the table, for printing and for the README (the rest stays in settings.cpp).
+struct SettingInfo {
+  std::string key, type, unit, range, defaultValue, doc;
+  unsigned programs = 0;
+};
+std::vector<SettingInfo> settingsTable();
+// The table as markdown (the README's parameter table is this text; settings_test checks it).
+std::string settingsMarkdown();
+// The current value of a key in s, as text ("" for an unknown key).
+std::string settingText(const Settings& s, const std::string& key);
+bool isSettingKey(const std::string& key);
+
+class SettingsBuilder {
+ public:
+  // `programs`: the keys this program reads. Keys of other programs are accepted and ignored
+  // (launch files load one YAML into every node); keys of no program are refused.
+  explicit SettingsBuilder(unsigned programs);
+
+  // Checks type and range now; the origin ("--steps", "config/x.yaml:12", "/learner/gamma")
+  // prefixes any message.
+  bool add(const std::string& key, const SettingValue& value, const std::string& origin,
+           std::string* error);
+  bool addText(const std::string& key, const std::string& text, const std::string& origin,
+               std::string* error) {
+    return add(key, SettingValue::ofText(text), origin, error);
+  }
+  bool addFile(const std::string& path, std::string* error);
+  // `--key value` pairs and `--config FILE`, in order; "-h"/"--help" sets *help.
+  bool addFlags(int argc, const char* const* argv, bool* help, std::string* error);
+
+  // Defaults, then the (last) variant's defaults, then every other value in arrival order. The
+  // observation and action sizes come from the task registry unless obs_dim/act_dim are set.
+  Settings build() const;
+
+ private:
+  struct Pending {
+    int entry;
+    SettingValue value;
+    std::string origin;
+  };
+  unsigned programs_;
+  std::vector<Pending> pending_;
+};
+
+// Settings from key/value text pairs, as if given as flags in that order (tests and tools).
+bool settingsFrom(const std::vector<std::pair<std::string, std::string>>& keyValues,
+                  unsigned programs, Settings* out, std::string* error);
+
+// The rules between fields (and every range, for a struct filled in code) for these programs.
+bool validate(const Settings& s, unsigned programs, std::string* error);
+
+}  // namespace train
+}  // namespace e2dc

@@ -1,0 +1,128 @@
+#include "e2dc/train/agent_loop.h"
+
+#include <stdexcept>
+
+#include "e2dc/util/check_values.h"
+
+namespace e2dc {
+namespace train {
+
+AgentLoop::AgentLoop(const Settings& s)
+    : settings_(s),
+      eval_(s.agent.mode == AgentMode::kEval),
+      throttle_(resolve(s.agent.throttle, !eval_)),
+      publish_(resolve(s.agent.publishTransitions, !eval_)),
+      evalCandidates_(s.agent.evalCandidates) {
+  std::string error;
+  if (!validate(s, kAgentNode, &error)) throw std::invalid_argument(error);
+  actor_ = std::make_unique<rl::Actor>(s.learner, s.actor);
+  // Networks start from the shared seed (version 0 means the same weights as the learner's);
+  // the sampling stream differs per actor.
+  rng_.reseed(s.learner.seed * 0x9E3779B97F4A7C15ULL +
+              0x1000003ULL * static_cast<uint64_t>(s.agent.actorIndex + 1));
+}
+
+bool AgentLoop::inWarmup() const {
+  return !eval_ && decisions_ < settings_.loop.warmupSteps && actor_->version() == 0 &&
+         progress_.updates == 0;
+}
+
+ObservationResult AgentLoop::onObservation(const ObservationView& o, std::string* error) {
+  ObservationResult r;
+  const size_t O = static_cast<size_t>(settings_.learner.obsDim);
+  const size_t A = static_cast<size_t>(settings_.learner.actDim);
+  std::string why = checkValues("observation", o.obs, o.obsSize, O);
+  if (why.empty()) why = checkFinite("reward", o.reward);
+  if (!why.empty()) {
+    if (error) *error = why;
+    r.refused = true;
+    return r;
+  }
+  if (haveLast_ && o.episode == lastEpisode_ && o.step == lastStep_) {
+    r.resent = true;
+    return r;
+  }
+  const bool applied = checkValues("", o.applied, o.appliedSize, A).empty();
+  const bool continues =
+      haveLast_ && (acted_ || applied) && o.episode == lastEpisode_ && o.step == lastStep_ + 1;
+  if (continues) {
+    episodeReturn_ += o.reward;
+    if (publish_) {
+      TransitionRecord& t = transition_;
+      t.seq = static_cast<uint64_t>(++seq_);
+      t.episode = o.episode;
+      t.step = o.step;
+      t.obs = lastObs_;
+      // The simulator says which action it applied (in realtime mode it may not be ours).
+      if (applied)
+        t.action.assign(o.applied, o.applied + A);
+      else
+        t.action = action_.action;
+      t.reward = static_cast<float>(o.reward);
+      t.nextObs.assign(o.obs, o.obs + O);
+      t.terminal = o.terminal;
+      t.truncated = o.truncated;
+      t.policyVersion = action_.policyVersion;
+      r.transition = true;
+    }
+    if (o.terminal || o.truncated) {
+      r.episodeEnded = true;
+      r.episodeReturn = episodeReturn_;
+    }
+  } else if (o.step == 0) {
+    episodeReturn_ = 0;
+  }
+  haveLast_ = true;
+  lastEpisode_ = o.episode;
+  lastStep_ = o.step;
+  lastObs_.assign(o.obs, o.obs + O);
+  acted_ = false;
+  // The episode's last observation needs no action: the simulator resets by itself.
+  pending_ = !(o.terminal || o.truncated);
+  return r;
+}
+
+void AgentLoop::onProgress(const LearnerProgress& p) {
+  progress_ = p;
+  haveProgress_ = true;
+}
+
+bool AgentLoop::mayProceed(bool learnerListening) const {
+  if (!throttle_) return true;
+  if (!haveProgress_) return false;  // wait for the learner before collecting anything
+  // A transition published before the learner's subscription connects would be lost for good.
+  if (publish_ && !learnerListening) return false;
+  // Transitions on their way to the learner count against the allowance too. A learner that does
+  // not list us has not heard from us: nothing of ours is then on its way to it.
+  const int64_t acked = static_cast<int64_t>(progress_.lastSeq);
+  const int64_t inFlight = progress_.listed ? std::max<int64_t>(0, seq_ - acked) : 0;
+  return static_cast<int64_t>(progress_.transitions) + inFlight <
+         static_cast<int64_t>(progress_.allowed);
+}
+
+const ActionRecord* AgentLoop::act(bool learnerListening) {
+  if (!pending_ || !mayProceed(learnerListening)) return nullptr;
+  pending_ = false;
+  const rl::Decision& d = !eval_            ? actor_->act(lastObs_.data(), rng_)
+                          : evalCandidates_ ? actor_->actCandidates(lastObs_.data(), rng_)
+                                            : actor_->actDeterministic(lastObs_.data());
+  ActionRecord& a = action_;
+  a.episode = lastEpisode_;
+  a.step = lastStep_;
+  a.policyVersion = actor_->version();
+  a.random = inWarmup();
+  a.decision = &d;
+  const int A = settings_.learner.actDim;
+  if (a.random) {
+    a.action.resize(A);
+    for (auto& x : a.action) x = static_cast<float>(rng_.uniform(-1.0, 1.0));
+  } else {
+    a.action.assign(d.action(), d.action() + A);
+  }
+  ++decisions_;
+  acted_ = true;
+  return &a;
+}
+
+}  // namespace train
+}  // namespace e2dc

@@ -1,0 +1,174 @@
+#include "e2dc/train/learner_loop.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "e2dc/rl/checkpoint.h"
+#include "e2dc/rl/weights_file.h"
+#include "e2dc/util/binary_io.h"
+#include "e2dc/util/check_values.h"
+#include "e2dc/util/container_file.h"
+#include "e2dc/util/threads.h"
+
+namespace e2dc {
+namespace train {
+
+namespace {
+constexpr uint32_t kLoopTag = 0x504f4f4c;  // "LOOP": the loop's block in a checkpoint
+constexpr size_t kMaxCallerBlock = size_t(1) << 30;
+
+}  // namespace
+
+std::unique_ptr<LearnerLoop> LearnerLoop::create(const Settings& s, std::vector<char>* extra,
+                                                 std::string* error) {
+  auto fail = [&](const std::string& why) -> std::unique_ptr<LearnerLoop> {
+    if (error) *error = why;
+    return nullptr;
+  };
+  std::string why;
+  if (!rl::validate(s.learner, &why)) return fail(why);
+  std::unique_ptr<LearnerLoop> l(new LearnerLoop());
+  l->settings_ = s;
+  l->learningStarts_ = s.loop.learningStartsFor(s.learner.batchSize);
+  setThreads(s.learner.threads);
+  l->learner_ = std::make_unique<rl::Learner<float>>(s.learner);
+  l->replay_ =
+      std::make_unique<rl::ReplayBuffer>(s.learner.obsDim, s.learner.actDim, s.loop.replayCapacity);
+  l->replay_->reserveBatch(s.learner.batchSize);
+  if (s.loop.resume) {
+    std::vector<char> block;
+    if (!rl::loadCheckpoint(s.loop.checkpoint, l->learner_.get(), l->replay_.get(), &block, &why))
+      return fail(why);
+    ByteReader r(block.data(), block.size());
+    uint32_t tag = 0;
+    std::vector<double> recent;
+    std::vector<char> caller;
+    if (!r.get(&tag) || tag != kLoopTag || !r.get(&l->refused_) || !r.get(&l->episodes_) ||
+        !r.getVector(&recent, kRecentEpisodes) || !r.getVector(&caller, kMaxCallerBlock) ||
+        r.remaining() != 0)
+      return fail("checkpoint '" + s.loop.checkpoint + "': the training loop's block is corrupt");
+    l->recent_ = recent;
+    if (extra) *extra = std::move(caller);
+    l->resumed_ = true;
+    l->resumedUpdates_ = l->checkpointUpdates_ = l->learner_->updates();
+    l->resumedReplay_ = l->replay_->size();
+    l->pushedUpdates_ = -1;  // push the resumed weights at once
+  }
+  return l;
+}
+
+bool LearnerLoop::add(const TransitionView& t, std::string* error) {
+  constexpr size_t kMax = 1 << 24;  // sizes beyond an int are refused before any cast
+  std::string why = checkFinite("reward", t.reward);
+  if (why.empty() && (t.obsSize > kMax || t.actionSize > kMax || t.nextObsSize > kMax))
+    why = "an array of more than 2^24 values";
+  if (why.empty() && replay_->add(t.obs, static_cast<int>(t.obsSize), t.action,
+                                  static_cast<int>(t.actionSize), static_cast<float>(t.reward),
+                                  t.nextObs, static_cast<int>(t.nextObsSize), t.terminal, &why)) {
+    if (!t.agent) return true;
+    AgentRecord& a = agents_[*t.agent];
+    a.lastSeq = std::max(a.lastSeq, t.seq);
+    ++a.accepted;
+    a.episodeReturn += t.reward;
+    if (t.terminal || t.truncated) {
+      if (recent_.size() < static_cast<size_t>(kRecentEpisodes))
+        recent_.push_back(a.episodeReturn);
+      else
+        recent_[episodes_ % kRecentEpisodes] = a.episodeReturn;
+      ++episodes_;
+      a.episodeReturn = 0;
+    }
+    return true;
+  }
+  ++refused_;
+  if (error) *error = why;
+  return false;
+}
+
+bool LearnerLoop::updateDue() const {
+  const int64_t t = replay_->added();
+  if (t < learningStarts_ || replay_->size() < settings_.learner.batchSize) return false;
+  return static_cast<double>(learner_->updates()) <
+         settings_.loop.updatesPerStep * static_cast<double>(t - learningStarts_ + 1);
+}
+
+const rl::UpdateStats& LearnerLoop::update() {
+  replay_->sample(settings_.learner.batchSize, learner_->rng(), &batch_);
+  last_ = learner_->update(batch_);
+  return last_;
+}
+
+uint64_t LearnerLoop::allowedTransitions() const {
+  const double ratio = settings_.loop.updatesPerStep;
+  if (!(ratio > 0)) return std::numeric_limits<uint64_t>::max();
+  return static_cast<uint64_t>(learningStarts_) +
+         static_cast<uint64_t>(std::floor(static_cast<double>(learner_->updates()) / ratio)) +
+         static_cast<uint64_t>(settings_.loop.utdSlack);
+}
+
+bool LearnerLoop::pushDue() const {
+  return pushedUpdates_ < 0 || learner_->updates() - pushedUpdates_ >= settings_.loop.pushEvery;
+}
+
+bool LearnerLoop::checkpointDue(double now) const {
+  if (settings_.loop.checkpoint.empty()) return false;
+  const int64_t since = learner_->updates() - checkpointUpdates_;
+  if (since <= 0) return false;
+  const int64_t every = settings_.loop.checkpointEveryUpdates;
+  if (every > 0 && since >= every) return true;
+  const double period = settings_.loop.checkpointPeriod;
+  return period > 0 && checkpointTime_ >= 0 && now - checkpointTime_ >= period;
+}
+
+bool LearnerLoop::saveCheckpoint(const std::vector<char>& extra, double now, std::string* error) {
+  const std::string& path = settings_.loop.checkpoint;
+  ByteWriter block;
+  block.put<uint32_t>(kLoopTag);
+  block.put<int64_t>(refused_);
+  block.put<int64_t>(episodes_);
+  block.putVector(recent_);
+  block.putVector(extra);
+  if (!rl::saveWeightsFile(path + ".weights", learner_->snapshot(), error) ||
+      !rl::saveCheckpoint(path, *learner_, *replay_, block.bytes(), error))
+    return false;
+  std::ostringstream info;
+  info << "# e2dc learner checkpoint " << path << "\n"
+       << "variant: " << rl::variantName(settings_.learner.variant) << "\n"
+       << "updates: " << learner_->updates() << "\n"
+       << "transitions: " << replay_->added() << "\n"
+       << "replay_size: " << replay_->size() << "\n"
+       << "refused: " << refused_ << "\n";
+  const std::string text = info.str();
+  if (!writeFileAtomically(path + ".yaml", std::vector<char>(text.begin(), text.end()), error))
+    return false;
+  checkpointUpdates_ = learner_->updates();
+  checkpointTime_ = now;
+  return true;
+}
+
+LoopStats LearnerLoop::stats() const {
+  LoopStats s;
+  s.updates = learner_->updates();
+  s.transitions = replay_->added();
+  s.refused = refused_;
+  s.replaySize = replay_->size();
+  s.replayCapacity = replay_->capacity();
+  s.learningStarts = learningStarts_;
+  s.episodes = episodes_;
+  s.updateToDataTarget = settings_.loop.updatesPerStep;
+  const int64_t after = s.transitions - learningStarts_ + 1;
+  s.updateToData = after > 0 ? static_cast<double>(s.updates) / after : 0.0;
+  double sum = 0;
+  for (double r : recent_) sum += r;
+  s.recentEpisodes = static_cast<int>(recent_.size());
+  s.recentReturn = recent_.empty() ? 0.0 : sum / recent_.size();
+  s.checkpointUpdates = checkpointUpdates_;
+  s.resumed = resumed_;
+  s.resumedUpdates = resumedUpdates_;
+  s.resumedReplaySize = resumedReplay_;
+  return s;
+}
+
+}  // namespace train
+}  // namespace e2dc
