@@ -476,3 +476,84 @@ TEST_F(ActorWeights, AcceptsNewerSnapshotAndUsesIt) {
 }  // namespace
 }  // namespace rl
 }  // namespace e2dc
+
+namespace e2dc {
+namespace rl {
+namespace {
+
+// Three candidates of four ascending quantiles each:
+//   c0 = [-10, 10, 10, 10]: mean 5, std sqrt(75) = 8.660, lowest quarter -10, lowest half 0
+//   c1 = [2, 2, 2, 2]:      mean 2, std 0,                lowest quarter 2,   lowest half 2
+//   c2 = [0, 4, 4, 4]:      mean 3, std sqrt(3) = 1.732,  lowest quarter 0,   lowest half 2
+const double kRisky[12] = {-10, 10, 10, 10, 2, 2, 2, 2, 0, 4, 4, 4};
+
+int choose(Selection rule, double lambda, double level, double* score) {
+  double mean[3], sd[3];
+  return selectCandidate(rule, kRisky, 3, 4, lambda, level, mean, sd, score);
+}
+
+TEST(SelectCandidate, EachRuleAgainstHandComputedChoices) {
+  double score[3];
+  EXPECT_EQ(choose(Selection::kMean, 0, 0, score), 0);
+  EXPECT_DOUBLE_EQ(score[2], 3.0);
+  EXPECT_EQ(choose(Selection::kUcb, 1.0, 0, score), 0);
+  EXPECT_NEAR(score[0], 5 + std::sqrt(75.0), 1e-12);
+  EXPECT_EQ(choose(Selection::kUcb, -1.0, 0, score), 1);  // a pessimistic lambda: 5 - 8.66 < 2
+  // The risk-averse robot avoids c0's bad tail.
+  EXPECT_EQ(choose(Selection::kCvar, 0, 0.25, score), 1);
+  EXPECT_DOUBLE_EQ(score[0], -10.0);
+  EXPECT_DOUBLE_EQ(score[1], 2.0);
+  EXPECT_DOUBLE_EQ(score[2], 0.0);
+  EXPECT_EQ(choose(Selection::kCvar, 0, 0.5, score), 1);  // c1 and c2 tie at 2: the first
+  EXPECT_DOUBLE_EQ(score[0], 0.0);
+  EXPECT_DOUBLE_EQ(score[2], 2.0);
+  EXPECT_EQ(choose(Selection::kCvar, 0, 1.0, score), 0);  // level 1 is the mean
+  EXPECT_DOUBLE_EQ(score[0], 5.0);
+}
+
+TEST(SelectCandidate, CvarCountRoundsUp) {
+  EXPECT_EQ(cvarCount(0.25, 4), 1);
+  EXPECT_EQ(cvarCount(0.3, 4), 2);
+  EXPECT_EQ(cvarCount(1e-6, 64), 1);
+  EXPECT_EQ(cvarCount(1.0, 64), 64);
+  EXPECT_EQ(cvarCount(0.1, 10), 1);  // 0.1 * 10 is 1 up to rounding, not 2
+}
+
+TEST(ActorSelection, ChangesBetweenDecisionsAndRefusesWhatTheCriticCannotScore) {
+  LearnerConfig lc;
+  lc.obsDim = 3;
+  lc.actDim = 2;
+  lc.hidden = 8;
+  lc.embedDim = 4;
+  ActorConfig ac;
+  ac.candidates = 5;
+  ac.numQuantiles = 8;
+  Actor actor(lc, ac);
+  Rng rng(1);
+  const float obs[3] = {0.1f, -0.2f, 0.3f};
+  EXPECT_EQ(actor.act(obs, rng).rule, Rule::kUcb);
+  std::string error;
+  ASSERT_TRUE(actor.setSelection(true, Selection::kCvar, 50, 0.2, &error)) << error;
+  const Decision& d = actor.act(obs, rng);
+  EXPECT_EQ(d.rule, Rule::kCvar);
+  EXPECT_EQ(d.riskLevel, 0.2);
+  EXPECT_EQ(d.lambda, 0.0);
+  ASSERT_TRUE(actor.setSelection(false, Selection::kUcb, 50, 0.2, &error)) << error;
+  EXPECT_EQ(actor.act(obs, rng).candidates, 1);
+  ASSERT_TRUE(actor.setSelection(true, Selection::kUcb, 50, 0.2, &error)) << error;
+  EXPECT_EQ(actor.act(obs, rng).candidates, 5);
+
+  lc.variant = Variant::kSac;
+  lc.targetQuantiles = 1;
+  ac.ucb = false;
+  Actor scalar(lc, ac);
+  EXPECT_FALSE(scalar.setSelection(true, Selection::kCvar, 1, 0.5, &error));
+  EXPECT_NE(error.find("quantile critic"), std::string::npos) << error;
+  EXPECT_EQ(scalar.act(obs, rng).rule, Rule::kSample);  // unchanged
+  ASSERT_TRUE(scalar.setSelection(true, Selection::kMean, 1, 0.5, &error)) << error;
+  EXPECT_EQ(scalar.act(obs, rng).rule, Rule::kMean);
+}
+
+}  // namespace
+}  // namespace rl
+}  // namespace e2dc

@@ -1,0 +1,200 @@
+// Tests of the acting side without ROS: warm-up (with and without publishing, and not redone
+// once the learner has started), the throttle, transitions from consecutive observations, resent
+// observations, and what a decision says about how it chose.
+#include "e2dc/train/agent_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace e2dc {
+namespace train {
+namespace {
+
+Settings small(const std::vector<std::pair<std::string, std::string>>& extra = {}) {
+  std::vector<std::pair<std::string, std::string>> kv = {
+      {"variant", "e2dc"},   {"task", "cartpole"},       {"hidden", "8"},
+      {"embed_dim", "4"},    {"summary_quantiles", "4"}, {"ucb_candidates", "3"},
+      {"warmup_steps", "5"}, {"ucb_lambda", "1"}};
+  kv.insert(kv.end(), extra.begin(), extra.end());
+  Settings s;
+  std::string error;
+  EXPECT_TRUE(settingsFrom(kv, kAgentNode, &s, &error)) << error;
+  return s;
+}
+
+struct Sim {
+  uint64_t episode = 0;
+  uint32_t step = 0;
+  std::vector<float> obs{0.f, 0.1f, 0.f, -0.1f}, applied;
+  ObservationView next(double reward = 1.0, bool terminal = false) {
+    ObservationView o;
+    o.episode = episode;
+    o.step = step++;
+    obs[0] += 0.01f;
+    o.obs = obs.data();
+    o.obsSize = obs.size();
+    o.applied = applied.data();
+    o.appliedSize = applied.size();
+    o.reward = reward;
+    o.terminal = terminal;
+    return o;
+  }
+};
+
+// Steps the agent through n observations, acting whenever it may; returns the actions' random
+// flags.
+std::vector<bool> run(AgentLoop* a, Sim* sim, int n, bool listening = true) {
+  std::vector<bool> random;
+  for (int i = 0; i < n; ++i) {
+    std::string error;
+    const ObservationResult r = a->onObservation(sim->next(), &error);
+    EXPECT_FALSE(r.refused) << error;
+    if (const ActionRecord* act = a->act(listening)) random.push_back(act->random);
+  }
+  return random;
+}
+
+// The bug: warm-up was counted from published transitions, so an agent with
+// publish_transitions: false in train mode acted randomly forever.
+TEST(AgentLoop, WarmupEndsWithoutPublishing) {
+  AgentLoop a(small({{"publish_transitions", "false"}, {"throttle", "false"}}));
+  Sim sim;
+  const std::vector<bool> r = run(&a, &sim, 9);
+  ASSERT_EQ(r.size(), 9u);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(r[i], i < 5) << i;
+  EXPECT_EQ(a.published(), 0);
+}
+
+TEST(AgentLoop, NoWarmupOnceTheLearnerHasStarted) {
+  AgentLoop a(small({{"throttle", "false"}}));
+  LearnerProgress p;
+  p.updates = 1000;  // a restarted agent joining a running learner
+  a.onProgress(p);
+  Sim sim;
+  for (bool random : run(&a, &sim, 3)) EXPECT_FALSE(random);
+}
+
+TEST(AgentLoop, EvalModeHasNoWarmupAndActsDeterministically) {
+  AgentLoop a(small({{"agent_mode", "eval"}}));
+  EXPECT_FALSE(a.throttled());
+  EXPECT_FALSE(a.publishesTransitions());
+  Sim sim;
+  a.onObservation(sim.next(), nullptr);
+  const ActionRecord* act = a.act(false);
+  ASSERT_TRUE(act);
+  EXPECT_FALSE(act->random);
+  EXPECT_EQ(act->decision->rule, rl::Rule::kDeterministic);
+  EXPECT_EQ(act->decision->candidates, 1);
+}
+
+TEST(AgentLoop, EvalCandidatesPickByTheSelectionRule) {
+  AgentLoop a(small({{"agent_mode", "eval"},
+                     {"eval_candidates", "true"},
+                     {"selection", "cvar"},
+                     {"risk_level", "0.5"}}));
+  Sim sim;
+  a.onObservation(sim.next(), nullptr);
+  const ActionRecord* act = a.act(false);
+  ASSERT_TRUE(act);
+  EXPECT_EQ(act->decision->rule, rl::Rule::kCvar);
+  EXPECT_EQ(act->decision->candidates, 3);
+  EXPECT_EQ(act->decision->riskLevel, 0.5);
+  EXPECT_EQ(act->decision->lambda, 0.0);
+}
+
+// The bug: the summary carried the configured ucb_lambda although the actor scored with 0.
+TEST(AgentLoop, OneSampleDecisionsSayLambdaZero) {
+  AgentLoop a(small({{"ucb", "false"}, {"throttle", "false"}, {"warmup_steps", "0"}}));
+  Sim sim;
+  a.onObservation(sim.next(), nullptr);
+  const ActionRecord* act = a.act(true);
+  ASSERT_TRUE(act);
+  EXPECT_EQ(act->decision->rule, rl::Rule::kSample);
+  EXPECT_EQ(act->decision->lambda, 0.0);
+  EXPECT_EQ(act->decision->candidates, 1);
+}
+
+TEST(AgentLoop, ThrottleHoldsUntilTheLearnerAllows) {
+  AgentLoop a(small());
+  Sim sim;
+  a.onObservation(sim.next(), nullptr);
+  EXPECT_FALSE(a.act(true)) << "no word from the learner yet";
+  LearnerProgress p;
+  p.transitions = 0;
+  p.allowed = 2;
+  a.onProgress(p);
+  EXPECT_FALSE(a.act(false)) << "the learner's subscription is not connected";
+  ASSERT_TRUE(a.act(true));
+  // Two transitions in flight (published, not yet acknowledged) use up the allowance of 2.
+  a.onObservation(sim.next(), nullptr);
+  ASSERT_TRUE(a.act(true));
+  a.onObservation(sim.next(), nullptr);
+  p.listed = true;
+  p.lastSeq = 0;
+  a.onProgress(p);
+  EXPECT_FALSE(a.act(true));
+  p.lastSeq = 2;
+  p.transitions = 2;
+  p.allowed = 3;
+  a.onProgress(p);
+  EXPECT_TRUE(a.act(true));
+}
+
+TEST(AgentLoop, TransitionsPairConsecutiveObservations) {
+  AgentLoop a(small({{"throttle", "false"}}));
+  Sim sim;
+  const ObservationResult first = a.onObservation(sim.next(), nullptr);
+  EXPECT_FALSE(first.transition);
+  const std::vector<float> s0 = sim.obs;
+  const ActionRecord* act = a.act(true);
+  ASSERT_TRUE(act);
+  const std::vector<float> a0 = act->action;
+  const ObservationResult second = a.onObservation(sim.next(2.5), nullptr);
+  ASSERT_TRUE(second.transition);
+  const TransitionRecord& t = a.transition();
+  EXPECT_EQ(t.seq, 1u);
+  EXPECT_EQ(t.obs, s0);
+  EXPECT_EQ(t.nextObs, sim.obs);
+  EXPECT_EQ(t.action, a0);
+  EXPECT_EQ(t.reward, 2.5f);
+  EXPECT_EQ(t.step, 1u);
+  // The simulator's applied action wins over ours (realtime mode).
+  a.act(true);
+  sim.applied = {0.25f};
+  const ObservationResult third = a.onObservation(sim.next(1.0, /*terminal=*/true), nullptr);
+  ASSERT_TRUE(third.transition);
+  EXPECT_EQ(a.transition().action, std::vector<float>({0.25f}));
+  EXPECT_TRUE(third.episodeEnded);
+  EXPECT_DOUBLE_EQ(third.episodeReturn, 3.5);
+  EXPECT_FALSE(a.act(true)) << "the episode's last observation needs no action";
+}
+
+TEST(AgentLoop, ResentObservationsAreRecognisedAndBadOnesRefused) {
+  AgentLoop a(small({{"throttle", "false"}}));
+  Sim sim;
+  ObservationView o = sim.next();
+  a.onObservation(o, nullptr);
+  EXPECT_EQ(a.lastAction(), nullptr);
+  ASSERT_TRUE(a.act(true));
+  EXPECT_TRUE(a.onObservation(o, nullptr).resent);
+  EXPECT_NE(a.lastAction(), nullptr);
+  std::string error;
+  ObservationView bad = sim.next();
+  bad.obsSize = 3;
+  EXPECT_TRUE(a.onObservation(bad, &error).refused);
+  EXPECT_NE(error.find("observation"), std::string::npos) << error;
+  ObservationView nan = sim.next(std::nan(""));
+  EXPECT_TRUE(a.onObservation(nan, &error).refused);
+  EXPECT_NE(error.find("reward"), std::string::npos) << error;
+}
+
+TEST(AgentLoop, RefusesSettingsItCannotActOn) {
+  EXPECT_THROW(AgentLoop(small({{"variant", "sac"}, {"ucb", "true"}})), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace train
+}  // namespace e2dc

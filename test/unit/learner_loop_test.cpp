@@ -1,0 +1,223 @@
+// Tests of the learner side's schedule without ROS: the update-to-data ratio held at any ratio,
+// learning_starts, the allowance and its slack, refusals, per-agent bookkeeping, checkpoints by
+// count and by time, and resuming.
+#include "e2dc/train/learner_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace e2dc {
+namespace train {
+namespace {
+
+Settings small(double ratio = 1.0) {
+  Settings s;
+  std::string error;
+  EXPECT_TRUE(settingsFrom({{"variant", "e2dc"},
+                            {"task", "cartpole"},
+                            {"hidden", "8"},
+                            {"embed_dim", "4"},
+                            {"batch_size", "4"},
+                            {"num_quantiles", "4"},
+                            {"target_quantiles", "2"},
+                            {"target_actions", "2"},
+                            {"threads", "1"},
+                            {"warmup_steps", "10"},
+                            {"replay_capacity", "1000"},
+                            {"utd_slack", "3"},
+                            {"push_every", "5"}},
+                           kLearnerNode, &s, &error))
+      << error;
+  s.loop.updatesPerStep = ratio;
+  return s;
+}
+
+struct Feed {
+  std::string agent = "/actor_0";
+  uint64_t seq = 0;
+  std::vector<float> obs{0.1f, 0.2f, 0.3f, 0.4f}, act{0.5f}, next{0.2f, 0.3f, 0.4f, 0.5f};
+  TransitionView view(double reward = 1.0, bool terminal = false) {
+    TransitionView t;
+    t.agent = &agent;
+    t.seq = ++seq;
+    t.obs = obs.data();
+    t.obsSize = obs.size();
+    t.action = act.data();
+    t.actionSize = act.size();
+    t.reward = reward;
+    t.nextObs = next.data();
+    t.nextObsSize = next.size();
+    t.terminal = terminal;
+    return t;
+  }
+};
+
+std::unique_ptr<LearnerLoop> make(const Settings& s) {
+  std::string error;
+  auto l = LearnerLoop::create(s, nullptr, &error);
+  EXPECT_TRUE(l) << error;
+  return l;
+}
+
+class Ratio : public ::testing::TestWithParam<double> {};
+
+TEST_P(Ratio, UpdatesFollowTheRatioAfterLearningStarts) {
+  const double ratio = GetParam();
+  auto loop = make(small(ratio));
+  Feed f;
+  const int64_t starts = 10;  // max(warmup_steps 10, batch 4)
+  for (int64_t t = 1; t <= 200; ++t) {
+    std::string error;
+    ASSERT_TRUE(loop->add(f.view(), &error)) << error;
+    while (loop->updateDue()) loop->update();
+    const int64_t want =
+        t < starts ? 0 : static_cast<int64_t>(std::ceil(ratio * (t - starts + 1) - 1e-9));
+    ASSERT_EQ(loop->learner().updates(), want) << "after " << t << " transitions";
+  }
+  EXPECT_NEAR(loop->stats().updateToData, ratio, 0.01 * ratio + 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Ratios, Ratio, ::testing::Values(0.25, 0.5, 1.0, 2.0, 3.0));
+
+TEST(LearnerLoop, AllowanceIsLearningStartsPlusUpdatesOverRatioPlusSlack) {
+  auto loop = make(small(0.5));
+  Feed f;
+  EXPECT_EQ(loop->allowedTransitions(), 10u + 0u + 3u);
+  for (int i = 0; i < 30; ++i) {
+    loop->add(f.view(), nullptr);
+    while (loop->updateDue()) loop->update();
+  }
+  const int64_t u = loop->learner().updates();
+  EXPECT_EQ(loop->allowedTransitions(), static_cast<uint64_t>(10 + u / 0.5 + 3));
+  // An agent that stops at the allowance cannot push the ratio below its target by more than the
+  // slack.
+  EXPECT_GE(static_cast<int64_t>(loop->allowedTransitions()) - 30, 0);
+  Settings none = small(0);
+  EXPECT_EQ(make(none)->allowedTransitions(), std::numeric_limits<uint64_t>::max());
+}
+
+TEST(LearnerLoop, RefusesBadTransitionsAndStoresNothing) {
+  auto loop = make(small());
+  Feed f;
+  std::string error;
+  TransitionView t = f.view(std::nan(""));
+  EXPECT_FALSE(loop->add(t, &error));
+  EXPECT_NE(error.find("reward"), std::string::npos) << error;
+  t = f.view(1e300);  // finite as a double, not as the buffer's float
+  EXPECT_FALSE(loop->add(t, &error));
+  t = f.view();
+  t.obsSize = 3;
+  EXPECT_FALSE(loop->add(t, &error));
+  EXPECT_NE(error.find("observation"), std::string::npos) << error;
+  t = f.view();
+  t.actionSize = size_t(1) << 40;
+  EXPECT_FALSE(loop->add(t, &error));
+  f.next[2] = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(loop->add(f.view(), &error));
+  EXPECT_NE(error.find("next observation[2]"), std::string::npos) << error;
+  EXPECT_EQ(loop->stats().refused, 5);
+  EXPECT_EQ(loop->stats().transitions, 0);
+}
+
+TEST(LearnerLoop, AgentSeqNeverGoesBackAndEpisodesAreCounted) {
+  auto loop = make(small());
+  Feed f;
+  loop->add(f.view(2.0), nullptr);
+  loop->add(f.view(3.0, /*terminal=*/true), nullptr);
+  Feed old;  // a replayed bag: the same agent name, old sequence numbers
+  old.seq = 0;
+  loop->add(old.view(1.0), nullptr);
+  EXPECT_EQ(loop->agents().at("/actor_0").lastSeq, 2u);
+  EXPECT_EQ(loop->agents().at("/actor_0").accepted, 3u);
+  EXPECT_EQ(loop->stats().episodes, 1);
+  EXPECT_DOUBLE_EQ(loop->stats().recentReturn, 5.0);
+}
+
+TEST(LearnerLoop, CheckpointsByCountAndByTime) {
+  Settings s = small();
+  s.loop.checkpoint = ::testing::TempDir() + "/e2dc_loop_test.ckpt";
+  s.loop.checkpointEveryUpdates = 7;
+  s.loop.checkpointPeriod = 100;
+  auto loop = make(s);
+  loop->startClock(0);
+  Feed f;
+  EXPECT_FALSE(loop->checkpointDue(1e9));  // nothing to save before the first update
+  for (int i = 0; i < 16; ++i) {
+    loop->add(f.view(), nullptr);
+    while (loop->updateDue()) loop->update();
+  }
+  ASSERT_EQ(loop->learner().updates(), 7);
+  EXPECT_TRUE(loop->checkpointDue(1));
+  std::string error;
+  ASSERT_TRUE(loop->saveCheckpoint({'x'}, 1, &error)) << error;
+  EXPECT_FALSE(loop->checkpointDue(2));
+  loop->add(f.view(), nullptr);
+  loop->update();
+  EXPECT_FALSE(loop->checkpointDue(100));  // 99 s since the last one
+  EXPECT_TRUE(loop->checkpointDue(101.5));
+  for (const char* ext : {"", ".weights", ".yaml"}) {
+    std::FILE* fp = std::fopen((s.loop.checkpoint + ext).c_str(), "rb");
+    EXPECT_TRUE(fp) << ext;
+    if (fp) std::fclose(fp);
+  }
+}
+
+TEST(LearnerLoop, ResumesCountersAndPushesAtOnce) {
+  Settings s = small();
+  s.loop.checkpoint = ::testing::TempDir() + "/e2dc_loop_resume.ckpt";
+  auto loop = make(s);
+  Feed f;
+  for (int i = 0; i < 20; ++i) {
+    loop->add(f.view(1.0, i % 5 == 4), nullptr);
+    while (loop->updateDue()) loop->update();
+  }
+  TransitionView bad = f.view(std::nan(""));
+  loop->add(bad, nullptr);
+  std::string error;
+  ASSERT_TRUE(loop->saveCheckpoint({'a', 'b'}, 0, &error)) << error;
+  const LoopStats before = loop->stats();
+
+  s.loop.resume = true;
+  std::vector<char> extra;
+  auto again = LearnerLoop::create(s, &extra, &error);
+  ASSERT_TRUE(again) << error;
+  const LoopStats after = again->stats();
+  EXPECT_EQ(extra, std::vector<char>({'a', 'b'}));
+  EXPECT_EQ(after.updates, before.updates);
+  EXPECT_EQ(after.transitions, before.transitions);
+  EXPECT_EQ(after.refused, 1);
+  EXPECT_EQ(after.episodes, 4);
+  EXPECT_TRUE(after.resumed);
+  EXPECT_EQ(after.resumedUpdates, before.updates);
+  EXPECT_TRUE(again->pushDue());
+  again->markPushed();
+  EXPECT_FALSE(again->pushDue());
+  // The schedule continues where it was: no burst of catch-up updates.
+  EXPECT_FALSE(again->updateDue());
+}
+
+TEST(LearnerLoop, PushEveryUpdates) {
+  auto loop = make(small(2.0));
+  Feed f;
+  int pushes = 0;
+  for (int i = 0; i < 40; ++i) {
+    loop->add(f.view(), nullptr);
+    while (loop->updateDue()) {
+      loop->update();
+      if (loop->pushDue()) {
+        loop->markPushed();
+        ++pushes;
+      }
+    }
+  }
+  EXPECT_EQ(pushes, static_cast<int>(loop->learner().updates() / 5));
+}
+
+}  // namespace
+}  // namespace train
+}  // namespace e2dc

@@ -1,0 +1,245 @@
+// Tests of the settings table: the variant first whatever the order, one meaning and unit per
+// key, ranges checked before any cast, typed values as ROS gives them, the rules between fields,
+// and the README's table being the table's own.
+#include "e2dc/train/settings.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace e2dc {
+namespace train {
+namespace {
+
+Settings fromFlags(const std::vector<std::string>& args, unsigned programs = kTrainer) {
+  std::vector<const char*> argv = {"e2dc_train"};
+  for (const auto& a : args) argv.push_back(a.c_str());
+  SettingsBuilder b(programs);
+  std::string error;
+  bool help = false;
+  EXPECT_TRUE(b.addFlags(static_cast<int>(argv.size()), argv.data(), &help, &error)) << error;
+  return b.build();
+}
+
+std::string refusal(const std::vector<std::pair<std::string, std::string>>& kv,
+                    unsigned programs = kTrainer) {
+  Settings s;
+  std::string error;
+  EXPECT_FALSE(settingsFrom(kv, programs, &s, &error));
+  return error;
+}
+
+std::string tempFile(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/e2dc_settings_test_" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The bug: `--target_quantiles 4 --variant e2dc` ended with M = 8 (the variant applied again).
+TEST(Settings, VariantDefaultsComeFirstWhateverTheFlagOrder) {
+  EXPECT_EQ(fromFlags({"--target_quantiles", "4", "--variant", "e2dc"}).learner.targetQuantiles, 4);
+  EXPECT_EQ(fromFlags({"--variant", "e2dc", "--target_quantiles", "4"}).learner.targetQuantiles, 4);
+  const Settings iqn = fromFlags({"--ucb", "true", "--variant", "iqn"});
+  EXPECT_TRUE(iqn.actor.ucb);  // iqn's default is false, the explicit flag wins
+  EXPECT_EQ(iqn.learner.targetQuantiles, 64);
+}
+
+TEST(Settings, VariantFirstAcrossFilesAndFlags) {
+  const std::string file = tempFile("m.yaml", "target_actions: 2\nvariant: iqn_mtv\n");
+  const Settings s = fromFlags({"--target_quantiles", "3", "--config", file, "--variant", "e2dc"});
+  EXPECT_EQ(s.learner.variant, rl::Variant::kE2dc);  // the last variant named
+  EXPECT_EQ(s.learner.targetQuantiles, 3);
+  EXPECT_EQ(s.learner.targetActions, 2);
+  EXPECT_TRUE(s.actor.ucb);
+}
+
+TEST(Settings, LaterValuesOverrideEarlierOnes) {
+  const Settings s = fromFlags({"--hidden", "32", "--hidden", "48"});
+  EXPECT_EQ(s.learner.hidden, 48);
+}
+
+TEST(Settings, RenamedKeysAreRefusedWithTheirNewNames) {
+  const std::string e = refusal({{"checkpoint_every", "10"}});
+  EXPECT_NE(e.find("checkpoint_every_updates"), std::string::npos) << e;
+  EXPECT_NE(e.find("checkpoint_period"), std::string::npos) << e;
+  const std::string m = refusal({{"mode", "eval"}}, kAgentNode);
+  EXPECT_NE(m.find("agent_mode"), std::string::npos) << m;
+  EXPECT_NE(m.find("sim_mode"), std::string::npos) << m;
+}
+
+// The bug: eval_episodes 4294967297 became 1 through an unchecked cast.
+TEST(Settings, RangesAreCheckedBeforeAnyCast) {
+  const std::string e = refusal({{"eval_episodes", "4294967297"}});
+  EXPECT_NE(e.find("eval_episodes"), std::string::npos) << e;
+  EXPECT_NE(e.find("outside"), std::string::npos) << e;
+  EXPECT_NE(refusal({{"hidden", "4294967297"}}).find("hidden"), std::string::npos);
+  EXPECT_NE(refusal({{"batch_size", "0"}}).find("batch_size"), std::string::npos);
+  EXPECT_NE(refusal({{"gamma", "1.5"}}).find("gamma"), std::string::npos);
+  EXPECT_NE(refusal({{"gamma", "nan"}}).find("gamma"), std::string::npos);
+  EXPECT_NE(refusal({{"ucb_lambda", "inf"}}).find("ucb_lambda"), std::string::npos);
+  EXPECT_NE(refusal({{"risk_level", "0"}}).find("risk_level"), std::string::npos);
+  EXPECT_NE(refusal({{"steps", "1.5"}}).find("not an integer"), std::string::npos);
+  EXPECT_NE(refusal({{"steps", "ten"}}).find("steps"), std::string::npos);
+  EXPECT_NE(refusal({{"variant", "dqn"}}).find("sac | iqn | iqn_mtv | iqn_ucb | e2dc"),
+            std::string::npos);
+  EXPECT_NE(refusal({{"auto_alpha", "yes please"}}).find("true or false"), std::string::npos);
+}
+
+TEST(Settings, UnknownKeysNameThemselvesAndWhereTheyCameFrom) {
+  const std::string file = tempFile("typo.yaml", "hidden: 32\nucb_lamda: 3\n");
+  SettingsBuilder b(kTrainer);
+  std::string error;
+  EXPECT_FALSE(b.addFile(file, &error));
+  EXPECT_NE(error.find("ucb_lamda"), std::string::npos) << error;
+  EXPECT_NE(error.find("typo.yaml:2"), std::string::npos) << error;
+}
+
+// One key, one meaning: updates_per_step is a ratio (0.5 was refused by the trainer).
+TEST(Settings, UpdatesPerStepIsARatioEverywhere) {
+  for (unsigned p : {unsigned(kTrainer), unsigned(kLearnerNode)}) {
+    Settings s;
+    std::string error;
+    ASSERT_TRUE(settingsFrom({{"updates_per_step", "0.5"}}, p, &s, &error)) << error;
+    EXPECT_EQ(s.loop.updatesPerStep, 0.5);
+  }
+}
+
+TEST(Settings, AnotherProgramsKeysAreIgnored) {
+  Settings s;
+  std::string error;
+  ASSERT_TRUE(settingsFrom({{"sim_mode", "realtime"}, {"push_every", "7"}}, kTrainer, &s, &error))
+      << error;
+  EXPECT_EQ(s.sim.mode, SimMode::kLockstep);
+  EXPECT_EQ(s.loop.pushEvery, Settings().loop.pushEvery);
+  // ... but they are still checked as what they are when their program reads them.
+  EXPECT_NE(refusal({{"sim_mode", "fast"}}, kSimNode).find("lockstep | realtime"),
+            std::string::npos);
+}
+
+// ROS parameters arrive typed: an int for a float key, an integral float for an int key, a bool
+// for a three-way switch.
+TEST(Settings, TypedValuesAsRosGivesThem) {
+  SettingsBuilder b(kAgentNode | kLearnerNode);
+  std::string e;
+  EXPECT_TRUE(b.add("ucb_lambda", SettingValue::ofInt(3), "/a/ucb_lambda", &e)) << e;
+  EXPECT_TRUE(b.add("hidden", SettingValue::ofDouble(32.0), "/a/hidden", &e)) << e;
+  EXPECT_TRUE(b.add("throttle", SettingValue::ofBool(false), "/a/throttle", &e)) << e;
+  EXPECT_TRUE(b.add("ucb", SettingValue::ofBool(false), "/a/ucb", &e)) << e;
+  EXPECT_TRUE(b.add("replay_capacity", SettingValue::ofDouble(1e6), "/a/replay", &e)) << e;
+  EXPECT_FALSE(b.add("hidden", SettingValue::ofDouble(32.5), "/a/hidden", &e));
+  EXPECT_NE(e.find("/a/hidden"), std::string::npos) << e;
+  EXPECT_FALSE(b.add("ucb", SettingValue::ofInt(1), "/a/ucb", &e));
+  EXPECT_FALSE(b.add("task", SettingValue::ofInt(1), "/a/task", &e));
+  const Settings s = b.build();
+  EXPECT_EQ(s.actor.lambda, 3.0);
+  EXPECT_EQ(s.learner.hidden, 32);
+  EXPECT_EQ(s.agent.throttle, Tristate::kOff);
+  EXPECT_FALSE(s.actor.ucb);
+  EXPECT_EQ(s.loop.replayCapacity, 1000000);
+}
+
+TEST(Settings, AutoWords) {
+  Settings s;
+  std::string error;
+  ASSERT_TRUE(settingsFrom({{"threads", "auto"},
+                            {"target_entropy", "auto"},
+                            {"learning_starts", "auto"},
+                            {"stop_return", "off"}},
+                           kTrainer, &s, &error))
+      << error;
+  EXPECT_EQ(s.learner.threads, 0);
+  EXPECT_TRUE(std::isnan(s.learner.targetEntropy));
+  EXPECT_EQ(s.loop.learningStarts, -1);
+  EXPECT_EQ(s.loop.learningStartsFor(256), 10000);
+  s.loop.warmupSteps = 10;
+  EXPECT_EQ(s.loop.learningStartsFor(256), 256);
+  EXPECT_TRUE(std::isnan(s.run.stopReturn));
+  EXPECT_EQ(settingText(s, "threads"), "auto");
+  EXPECT_EQ(settingText(s, "target_entropy"), "auto");
+}
+
+// Every key's printed default parses back to itself: the table, --help and the README agree
+// with what the parser takes.
+TEST(Settings, EveryDefaultRoundTrips) {
+  const Settings defaults;
+  for (const SettingInfo& i : settingsTable()) {
+    SCOPED_TRACE(i.key);
+    SettingsBuilder b(i.programs);
+    std::string error;
+    ASSERT_TRUE(b.addText(i.key, i.defaultValue, "default", &error)) << error;
+    EXPECT_EQ(settingText(b.build(), i.key), i.defaultValue);
+    EXPECT_FALSE(i.doc.empty());
+    EXPECT_NE(i.programs, 0u);
+  }
+}
+
+TEST(Settings, SizesComeFromTheRegistryWithoutAModel) {
+  const Settings s = fromFlags({"--task", "humanoid"});
+  EXPECT_EQ(s.learner.obsDim, 376);
+  EXPECT_EQ(s.learner.actDim, 17);
+  const Settings own =
+      fromFlags({"--task", "hopper", "--obs_dim", "5", "--act_dim", "2"}, kLearnerNode);
+  EXPECT_EQ(own.learner.obsDim, 5);
+  EXPECT_EQ(own.learner.actDim, 2);
+  const Settings model = fromFlags({"--task", "hopper", "--model", "/tmp/x.xml"});
+  EXPECT_EQ(model.learner.obsDim, 0);  // the program loads the model to learn its sizes
+}
+
+// The rule "ucb needs a quantile critic" lives in one place and is checked once.
+TEST(Settings, RulesBetweenFields) {
+  Settings s;
+  std::string error;
+  ASSERT_TRUE(settingsFrom({{"variant", "sac"}, {"ucb", "true"}}, kTrainer, &s, &error));
+  EXPECT_FALSE(validate(s, kTrainer, &error));
+  EXPECT_NE(error.find("quantile critic"), std::string::npos) << error;
+  EXPECT_TRUE(validate(s, kLearnerNode, &error)) << error;  // the learner does not act
+  ASSERT_TRUE(settingsFrom({{"variant", "sac"}, {"ucb", "true"}, {"selection", "mean"}}, kTrainer,
+                           &s, &error));
+  EXPECT_TRUE(validate(s, kTrainer, &error)) << error;  // max Q over L samples needs no quantiles
+  ASSERT_TRUE(settingsFrom({{"variant", "sac"}, {"target_quantiles", "4"}}, kTrainer, &s, &error));
+  EXPECT_FALSE(validate(s, kTrainer, &error));
+  EXPECT_NE(error.find("target_quantiles"), std::string::npos) << error;
+  ASSERT_TRUE(settingsFrom({{"resume", "true"}}, kTrainer, &s, &error));
+  EXPECT_FALSE(validate(s, kTrainer, &error));
+  EXPECT_NE(error.find("checkpoint"), std::string::npos) << error;
+  ASSERT_TRUE(settingsFrom({{"obs_dim", "3"}}, kAgentNode, &s, &error));
+  EXPECT_FALSE(validate(s, kAgentNode, &error));
+  // A field set in code is range-checked by validate too.
+  Settings code;
+  code.run.evalEpisodes = 0;
+  EXPECT_FALSE(validate(code, kTrainer, &error));
+  EXPECT_NE(error.find("eval_episodes"), std::string::npos) << error;
+}
+
+TEST(Settings, ReadmeTableIsTheTable) {
+  std::ifstream in(std::string(E2DC_SOURCE_DIR) + "/README.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string readme = ss.str();
+  const std::string begin = "<!-- settings:begin -->\n", end = "<!-- settings:end -->";
+  const size_t a = readme.find(begin), b = readme.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), settingsMarkdown())
+      << "regenerate it: e2dc_train --settings-markdown";
+}
+
+// Every key the shipped YAML files set is a key of the table, with a valid value.
+TEST(Settings, ShippedConfigsParse) {
+  for (const char* f : {"config/ros.yaml", "config/variants/e2dc.yaml", "config/variants/sac.yaml",
+                        "config/variants/iqn.yaml", "config/tasks/hopper.yaml",
+                        "config/tasks/humanoid.yaml", "test/ros/small.yaml"}) {
+    SCOPED_TRACE(f);
+    SettingsBuilder b(kTrainer | kLearnerNode | kAgentNode | kSimNode);
+    std::string error;
+    EXPECT_TRUE(b.addFile(std::string(E2DC_SOURCE_DIR) + "/" + f, &error)) << error;
+  }
+}
+
+}  // namespace
+}  // namespace train
+}  // namespace e2dc
