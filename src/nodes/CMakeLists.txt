@@ -25,6 +25,7 @@ install(PROGRAMS
   ${PROJECT_SOURCE_DIR}/scripts/cartpole_sim.py
   ${PROJECT_SOURCE_DIR}/scripts/plot_quantiles.py
   ${PROJECT_SOURCE_DIR}/scripts/quantile_image_node.py
+  ${PROJECT_SOURCE_DIR}/scripts/plot_curves.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/launch ${PROJECT_SOURCE_DIR}/config
         DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
