@@ -40,6 +40,11 @@ if(E2DC_WITH_ROS)
   catkin_package(INCLUDE_DIRS include LIBRARIES e2dc_core
                  CATKIN_DEPENDS roscpp std_msgs geometry_msgs tf2 tf2_ros message_runtime)
   set(E2DC_BIN_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  # The core finds its models beside its library, in <prefix>/share/e2dc/models (sim/task.h): in
+  # the devel space that is a link to the source tree's.
+  file(MAKE_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION})
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/models
+       ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/models SYMBOLIC)
 else()
   set(E2DC_BIN_DIR ${CMAKE_BINARY_DIR}/bin)
 endif()
@@ -52,10 +57,11 @@ add_library(e2dc_core ${E2DC_CORE_SOURCES})
 target_include_directories(e2dc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2dc_core SYSTEM PRIVATE ${E2DC_DNNL_INCLUDE})
 target_link_libraries(e2dc_core PUBLIC Eigen3::Eigen mujoco::mujoco OpenMP::OpenMP_CXX Threads::Threads
-                      PRIVATE ${E2DC_DNNL_LIBRARY})
+                      PRIVATE ${E2DC_DNNL_LIBRARY} ${CMAKE_DL_LIBS})
 target_compile_options(e2dc_core PUBLIC ${E2DC_OPT_FLAGS} -Wall -Wextra -Wno-maybe-uninitialized)
 # Eigen packs GEMM blocks on the stack below this size instead of the heap, which keeps a
 # single-threaded update free of allocations (the blocks of the 16384-row products are ~1.3 MB).
+# E2DC_MODEL_DIR: the source tree's models, where no share/e2dc/models is found beside the library.
 target_compile_definitions(e2dc_core PUBLIC
   EIGEN_STACK_ALLOCATION_LIMIT=4194304
   E2DC_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")

@@ -1,6 +1,9 @@
 // The registry of tasks by name. Each entry loads its MJCF (the task's own, or a user's) and
 // builds the task's logic on it.
+#include <dlfcn.h>
+
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <map>
 
@@ -60,7 +63,19 @@ const std::vector<Entry>& registry() {
 std::string modelDirectory() {
   const char* env = std::getenv("E2DC_MODEL_DIR");
   if (env && *env) return env;
-  return E2DC_MODEL_DIR;
+  // <prefix>/share/e2dc/models beside the <prefix>/lib this code was loaded from: the install
+  // space's copy, or the devel space's link to the source tree's. Found once, at run time.
+  static const std::string beside = []() -> std::string {
+    namespace fs = std::filesystem;
+    Dl_info info;
+    if (!dladdr(reinterpret_cast<void*>(&modelDirectory), &info) || !info.dli_fname) return "";
+    std::error_code ec;
+    const fs::path lib = fs::absolute(info.dli_fname, ec);
+    if (ec) return "";
+    const fs::path dir = (lib.parent_path() / "../share/e2dc/models").lexically_normal();
+    return fs::is_directory(dir, ec) ? dir.string() : "";
+  }();
+  return beside.empty() ? E2DC_MODEL_DIR : beside;
 }
 
 std::string defaultModelPath(const std::string& name) {

@@ -36,7 +36,8 @@ const char* kUsage =
     "                          t >= 1, to each return (default false: plain discounted reward)\n"
     "  --csv PATH              write the returns and the critic quantiles as CSV\n"
     "  --png PATH              draw both distributions (runs scripts/plot_dist_match.py)\n"
-    "  --plot_script PATH      the plotting script (default: the source tree's)\n"
+    "  --plot_script PATH      the plotting script (default: the installed one beside this\n"
+    "                          program, else the source tree's)\n"
     "  --python PATH           the interpreter for it (default /usr/bin/python3)\n"
     "The last line is: W1 x | rollouts mean x std x (R n) | critic mean x std x (N n)\n";
 
@@ -58,6 +59,13 @@ int main(int argc, char** argv) {
   e2dc::train::DistMatchOptions opt;
   std::string checkpoint, csv, png, firstAction = "deterministic";
   std::string script = std::string(E2DC_MODEL_DIR) + "/../scripts/plot_dist_match.py";
+  {  // the install space has the script beside this program, in lib/e2dc/
+    char self[4096];
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
+    std::string beside = n > 0 ? std::string(self, n) : "";
+    beside = beside.substr(0, beside.rfind('/') + 1) + "plot_dist_match.py";
+    if (n > 0 && access(beside.c_str(), R_OK) == 0) script = beside;
+  }
   std::string python = "/usr/bin/python3";
   std::string error;
   // Apply --variant before everything else so that explicit flags override its defaults.

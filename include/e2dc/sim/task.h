@@ -85,7 +85,10 @@ std::string defaultModelPath(const std::string& name);
 // The names makeTask knows, in a stable order.
 std::vector<std::string> taskNames();
 
-// The directory the MJCF models are read from: $E2DC_MODEL_DIR if set, else the source tree's.
+// The directory the MJCF models are read from: $E2DC_MODEL_DIR if set; else share/e2dc/models
+// beside the lib/ folder the core was loaded from (found at run time: the install space's models,
+// or the devel space's link to the source tree's); else the source tree's models/ (a build
+// without catkin).
 std::string modelDirectory();
 
 }  // namespace sim
