@@ -8,9 +8,16 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 option(E2DC_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 set(E2DC_OPT_FLAGS -O3)
+# What code compiled against the core's headers must share with it (cmake/e2dc-extras.cmake.in):
+# Eigen's alignment, and so its allocator, follows the instruction set.
+set(E2DC_ABI_FLAGS)
 if(E2DC_NATIVE)
   list(APPEND E2DC_OPT_FLAGS -march=native)
+  list(APPEND E2DC_ABI_FLAGS -march=native)
 endif()
+# Eigen packs GEMM blocks on the stack below this size instead of the heap, which keeps a
+# single-threaded update free of allocations (the blocks of the 16384-row products are ~1.3 MB).
+set(E2DC_EIGEN_DEFINITIONS EIGEN_STACK_ALLOCATION_LIMIT=4194304)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco REQUIRED)
@@ -38,7 +45,8 @@ if(E2DC_WITH_ROS)
     generate_messages(DEPENDENCIES std_msgs geometry_msgs)
   endif()
   catkin_package(INCLUDE_DIRS include LIBRARIES e2dc_core
-                 CATKIN_DEPENDS roscpp std_msgs geometry_msgs tf2 tf2_ros message_runtime)
+                 CATKIN_DEPENDS roscpp std_msgs geometry_msgs tf2 tf2_ros message_runtime
+                 CFG_EXTRAS e2dc-extras.cmake)
   set(E2DC_BIN_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
   # The core finds its models beside its library, in <prefix>/share/e2dc/models (sim/task.h): in
   # the devel space that is a link to the source tree's.
@@ -59,23 +67,38 @@ target_include_directories(e2dc_core SYSTEM PRIVATE ${E2DC_DNNL_INCLUDE})
 target_link_libraries(e2dc_core PUBLIC Eigen3::Eigen mujoco::mujoco OpenMP::OpenMP_CXX Threads::Threads
                       PRIVATE ${E2DC_DNNL_LIBRARY} ${CMAKE_DL_LIBS})
 target_compile_options(e2dc_core PUBLIC ${E2DC_OPT_FLAGS} -Wall -Wextra -Wno-maybe-uninitialized)
-# Eigen packs GEMM blocks on the stack below this size instead of the heap, which keeps a
-# single-threaded update free of allocations (the blocks of the 16384-row products are ~1.3 MB).
 # E2DC_MODEL_DIR: the source tree's models, where no share/e2dc/models is found beside the library.
 target_compile_definitions(e2dc_core PUBLIC
-  EIGEN_STACK_ALLOCATION_LIMIT=4194304
+  ${E2DC_EIGEN_DEFINITIONS}
   E2DC_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 set_target_properties(e2dc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Command-line tools built on the core.
 file(GLOB E2DC_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*_main.cpp)
+set(E2DC_TOOLS)
 foreach(src ${E2DC_TOOL_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "_main$" "" name ${name})
   add_executable(e2dc_${name} ${src})
   target_link_libraries(e2dc_${name} e2dc_core)
   set_target_properties(e2dc_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${E2DC_BIN_DIR})
+  list(APPEND E2DC_TOOLS e2dc_${name})
 endforeach()
+
+# The install space (catkin_make install; scripts/install_space_test.sh checks it): the core and
+# its headers for other packages (cmake/e2dc-extras.cmake.in), the tools beside the nodes, and the
+# models the core reads at run time from share/e2dc/models.
+if(E2DC_WITH_ROS)
+  install(TARGETS e2dc_core
+          ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+          LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+          RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+  install(TARGETS ${E2DC_TOOLS} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(PROGRAMS scripts/plot_dist_match.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(DIRECTORY include/e2dc/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/e2dc)
+  install(DIRECTORY models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+  install(FILES LICENSE DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+endif()
 
 # Benchmarks (make bench).
 find_package(benchmark QUIET)

@@ -11,6 +11,9 @@ target_include_directories(e2dc_nodes PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEV
                            ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(e2dc_nodes PUBLIC e2dc_core ${catkin_LIBRARIES})
 add_dependencies(e2dc_nodes ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS e2dc_nodes
+        ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+        LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 foreach(node sim agent learner)
   add_executable(${node}_node ${node}_node_main.cpp)
