@@ -73,6 +73,8 @@ class Use:
 def substitutions(line):
     """Returns (line with each $(...) and `...` replaced by a placeholder, [inner texts])."""
     inner = []
+    line = re.sub(r"\$\(\((?:[^()]|\([^()]*\))*\)\)", "X", line)  # $(( arithmetic ))
+    line = re.sub(r"\(\((?:[^()]|\([^()]*\))*\)\)", ":", line)  # (( arithmetic ))
     while True:
         m = re.search(r"\$\(([^()]*)\)", line)
         if not m:
@@ -86,7 +88,8 @@ def substitutions(line):
 
 
 def shell_commands(text):
-    """Yields (line number, command word) for a shell script."""
+    """Yields (line number, command word) for a shell script (not the functions it defines)."""
+    functions = set(re.findall(r"^\s*(?:function\s+)?([A-Za-z_][\w-]*)\s*\(\)", text, re.M))
     in_array = False
     heredoc = None
     lines = text.split("\n")
@@ -113,7 +116,8 @@ def shell_commands(text):
         if m:
             heredoc = m.group(1)
         for c in line_commands(line):
-            yield start, c
+            if c not in functions:
+                yield start, c
 
 
 def line_commands(line):
