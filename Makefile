@@ -32,6 +32,7 @@ test: build
 	cd $(WS) && catkin_make $(CATKIN_ARGS) -j$(JOBS) tests
 	@rm -rf $(WS)/build/test_results/e2dc
 	-cd $(WS) && catkin_make $(CATKIN_ARGS) -j1 run_tests
+	-E2DC_WS=$(WS) CATKIN_ARGS="$(CATKIN_ARGS)" JOBS=$(JOBS) bash scripts/install_space_test.sh $(WS)/build/test_results/e2dc
 	@/usr/bin/python3 scripts/test_summary.py $(WS)/build/test_results
 
 bench: build
