@@ -7,7 +7,7 @@ CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -
 BIN := $(WS)/devel/lib/e2dc
 RUN_ARGS ?=
 
-.PHONY: deps build run train test unit bench study format format-check clean
+.PHONY: deps build run train test unit bench study format format-check clean settings-table
 
 deps:
 	@bash scripts/install_deps.sh
@@ -44,6 +44,10 @@ bench: build
 # scripts/study.py, e.g. STUDY_ARGS=--report-only.
 study: build
 	bash scripts/run_study.sh $(STUDY_ARGS)
+
+# The README's parameter table, from the core's settings table (settings_test checks them).
+settings-table: build
+	bash scripts/update_settings_table.sh
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.h')

@@ -2,6 +2,7 @@
 add_library(e2dc_nodes
   params.cpp
   conversions.cpp
+  weight_pusher.cpp
   sim_node.cpp
   agent_node.cpp
   learner_node.cpp

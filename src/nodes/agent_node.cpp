@@ -130,6 +130,7 @@ void AgentNode::onProgress(const Progress::ConstPtr& msg) {
     if (msg->agents[i] == agentId_) {
       p.listed = true;
       p.lastSeq = msg->last_seq[i];
+      if (i < msg->allowed.size()) p.agentAllowed = msg->allowed[i];
     }
   }
   loop_->onProgress(p);

@@ -24,7 +24,9 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
              settings_.loop.checkpoint.c_str(), static_cast<long>(s.updates),
              static_cast<long>(s.replaySize), static_cast<long>(s.transitions));
   }
-  for (const std::string& id : splitNames(settings_.learnerNode.agents)) loop_->agent(id);
+  pusher_ = std::make_unique<WeightPusher>(nh_, settings_.learnerNode.pushTimeout);
+  for (const std::string& id : splitNames(settings_.learnerNode.agents))
+    loop_->addKnownAgent(id, ros::WallTime::now().toSec());
   const uint32_t queue = 10000;  // transitions wait here while an update runs
   transitionSub_ = pnh_.subscribe("transitions", queue, &LearnerNode::onTransition, this,
                                   ros::TransportHints().tcpNoDelay());
@@ -54,6 +56,7 @@ void LearnerNode::onTransition(const Transition::ConstPtr& m) {
   t.nextObsSize = m->next_observation.size();
   t.terminal = m->terminal;
   t.truncated = m->truncated;
+  t.now = ros::WallTime::now().toSec();
   progressDirty_ = true;
   std::string why;
   if (loop_->add(t, &why)) return;
@@ -72,13 +75,14 @@ void LearnerNode::publishProgress() {
   for (const auto& kv : loop_->agents()) {
     p.agents.push_back(kv.first);
     p.last_seq.push_back(kv.second.lastSeq);
+    p.allowed.push_back(loop_->agentAllowed(kv.first));
   }
   progressPub_.publish(p);
   progressDirty_ = false;
 }
 
 void LearnerNode::run() {
-  lastStats_ = lastLog_ = ros::WallTime::now();
+  lastStats_ = lastLog_ = lastHousekeeping_ = ros::WallTime::now();
   loop_->startClock(lastStats_.toSec());
   logUpdates_ = statsUpdates_ = loop_->learner().updates();
   statsTransitions_ = loop_->replay().added();
@@ -93,14 +97,28 @@ void LearnerNode::run() {
     }
     if (loop_->pushDue() && loop_->learner().updates() > 0) pushWeights();
     const ros::WallTime now = ros::WallTime::now();
+    loop_->tick(now.toSec());
     if (loop_->checkpointDue(now.toSec()) && saveCheckpoint()) publishStats();
     if (progressDirty_) publishProgress();
     if ((now - lastStats_).toSec() >= settings_.learnerNode.statsPeriod) publishStats();
+    if ((now - lastHousekeeping_).toSec() >= 1.0) housekeeping(now);
     if (settings_.learnerNode.logPeriod > 0 &&
         (now - lastLog_).toSec() >= settings_.learnerNode.logPeriod)
       logProgress();
   }
   if (!settings_.loop.checkpoint.empty()) saveCheckpoint();
+  pusher_.reset();
+}
+
+void LearnerNode::housekeeping(const ros::WallTime& now) {
+  lastHousekeeping_ = now;
+  for (const std::string& gone : loop_->forgetSilent(now.toSec())) {
+    pusher_->forget(gone);
+    ROS_INFO("learner_node: forgetting agent %s (silent for %g s)", gone.c_str(),
+             settings_.loop.agentTimeout);
+    progressDirty_ = true;
+  }
+  pusher_->checkTimeouts();
 }
 
 }  // namespace nodes

@@ -4,7 +4,8 @@
 //   ~transitions (in):  e2dc/Transition from every agent; bad ones are refused with a warning.
 //   ~progress (out):    e2dc/Progress, the allowance the agents throttle themselves by.
 //   ~stats (out):       e2dc/LearnerStats, every stats_period seconds and after each checkpoint.
-// One thread: callbacks run between updates, so the replay buffer needs no lock.
+// One training thread: callbacks run between updates, so the replay buffer needs no lock; weight
+// pushes run on WeightPusher's threads, one per agent, so no agent can stall training.
 #pragma once
 
 #include <ros/ros.h>
@@ -16,6 +17,7 @@
 #include "e2dc/Transition.h"
 #include "e2dc/train/learner_loop.h"
 #include "params.h"
+#include "weight_pusher.h"
 
 namespace e2dc {
 namespace nodes {
@@ -34,21 +36,23 @@ class LearnerNode {
   void publishStats();
   void logProgress();
   void pushWeights();
+  // Forgets silent agents and reports late pushes, once a second.
+  void housekeeping(const ros::WallTime& now);
   bool saveCheckpoint();
 
   ros::NodeHandle nh_, pnh_;
   train::Settings settings_;
   std::unique_ptr<train::LearnerLoop> loop_;
-  std::map<std::string, ros::ServiceClient> clients_;  // per agent, persistent
+  std::unique_ptr<WeightPusher> pusher_;
 
   ros::Subscriber transitionSub_;
   ros::Publisher progressPub_, statsPub_;
   bool progressDirty_ = true;
 
-  uint64_t pushes_ = 0, pushFailures_ = 0, pushedVersion_ = 0;
-  ros::WallTime lastStats_, lastLog_;
+  uint64_t pushedVersion_ = 0;
+  ros::WallTime lastStats_, lastLog_, lastHousekeeping_;
   int64_t logUpdates_ = 0, statsUpdates_ = 0, statsTransitions_ = 0;
-  RefusalLog refusals_, pushRefusals_;
+  RefusalLog refusals_;
 };
 
 }  // namespace nodes

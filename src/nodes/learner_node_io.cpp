@@ -38,8 +38,9 @@ void LearnerNode::publishStats() {
   s.z_std = last.zStd;
   s.agents = static_cast<uint32_t>(loop_->agents().size());
   s.weights_version = pushedVersion_;
-  s.weight_pushes = pushes_;
-  s.weight_push_failures = pushFailures_;
+  const PushCounts pc = pusher_->counts();
+  s.weight_pushes = pc.accepted;
+  s.weight_push_failures = pc.refused + pc.failed + pc.timedOut;
   s.episodes = static_cast<uint64_t>(st.episodes);
   s.recent_return = st.recentReturn;
   s.checkpoint = settings_.loop.checkpoint;
@@ -74,30 +75,10 @@ void LearnerNode::logProgress() {
 void LearnerNode::pushWeights() {
   loop_->markPushed();
   if (loop_->agents().empty()) return;
-  SetWeights srv;
-  snapshotToRequest(loop_->learner().snapshot(), &srv.request);
-  pushedVersion_ = srv.request.version;
-  for (const auto& kv : loop_->agents()) {
-    const std::string name = ros::names::append(kv.first, "set_weights");
-    // A persistent connection per agent, remade when the agent went away.
-    ros::ServiceClient& client = clients_[kv.first];
-    if (!client.isValid()) client = nh_.serviceClient<SetWeights>(name, /*persistent=*/true);
-    std::string why;
-    if (!client.call(srv)) {
-      client.shutdown();
-      why = "the call to " + name + " failed (is the agent running?)";
-    } else if (!srv.response.accepted) {
-      why = srv.response.reason;
-    }
-    if (why.empty()) {
-      ++pushes_;
-      continue;
-    }
-    ++pushFailures_;
-    if (pushRefusals_.count())
-      ROS_WARN("learner_node: weights version %lu not taken by %s: %s",
-               static_cast<unsigned long>(srv.request.version), kv.first.c_str(), why.c_str());
-  }
+  auto request = std::make_shared<SetWeights::Request>();
+  snapshotToRequest(loop_->learner().snapshot(), request.get());
+  pushedVersion_ = request->version;
+  for (const auto& kv : loop_->agents()) pusher_->push(kv.first, request);
 }
 
 bool LearnerNode::saveCheckpoint() {

@@ -94,6 +94,9 @@ bool AgentLoop::mayProceed(bool learnerListening) const {
   if (publish_ && !learnerListening) return false;
   // Transitions on their way to the learner count against the allowance too. A learner that does
   // not list us has not heard from us: nothing of ours is then on its way to it.
+  // A listed agent may not run further ahead of the others than fair_share lets it ...
+  if (progress_.listed && static_cast<uint64_t>(seq_) >= progress_.agentAllowed) return false;
+  // ... and all of them together not ahead of the update-to-data ratio.
   const int64_t acked = static_cast<int64_t>(progress_.lastSeq);
   const int64_t inFlight = progress_.listed ? std::max<int64_t>(0, seq_ - acked) : 0;
   return static_cast<int64_t>(progress_.transitions) + inFlight <

@@ -60,15 +60,35 @@ std::unique_ptr<LearnerLoop> LearnerLoop::create(const Settings& s, std::vector<
 
 bool LearnerLoop::add(const TransitionView& t, std::string* error) {
   constexpr size_t kMax = 1 << 24;  // sizes beyond an int are refused before any cast
+  const LoopSettings& ls = settings_.loop;
   std::string why = checkFinite("reward", t.reward);
   if (why.empty() && (t.obsSize > kMax || t.actionSize > kMax || t.nextObsSize > kMax))
     why = "an array of more than 2^24 values";
+  auto it = t.agent ? agents_.find(*t.agent) : agents_.end();
+  const bool known = it != agents_.end();
+  if (why.empty() && t.agent && !known && agents_.size() >= static_cast<size_t>(ls.maxAgents))
+    why = "the learner already has max_agents = " + std::to_string(ls.maxAgents) + " agents";
+  clock_ = std::max(clock_, t.now);
+  // Where the agent's count starts (a new one) or resumes (one silent for a while): level with
+  // the least of the live others, so it neither races ahead nor holds them back.
+  const int64_t least = t.agent ? leastActiveCount(t.agent) : -1;
+  int64_t count = known ? it->second.count : std::max<int64_t>(least, 0);
+  if (known && clock_ - it->second.lastHeard > kIdleSeconds) count = std::max(count, least);
+  bool overShare = false;
+  if (why.empty() && t.agent && ls.fairShare && least >= 0 && count - least >= ls.shareSlack) {
+    why = "agent " + std::to_string(count - least) +
+          " transitions ahead of the slowest live agent (fair_share, share_slack " +
+          std::to_string(ls.shareSlack) + ")";
+    overShare = true;
+  }
   if (why.empty() && replay_->add(t.obs, static_cast<int>(t.obsSize), t.action,
                                   static_cast<int>(t.actionSize), static_cast<float>(t.reward),
                                   t.nextObs, static_cast<int>(t.nextObsSize), t.terminal, &why)) {
     if (!t.agent) return true;
-    AgentRecord& a = agents_[*t.agent];
+    AgentRecord& a = known ? it->second : agents_[*t.agent];
+    a.count = count + 1;
     a.lastSeq = std::max(a.lastSeq, t.seq);
+    a.lastHeard = t.now;
     ++a.accepted;
     a.episodeReturn += t.reward;
     if (t.terminal || t.truncated) {
@@ -82,8 +102,48 @@ bool LearnerLoop::add(const TransitionView& t, std::string* error) {
     return true;
   }
   ++refused_;
+  if (overShare) ++overShare_;
   if (error) *error = why;
   return false;
+}
+
+int64_t LearnerLoop::leastActiveCount(const std::string* except) const {
+  int64_t least = -1;
+  for (const auto& kv : agents_) {
+    if ((except && kv.first == *except) || clock_ - kv.second.lastHeard > kIdleSeconds) continue;
+    if (least < 0 || kv.second.count < least) least = kv.second.count;
+  }
+  return least;
+}
+
+uint64_t LearnerLoop::agentAllowed(const std::string& id) const {
+  auto it = agents_.find(id);
+  if (!settings_.loop.fairShare || it == agents_.end()) return std::numeric_limits<uint64_t>::max();
+  const int64_t least = leastActiveCount(&id);
+  if (least < 0) return std::numeric_limits<uint64_t>::max();  // no other live agent
+  const int64_t room = std::max<int64_t>(0, least + settings_.loop.shareSlack - it->second.count);
+  return it->second.lastSeq + static_cast<uint64_t>(room);
+}
+
+void LearnerLoop::addKnownAgent(const std::string& id, double now) {
+  AgentRecord& a = agents_[id];
+  a.configured = true;
+  a.lastHeard = now;
+}
+
+std::vector<std::string> LearnerLoop::forgetSilent(double now) {
+  std::vector<std::string> gone;
+  const double timeout = settings_.loop.agentTimeout;
+  if (!(timeout > 0)) return gone;
+  for (auto it = agents_.begin(); it != agents_.end();) {
+    if (!it->second.configured && now - it->second.lastHeard > timeout) {
+      gone.push_back(it->first);
+      it = agents_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return gone;
 }
 
 bool LearnerLoop::updateDue() const {
@@ -156,6 +216,7 @@ LoopStats LearnerLoop::stats() const {
   s.replayCapacity = replay_->capacity();
   s.learningStarts = learningStarts_;
   s.episodes = episodes_;
+  s.overShare = overShare_;
   s.updateToDataTarget = settings_.loop.updatesPerStep;
   const int64_t after = s.transitions - learningStarts_ + 1;
   s.updateToData = after > 0 ? static_cast<double>(s.updates) / after : 0.0;

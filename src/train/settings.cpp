@@ -200,6 +200,19 @@ const std::vector<Entry>& table() {
            "write the checkpoint after this much training time (0: not by time)",
            E2DC_DBL(loop.checkpointPeriod)),
       boolE("resume", T | L, "start from the checkpoint", E2DC_INT(loop.resume)),
+      intE("max_agents", "agents", 1, 1 << 16, L,
+           "agents the learner keeps at once; transitions from more are refused",
+           E2DC_INT(loop.maxAgents)),
+      dblE("agent_timeout", "s", 0, 1e9, L,
+           "forget an agent silent this long: no more pushes to it (0: never)",
+           E2DC_DBL(loop.agentTimeout)),
+      boolE("fair_share", L,
+            "no agent runs more than share_slack transitions ahead of the slowest live one, so a "
+            "flooding agent cannot dilute the buffer or starve the others",
+            E2DC_INT(loop.fairShare)),
+      intE("share_slack", "transitions", 1, kBig, L,
+           "fair_share: how far an agent may run ahead of the slowest live agent",
+           E2DC_INT(loop.shareSlack)),
       // --- e2dc_train
       intE("eval_every", "steps", 0, kBig, T, "deterministic evaluation period (0: never)",
            E2DC_INT(run.evalEvery)),
@@ -215,6 +228,9 @@ const std::vector<Entry>& table() {
            E2DC_DBL(learnerNode.statsPeriod)),
       dblE("log_period", "s", 0, 86400, L, "period of the progress log line (0: quiet)",
            E2DC_DBL(learnerNode.logPeriod)),
+      dblE("push_timeout", "s", 0.01, 3600, L,
+           "a weight push still unanswered this long counts as timed out (training goes on)",
+           E2DC_DBL(learnerNode.pushTimeout)),
       textE("agents", L, "agent namespaces to push weights to from the start (space separated)",
             E2DC_STR(learnerNode.agents)),
       // --- agent_node
@@ -280,6 +296,7 @@ int find(const std::string& key) {
 }
 
 std::string fmt(double v) {
+  if (v == std::floor(v) && std::fabs(v) < 1e7) return std::to_string(static_cast<int64_t>(v));
   std::ostringstream s;
   s << v;
   return s.str();

@@ -198,3 +198,33 @@ TEST(AgentLoop, RefusesSettingsItCannotActOn) {
 }  // namespace
 }  // namespace train
 }  // namespace e2dc
+
+namespace e2dc {
+namespace train {
+namespace {
+
+// With fair_share the learner names each listed agent's own limit, on top of the global one.
+TEST(AgentLoop, AListedAgentActsWithinItsShare) {
+  AgentLoop a(small());
+  Sim sim;
+  LearnerProgress p;
+  p.transitions = 0;
+  p.allowed = 100;
+  p.listed = true;
+  p.lastSeq = 0;
+  p.agentAllowed = 2;
+  a.onProgress(p);
+  a.onObservation(sim.next(), nullptr);
+  ASSERT_TRUE(a.act(true));
+  a.onObservation(sim.next(), nullptr);  // publishes seq 1
+  ASSERT_TRUE(a.act(true));
+  a.onObservation(sim.next(), nullptr);  // publishes seq 2: its share is used
+  EXPECT_FALSE(a.act(true));
+  p.agentAllowed = 3;
+  a.onProgress(p);
+  EXPECT_TRUE(a.act(true));
+}
+
+}  // namespace
+}  // namespace train
+}  // namespace e2dc

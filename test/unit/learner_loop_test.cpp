@@ -221,3 +221,106 @@ TEST(LearnerLoop, PushEveryUpdates) {
 }  // namespace
 }  // namespace train
 }  // namespace e2dc
+
+namespace e2dc {
+namespace train {
+namespace {
+
+// Feeds one transition from `f` if its agent's share allows it (as an honest, throttled agent
+// does) or always (a flooder); runs the due updates. Returns whether it was accepted.
+bool offer(LearnerLoop* loop, Feed* f, bool honest, double now = 0) {
+  loop->tick(now);
+  auto it = loop->agents().find(f->agent);
+  if (honest && it != loop->agents().end() && f->seq >= loop->agentAllowed(f->agent)) return false;
+  TransitionView t = f->view();
+  t.now = now;
+  const bool ok = loop->add(t, nullptr);
+  if (!ok) --f->seq;  // a refused transition is not counted by the agent's learner
+  while (loop->updateDue()) loop->update();
+  return ok;
+}
+
+// A flood from a fake agent: the ratio holds and the real agent keeps its share.
+TEST(FairShare, AFloodCannotDiluteTheBufferOrStarveTheRealAgent) {
+  Settings s = small(1.0);
+  s.loop.utdSlack = 10;
+  auto loop = make(s);
+  Feed real, fake;
+  real.agent = "/actor_0";
+  fake.agent = "/flood";
+  int realAccepted = 0, fakeAccepted = 0;
+  for (int round = 0; round < 2000; ++round) {
+    realAccepted += offer(loop.get(), &real, true);
+    for (int k = 0; k < 20; ++k) fakeAccepted += offer(loop.get(), &fake, false);
+  }
+  const LoopStats st = loop->stats();
+  EXPECT_NEAR(st.updateToData, 1.0, 0.1);
+  EXPECT_GT(realAccepted, 1900) << "the real agent was starved";
+  EXPECT_LT(fakeAccepted, realAccepted + 100) << "the flood took more than its share";
+  EXPECT_GT(st.overShare, 30000);
+  EXPECT_LE(fakeAccepted - realAccepted, s.loop.shareSlack);
+}
+
+TEST(FairShare, AnIdleAgentsShareGoesToTheOthers) {
+  Settings s = small(1.0);
+  s.learnerNode.agents = "";
+  auto loop = make(s);
+  loop->addKnownAgent("/idle", 0);
+  Feed busy;
+  int accepted = 0;
+  for (int i = 0; i < 500; ++i) accepted += offer(loop.get(), &busy, true, 0.01 * i);
+  EXPECT_GT(accepted, 480);
+  EXPECT_NEAR(loop->stats().updateToData, 1.0, 0.05);
+}
+
+TEST(FairShare, OffTheGlobalAllowanceAlone) {
+  Settings s = small(1.0);
+  s.loop.fairShare = false;
+  auto loop = make(s);
+  Feed f;
+  for (int i = 0; i < 50; ++i) EXPECT_TRUE(offer(loop.get(), &f, false));
+  EXPECT_EQ(loop->agentAllowed(f.agent), std::numeric_limits<uint64_t>::max());
+}
+
+// 300 bogus names: a refused transition registers no agent, and at most max_agents are kept.
+TEST(KnownAgents, RefusedTransitionsRegisterNobodyAndTheNumberIsCapped) {
+  Settings s = small(1.0);
+  s.loop.maxAgents = 4;
+  auto loop = make(s);
+  std::string error;
+  for (int i = 0; i < 300; ++i) {
+    Feed f;
+    f.agent = "/bogus_" + std::to_string(i);
+    TransitionView t = f.view(std::nan(""));
+    EXPECT_FALSE(loop->add(t, nullptr));
+  }
+  EXPECT_TRUE(loop->agents().empty());
+  for (int i = 0; i < 6; ++i) {
+    Feed f;
+    f.agent = "/a" + std::to_string(i);
+    const bool ok = loop->add(f.view(), &error);
+    EXPECT_EQ(ok, i < 4) << i;
+  }
+  EXPECT_NE(error.find("max_agents"), std::string::npos) << error;
+  EXPECT_EQ(loop->agents().size(), 4u);
+}
+
+TEST(KnownAgents, SilentAgentsAreForgottenConfiguredOnesKept) {
+  Settings s = small(1.0);
+  s.loop.agentTimeout = 30;
+  auto loop = make(s);
+  loop->addKnownAgent("/configured", 0);
+  Feed a;
+  TransitionView t = a.view();
+  t.now = 10;
+  ASSERT_TRUE(loop->add(t, nullptr));
+  EXPECT_TRUE(loop->forgetSilent(35).empty());
+  const std::vector<std::string> gone = loop->forgetSilent(41);
+  ASSERT_EQ(gone.size(), 1u);
+  EXPECT_EQ(gone[0], "/actor_0");
+  EXPECT_EQ(loop->agents().count("/configured"), 1u);
+}
+
+}  // namespace
+}  // namespace train
+}  // namespace e2dc

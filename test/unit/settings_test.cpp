@@ -224,8 +224,19 @@ TEST(Settings, ReadmeTableIsTheTable) {
   const size_t a = readme.find(begin), b = readme.find(end);
   ASSERT_NE(a, std::string::npos);
   ASSERT_NE(b, std::string::npos);
-  EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), settingsMarkdown())
-      << "regenerate it: e2dc_train --settings-markdown";
+  std::istringstream inReadme(readme.substr(a + begin.size(), b - a - begin.size()));
+  std::istringstream inTable(settingsMarkdown());
+  std::string got, want;
+  int line = 0;
+  for (;;) {
+    const bool g = static_cast<bool>(std::getline(inReadme, got));
+    const bool w = static_cast<bool>(std::getline(inTable, want));
+    ++line;
+    if (!g && !w) break;
+    ASSERT_EQ(g ? got : "(end)", w ? want : "(end)")
+        << "README table line " << line
+        << " differs; regenerate it: scripts/update_settings_table.sh (make settings-table)";
+  }
 }
 
 // Every key the shipped YAML files set is a key of the table, with a valid value.

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,8 +52,9 @@ struct ActionRecord {
 // What the learner last said (its Progress message).
 struct LearnerProgress {
   uint64_t updates = 0, transitions = 0, allowed = 0;
-  bool listed = false;   // the learner lists this agent
-  uint64_t lastSeq = 0;  // ... with this last seq received
+  bool listed = false;                                           // the learner lists this agent
+  uint64_t lastSeq = 0;                                          // ... with this last seq received
+  uint64_t agentAllowed = std::numeric_limits<uint64_t>::max();  // ... and its share
 };
 
 struct ObservationResult {

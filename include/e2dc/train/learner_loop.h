@@ -7,8 +7,17 @@
 //   t >= learning_starts, the buffer holds a batch, and u < ratio * (t - learning_starts + 1).
 // The agents may hold `allowedTransitions()` in total before the learner must catch up:
 //   learning_starts + floor(u / ratio) + utd_slack   (unbounded with ratio 0).
+// With fair_share, no agent runs more than share_slack transitions ahead of the slowest agent
+// heard from in the last second (counted from when each joined): a flooding agent thus takes no
+// more than a live agent's share of the buffer and of the allowance, and a dead agent holds
+// nobody back for more than a second. The price: the agents collect at the pace of the slowest
+// live one (fair_share: false for trusted agents of very different speeds). agentAllowed() is the
+// seq an agent may publish up to.
+// Agents are known only by an accepted transition (or the `agents` setting), at most max_agents
+// of them, and forgotten after agent_timeout seconds of silence.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -34,17 +43,22 @@ struct TransitionView {
   const float* nextObs = nullptr;
   size_t nextObsSize = 0;
   bool terminal = false, truncated = false;
+  double now = 0;  // arrival time, seconds on the loop's clock
 };
 
 struct AgentRecord {
   uint64_t lastSeq = 0;      // the highest seq accepted from it
   uint64_t accepted = 0;     // its transitions in the buffer, ever
   double episodeReturn = 0;  // of its current episode
+  int64_t count = 0;         // accepted since it joined, levelled on joining (fair_share)
+  double lastHeard = 0;      // when its last transition was accepted
+  bool configured = false;   // named by the `agents` setting: never forgotten
 };
 
 struct LoopStats {
   int64_t updates = 0, transitions = 0, refused = 0, replaySize = 0, replayCapacity = 0;
   int64_t learningStarts = 0, episodes = 0;
+  int64_t overShare = 0;  // refused for running ahead of the others (of `refused`; fair_share)
   double updateToData = 0, updateToDataTarget = 0;
   double recentReturn = 0;  // mean of the last kRecentEpisodes episode returns (0 if none)
   int recentEpisodes = 0;
@@ -69,6 +83,16 @@ class LearnerLoop {
   // One gradient step on a batch drawn with the learner's generator.
   const rl::UpdateStats& update();
   uint64_t allowedTransitions() const;
+  // The seq an agent may publish up to under fair_share (the largest uint64 when it is alone or
+  // fair_share is off: then the global allowance alone applies).
+  uint64_t agentAllowed(const std::string& id) const;
+
+  // An agent to push weights to before it is heard from (the `agents` setting).
+  void addKnownAgent(const std::string& id, double now);
+  // Advances the clock that says which agents are live (arrivals advance it too).
+  void tick(double now) { clock_ = std::max(clock_, now); }
+  // Forgets the agents silent for agent_timeout seconds; returns their names.
+  std::vector<std::string> forgetSilent(double now);
 
   // A weight push is due every push_every updates (and at once after a resume).
   bool pushDue() const;
@@ -83,7 +107,6 @@ class LearnerLoop {
 
   LoopStats stats() const;
   const std::map<std::string, AgentRecord>& agents() const { return agents_; }
-  AgentRecord& agent(const std::string& id) { return agents_[id]; }
   const rl::UpdateStats& lastUpdate() const { return last_; }
   rl::Learner<float>& learner() { return *learner_; }
   const rl::Learner<float>& learner() const { return *learner_; }
@@ -92,6 +115,8 @@ class LearnerLoop {
 
  private:
   LearnerLoop() = default;
+  // The least count among the live agents other than *except (-1: none).
+  int64_t leastActiveCount(const std::string* except) const;
 
   Settings settings_;
   int64_t learningStarts_ = 0;
@@ -100,8 +125,10 @@ class LearnerLoop {
   rl::Batch<float> batch_;
   rl::UpdateStats last_;
   std::map<std::string, AgentRecord> agents_;
-  int64_t refused_ = 0, episodes_ = 0;
+  int64_t refused_ = 0, episodes_ = 0, overShare_ = 0;
   std::vector<double> recent_;  // ring of the last kRecentEpisodes returns
+  static constexpr double kIdleSeconds = 1.0;
+  double clock_ = 0;  // the latest arrival time seen
   int64_t pushedUpdates_ = 0;
   int64_t checkpointUpdates_ = 0;
   double checkpointTime_ = -1;  // when the last checkpoint (or the start) happened; -1: not yet

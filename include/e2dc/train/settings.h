@@ -42,6 +42,10 @@ struct LoopSettings {
   int64_t checkpointEveryUpdates = 0;  // updates; 0: not by count
   double checkpointPeriod = 300;       // seconds of training; 0: not by time
   bool resume = false;
+  int64_t maxAgents = 64;    // agents the learner keeps at once
+  double agentTimeout = 60;  // s: agents silent this long are forgotten (0: never)
+  bool fairShare = true;     // no agent runs more than shareSlack ahead of the slowest live one
+  int64_t shareSlack = 100;  // transitions
   // learningStarts with auto resolved: max(warmupSteps, batch size).
   int64_t learningStartsFor(int batchSize) const;
 };
@@ -61,6 +65,7 @@ struct LearnerNodeSettings {
   double statsPeriod = 1.0;  // s
   double logPeriod = 5.0;    // s; 0: quiet
   std::string agents;        // agent namespaces known from the start, space or comma separated
+  double pushTimeout = 5.0;  // s: a weight push still running this long counts as timed out
 };
 
 enum class AgentMode { kTrain, kEval };
