@@ -16,6 +16,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)  # libcrypto: HMAC-SHA256 and random bytes (util/hmac.h)
 # oneDNN (Debian's libdnnl-dev, OpenMP runtime): the float learner's matrix products. Found by
 # header and library: Debian's dnnl CMake config insists on OpenCL headers the CPU build never uses.
 find_path(E2DC_DNNL_INCLUDE oneapi/dnnl/dnnl.hpp REQUIRED)
@@ -52,7 +53,7 @@ add_library(e2dc_core ${E2DC_CORE_SOURCES})
 target_include_directories(e2dc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2dc_core SYSTEM PRIVATE ${E2DC_DNNL_INCLUDE})
 target_link_libraries(e2dc_core PUBLIC Eigen3::Eigen mujoco::mujoco OpenMP::OpenMP_CXX Threads::Threads
-                      PRIVATE ${E2DC_DNNL_LIBRARY})
+                      PRIVATE ${E2DC_DNNL_LIBRARY} OpenSSL::Crypto)
 target_compile_options(e2dc_core PUBLIC ${E2DC_OPT_FLAGS} -Wall -Wextra -Wno-maybe-uninitialized)
 # Eigen packs GEMM blocks on the stack below this size instead of the heap, which keeps a
 # single-threaded update free of allocations (the blocks of the 16384-row products are ~1.3 MB).
