@@ -55,7 +55,7 @@ class ByteReader {
   bool getArray(P* out, size_t expected) {
     uint64_t n = 0;
     if (!get(&n) || n != expected || remaining() < n * sizeof(P)) return ok_ = false;
-    std::memcpy(out, p_, n * sizeof(P));
+    if (n) std::memcpy(out, p_, n * sizeof(P));  // out may be null when n is 0
     p_ += n * sizeof(P);
     return true;
   }
@@ -65,7 +65,7 @@ class ByteReader {
     uint64_t n = 0;
     if (!get(&n) || n > limit || remaining() < n * sizeof(P)) return ok_ = false;
     out->resize(n);
-    std::memcpy(out->data(), p_, n * sizeof(P));
+    if (n) std::memcpy(out->data(), p_, n * sizeof(P));  // an empty vector's data() may be null
     p_ += n * sizeof(P);
     return true;
   }
