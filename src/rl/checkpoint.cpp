@@ -99,6 +99,11 @@ bool loadCheckpointWeights(const std::string& path, WeightSnapshot* snap, std::s
   uint64_t n = 0;
   std::memcpy(&n, head.data() + kContainerHeaderBytes, sizeof n);
   if (n > kMaxWeightsBytes) return fail("corrupt: implausible weights section size");
+  // Allocate no more than the file holds: a corrupt size must not ask for gigabytes.
+  in.seekg(0, std::ios::end);
+  const uint64_t rest = static_cast<uint64_t>(in.tellg()) - head.size();
+  in.seekg(static_cast<std::streamoff>(head.size()));
+  if (!in || n > rest) return fail("truncated in the weights section");
   std::vector<char> weights(n);
   if (!in.read(weights.data(), static_cast<std::streamsize>(n)))
     return fail("truncated in the weights section");
