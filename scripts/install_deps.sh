@@ -10,7 +10,7 @@ pkgs=(
   libmujoco-dev libqhull-dev libgl-dev libeigen3-dev libdnnl-dev
   libgtest-dev libbenchmark-dev
   python3-rospy python3-rosnode python3-numpy python3-matplotlib python3-yaml
-  libssl-dev clang libfuzzer-14-dev
+  libssl-dev clang libfuzzer-14-dev libclang-rt-14-dev
   libdiagnostic-updater-dev libdiagnostic-msgs-dev python3-diagnostic-msgs ros-diagnostic-msgs
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   python3-rosbag librosbag-dev libsensor-msgs-dev python3-sensor-msgs ros-sensor-msgs
