@@ -6,8 +6,9 @@ JOBS ?= 2
 CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON
 BIN := $(WS)/devel/lib/e2dc
 RUN_ARGS ?=
+FUZZ_SECONDS ?= 60
 
-.PHONY: deps build run train test unit bench study format format-check clean
+.PHONY: deps build run train test unit bench study fuzz format format-check clean
 
 deps:
 	@bash scripts/install_deps.sh
@@ -32,7 +33,13 @@ test: build
 	cd $(WS) && catkin_make $(CATKIN_ARGS) -j$(JOBS) tests
 	@rm -rf $(WS)/build/test_results/e2dc
 	-cd $(WS) && catkin_make $(CATKIN_ARGS) -j1 run_tests
+	-@bash scripts/fuzz.sh 20 $(WS)/build/test_results/e2dc
 	@/usr/bin/python3 scripts/test_summary.py $(WS)/build/test_results
+
+# libFuzzer with ASan and UBSan over the file readers, the config parser and the message
+# conversions, FUZZ_SECONDS per target (fuzz/, scripts/fuzz.sh).
+fuzz: build
+	bash scripts/fuzz.sh $(FUZZ_SECONDS)
 
 bench: build
 	$(BIN)/e2dc_bench --benchmark_counters_tabular=true $(BENCH_ARGS)
