@@ -15,6 +15,9 @@
   <arg name="mode" default="lockstep"/>
   <arg name="overrides" default=""/>
   <arg name="output" default="screen"/>
+  <!-- The stack's shared secret: weight pushes and transitions are signed with it (created, mode
+       0600, when absent; copy it to every machine of a multi-machine run). '' = unauthenticated. -->
+  <arg name="key_file" default="$(env HOME)/.ros/e2dc.key"/>
 
   <include file="$(find e2dc)/launch/include/actors.launch">
     <arg name="index" value="$(arg first_actor)"/>
@@ -28,5 +31,6 @@
     <arg name="checkpoint" value="$(arg checkpoint)"/>
     <arg name="overrides" value="$(arg overrides)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="key_file" value="$(arg key_file)"/>
   </include>
 </launch>

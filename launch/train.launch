@@ -18,6 +18,9 @@
   <arg name="resume" default="false"/>         <!-- start the learner from checkpoint -->
   <arg name="overrides" default=""/>           <!-- a flat YAML loaded last into every node -->
   <arg name="output" default="screen"/>        <!-- node output: screen or log -->
+  <!-- The stack's shared secret: weight pushes and transitions are signed with it (created, mode
+       0600, when absent; copy it to every machine of a multi-machine run). '' = unauthenticated. -->
+  <arg name="key_file" default="$(env HOME)/.ros/e2dc.key"/>
 
   <!-- The learner uses every core (threads: auto) at nice 10, so the simulators and agents on
        this machine preempt it and stay responsive (make bench measures the decision latency). -->
@@ -30,6 +33,7 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="checkpoint" value="$(arg checkpoint)"/>
     <param name="resume" value="$(arg resume)"/>
+    <param name="key_file" value="$(arg key_file)"/>
   </node>
 
   <include file="$(find e2dc)/launch/include/actors.launch">
@@ -44,5 +48,6 @@
     <arg name="checkpoint" value=""/>
     <arg name="overrides" value="$(arg overrides)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="key_file" value="$(arg key_file)"/>
   </include>
 </launch>

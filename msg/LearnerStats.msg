@@ -25,6 +25,11 @@ float64 recent_return           # mean undiscounted return of the last 20 of the
 uint64 weights_version          # version last pushed to the agents
 uint64 weight_pushes            # successful pushes (one per agent per push)
 uint64 weight_push_failures     # pushes an agent refused or that did not reach it
+uint64 weight_push_timeouts     # ... of them, calls unanswered after push_timeout (training went on)
+uint64 run_id                   # this learner process's random run id (agents order versions per run)
+bool authenticated              # a key_file is in use: unsigned transitions are refused
+uint64 unauthenticated          # transitions refused for a missing or wrong MAC (of refused)
+uint64 over_share               # transitions refused by fair_share (of refused)
 string checkpoint               # checkpoint path ('' when checkpoints are off)
 uint64 checkpoint_updates       # updates in the last checkpoint written (0: none yet)
 bool resumed                    # this learner started from a checkpoint

@@ -12,3 +12,5 @@ float32[] next_observation  # s' (obs_dim values)
 bool terminal               # s' ends the episode by a true termination (no bootstrap)
 bool truncated              # s' was cut by the time limit (bootstraps; stored as non-terminal)
 uint64 policy_version       # learner updates behind the policy that chose a
+uint8[] mac                 # HMAC-SHA256 of every field above and header.stamp with the stack's key
+                            # (key_file); empty without one. The learner refuses a wrong one.

@@ -11,10 +11,11 @@
   <arg name="checkpoint"/>
   <arg name="overrides"/>
   <arg name="output"/>
+  <arg name="key_file"/>
 
   <group ns="actor_$(arg index)">
     <node if="$(eval sim == 'mujoco')" name="sim" pkg="e2dc" type="sim_node"
-          output="$(arg output)" required="true">
+          output="$(arg output)" respawn="true" respawn_delay="1">
       <rosparam command="load" file="$(find e2dc)/config/tasks/$(arg task).yaml"/>
       <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
       <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
@@ -22,13 +23,13 @@
       <param name="seed" value="$(eval int(seed) * 1000 + int(index))"/>
     </node>
     <node if="$(eval sim == 'python')" name="sim" pkg="e2dc" type="cartpole_sim.py"
-          output="$(arg output)" required="true">
+          output="$(arg output)" respawn="true" respawn_delay="1">
       <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
       <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
       <param name="sim_mode" value="$(arg mode)"/>
       <param name="seed" value="$(eval int(seed) * 1000 + int(index))"/>
     </node>
-    <node name="agent" pkg="e2dc" type="agent_node" output="$(arg output)" required="true">
+    <node name="agent" pkg="e2dc" type="agent_node" output="$(arg output)" respawn="true" respawn_delay="1">
       <rosparam command="load" file="$(find e2dc)/config/variants/$(arg variant).yaml"/>
       <rosparam command="load" file="$(find e2dc)/config/tasks/$(arg task).yaml"/>
       <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
@@ -37,6 +38,7 @@
       <param name="actor_index" value="$(arg index)"/>
       <param name="agent_mode" value="$(arg agent_mode)"/>
       <param name="checkpoint" value="$(arg checkpoint)"/>
+      <param name="key_file" value="$(arg key_file)"/>
       <param name="throttle" value="$(eval agent_mode == 'train' and mode == 'lockstep')"/>
     </node>
   </group>

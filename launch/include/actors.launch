@@ -12,6 +12,7 @@
   <arg name="checkpoint"/>
   <arg name="overrides"/>
   <arg name="output"/>
+  <arg name="key_file"/>
 
   <group if="$(eval int(count) > 0)">
     <include file="$(find e2dc)/launch/include/actor.launch" pass_all_args="true"/>
@@ -27,6 +28,7 @@
       <arg name="checkpoint" value="$(arg checkpoint)"/>
       <arg name="overrides" value="$(arg overrides)"/>
       <arg name="output" value="$(arg output)"/>
+      <arg name="key_file" value="$(arg key_file)"/>
     </include>
   </group>
 </launch>

@@ -24,6 +24,10 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
     throw std::runtime_error(e.what());
   }
   logEpisodes_ = train::resolve(settings_.agent.logEpisodes, loop_->eval());
+  Key key;
+  bool haveKey = false;
+  require(loadKey(settings_, "agent_node", &key, &haveKey, &error), error);
+  if (haveKey) loop_->setKey(key);
   loadInitialWeights(settings_.loop.checkpoint, settings_.agent.weightsFile);
 
   agentId_ = ros::this_node::getNamespace();
@@ -38,6 +42,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
                                  &AgentNode::onProgress, this, noDelay);
   weightsSrv_ = nh_.advertiseService("set_weights", &AgentNode::onSetWeights, this);
   obsSub_ = nh_.subscribe("observation", 10, &AgentNode::onObservation, this, noDelay);
+  if (!loop_->eval() && settings_.agent.pullTimeout > 0) startPull();
   // Picks up a held action when the allowance or the learner's subscription changed silently.
   retryTimer_ =
       nh_.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) { tryAct(); });
@@ -112,6 +117,10 @@ void AgentNode::onObservation(const Observation::ConstPtr& msg) {
     m.terminal = t.terminal;
     m.truncated = t.truncated;
     m.policy_version = t.policyVersion;
+    if (loop_->authenticated()) {
+      const Tag tag = loop_->signTransition(agentId_, m.header.stamp.toNSec());
+      m.mac.assign(tag.begin(), tag.end());
+    }
     transitionPub_.publish(m);
   }
   if (r.episodeEnded && logEpisodes_)
@@ -165,15 +174,68 @@ void AgentNode::publishAction(const train::ActionRecord& a) {
 bool AgentNode::onSetWeights(SetWeights::Request& req, SetWeights::Response& res) {
   rl::WeightSnapshot snap;
   std::string why;
-  rl::Actor& actor = loop_->actor();
-  res.accepted = requestToSnapshot(req, &snap, &why) && actor.loadWeights(snap, &why);
+  res.accepted = requestToSnapshot(req, &snap, &why) &&
+                 loop_->acceptWeights(snap, req.run_id, req.mac.data(), req.mac.size(), &why);
   res.reason = res.accepted ? "" : why;
-  res.version = actor.version();
+  res.version = loop_->actor().version();
   if (!res.accepted && weightRefusals_.count())
     ROS_WARN("agent_node %s: refusing weights version %lu: %s (%ld refused so far)",
              agentId_.c_str(), static_cast<unsigned long>(req.version), why.c_str(),
              static_cast<long>(weightRefusals_.total()));
   return true;
+}
+
+AgentNode::~AgentNode() {
+  // A pull still waiting on a hung learner holds only its own state.
+  if (pullThread_.joinable()) pullThread_.detach();
+}
+
+void AgentNode::startPull() {
+  pull_ = std::make_shared<Pull>();
+  const std::string name = ros::names::append(settings_.agent.learnerNs, "get_weights");
+  const double timeout = settings_.agent.pullTimeout;
+  std::shared_ptr<Pull> pull = pull_;
+  pullThread_ = std::thread([pull, name, timeout]() {
+    GetWeights srv;
+    const bool called =
+        ros::service::waitForService(name, ros::Duration(timeout)) && ros::service::call(name, srv);
+    std::lock_guard<std::mutex> lock(pull->mutex);
+    pull->srv = srv;
+    pull->called = called;
+    pull->done = true;
+  });
+  pullTimer_ = nh_.createWallTimer(ros::WallDuration(0.05),
+                                   [this](const ros::WallTimerEvent&) { takePulled(); });
+}
+
+void AgentNode::takePulled() {
+  GetWeights srv;
+  {
+    std::lock_guard<std::mutex> lock(pull_->mutex);
+    if (!pull_->done) return;
+    if (!pull_->called) {
+      ROS_INFO(
+          "agent_node %s: no current weights from the learner (not running yet?); waiting "
+          "for its pushes",
+          agentId_.c_str());
+      pullTimer_.stop();
+      return;
+    }
+    srv = pull_->srv;
+  }
+  pullTimer_.stop();
+  if (!srv.response.available) return;  // the learner has not updated yet: nothing to take
+  rl::WeightSnapshot snap;
+  std::string why;
+  const GetWeights::Response& r = srv.response;
+  if (messageToSnapshot(r, &snap, &why) &&
+      loop_->acceptWeights(snap, r.run_id, r.mac.data(), r.mac.size(), &why))
+    ROS_INFO("agent_node %s: took the learner's current weights, version %lu of run %lu",
+             agentId_.c_str(), static_cast<unsigned long>(r.version),
+             static_cast<unsigned long>(r.run_id));
+  else
+    ROS_WARN("agent_node %s: refusing the learner's current weights: %s", agentId_.c_str(),
+             why.c_str());
 }
 
 }  // namespace nodes

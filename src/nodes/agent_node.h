@@ -10,8 +10,11 @@
 #include <ros/ros.h>
 
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 
+#include "e2dc/GetWeights.h"
 #include "e2dc/Observation.h"
 #include "e2dc/Progress.h"
 #include "e2dc/SetWeights.h"
@@ -34,6 +37,10 @@ class AgentNode {
   // Acts on the pending observation if there is one and the learner allows it.
   void tryAct();
   void publishAction(const train::ActionRecord& a);
+  // Asks the learner for its current weights off the spinner thread (a restarted agent should not
+  // act on stale or initial weights until the next push); the answer is taken on the spinner.
+  void startPull();
+  void takePulled();
 
   ros::NodeHandle nh_, pnh_;
   train::Settings settings_;
@@ -46,6 +53,18 @@ class AgentNode {
   ros::ServiceServer weightsSrv_;
   ros::WallTimer retryTimer_;
   RefusalLog obsRefusals_, weightRefusals_;
+  struct Pull {
+    std::mutex mutex;
+    bool done = false;
+    GetWeights srv;
+    bool called = false;
+  };
+  std::shared_ptr<Pull> pull_;
+  std::thread pullThread_;
+  ros::WallTimer pullTimer_;
+
+ public:
+  ~AgentNode();
 };
 
 }  // namespace nodes

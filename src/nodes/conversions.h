@@ -19,11 +19,54 @@ inline std::string checkVector(const char* what, const std::vector<float>& v, si
   return checkValues(what, v.data(), v.size(), expected);
 }
 
-void snapshotToRequest(const rl::WeightSnapshot& snap, SetWeights::Request* req);
-// Refuses a request whose layout arrays disagree in length; the layout itself is the actor's to
-// check.
-bool requestToSnapshot(const SetWeights::Request& req, rl::WeightSnapshot* snap,
-                       std::string* error);
+// A snapshot into a message with SetWeights' weight fields (SetWeights::Request,
+// GetWeights::Response) and back. The way back refuses layout arrays that disagree in length; the
+// layout itself is the actor's to check.
+template <class M>
+void snapshotToMessage(const rl::WeightSnapshot& snap, M* m) {
+  m->version = snap.version;
+  const size_t n = snap.layout.size();
+  m->names.resize(n);
+  m->rows.resize(n);
+  m->cols.resize(n);
+  m->offsets.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    m->names[i] = snap.layout[i].name;
+    m->rows[i] = static_cast<uint32_t>(snap.layout[i].rows);
+    m->cols[i] = static_cast<uint32_t>(snap.layout[i].cols);
+    m->offsets[i] = snap.layout[i].offset;
+  }
+  m->data = snap.data;
+}
+
+template <class M>
+bool messageToSnapshot(const M& m, rl::WeightSnapshot* snap, std::string* error) {
+  const size_t n = m.names.size();
+  if (m.rows.size() != n || m.cols.size() != n || m.offsets.size() != n) {
+    *error = "layout arrays disagree: " + std::to_string(n) + " names, " +
+             std::to_string(m.rows.size()) + " rows, " + std::to_string(m.cols.size()) + " cols, " +
+             std::to_string(m.offsets.size()) + " offsets";
+    return false;
+  }
+  snap->version = m.version;
+  snap->layout.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    snap->layout[i].name = m.names[i];
+    snap->layout[i].rows = static_cast<int>(m.rows[i]);
+    snap->layout[i].cols = static_cast<int>(m.cols[i]);
+    snap->layout[i].offset = static_cast<size_t>(m.offsets[i]);
+  }
+  snap->data = m.data;
+  return true;
+}
+
+inline void snapshotToRequest(const rl::WeightSnapshot& snap, SetWeights::Request* req) {
+  snapshotToMessage(snap, req);
+}
+inline bool requestToSnapshot(const SetWeights::Request& req, rl::WeightSnapshot* snap,
+                              std::string* error) {
+  return messageToSnapshot(req, snap, error);
+}
 
 // Fills everything of the summary that the decision holds (not the header, episode, step, flags).
 void decisionToSummary(const rl::Decision& d, QuantileSummary* msg);

@@ -18,6 +18,10 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   std::vector<char> extra;  // the node keeps nothing of its own in the checkpoint
   loop_ = train::LearnerLoop::create(settings_, &extra, &error);
   require(loop_ != nullptr, settings_.loop.resume ? "cannot resume: " + error : error);
+  Key key;
+  bool haveKey = false;
+  require(loadKey(settings_, "learner_node", &key, &haveKey, &error), error);
+  if (haveKey) loop_->setKey(key);
   if (settings_.loop.resume) {
     const train::LoopStats s = loop_->stats();
     ROS_INFO("learner_node: resumed from %s: %ld updates, %ld transitions in replay (%ld ever)",
@@ -30,17 +34,20 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   const uint32_t queue = 10000;  // transitions wait here while an update runs
   transitionSub_ = pnh_.subscribe("transitions", queue, &LearnerNode::onTransition, this,
                                   ros::TransportHints().tcpNoDelay());
+  getWeightsSrv_ = pnh_.advertiseService("get_weights", &LearnerNode::onGetWeights, this);
   progressPub_ = pnh_.advertise<Progress>("progress", 10, /*latch=*/true);
   statsPub_ = pnh_.advertise<LearnerStats>("stats", 10, /*latch=*/true);
   const rl::LearnerConfig& lc = settings_.learner;
   const train::LoopSettings& ls = settings_.loop;
   ROS_INFO(
       "learner_node: variant %s, obs %d, act %d, batch %d, %g updates per transition after %ld, "
-      "push every %ld, checkpoint %s every %ld updates / %g s, %d threads",
+      "push every %ld, checkpoint %s every %ld updates / %g s, %d threads, run id %lu, %s",
       rl::variantName(lc.variant).c_str(), lc.obsDim, lc.actDim, lc.batchSize, ls.updatesPerStep,
       static_cast<long>(loop_->stats().learningStarts), static_cast<long>(ls.pushEvery),
       ls.checkpoint.empty() ? "(none)" : ls.checkpoint.c_str(),
-      static_cast<long>(ls.checkpointEveryUpdates), ls.checkpointPeriod, threads());
+      static_cast<long>(ls.checkpointEveryUpdates), ls.checkpointPeriod, threads(),
+      static_cast<unsigned long>(loop_->runId()),
+      loop_->authenticated() ? "authenticated" : "UNAUTHENTICATED");
 }
 
 void LearnerNode::onTransition(const Transition::ConstPtr& m) {
@@ -57,6 +64,12 @@ void LearnerNode::onTransition(const Transition::ConstPtr& m) {
   t.terminal = m->terminal;
   t.truncated = m->truncated;
   t.now = ros::WallTime::now().toSec();
+  t.episode = m->episode;
+  t.step = m->step;
+  t.policyVersion = m->policy_version;
+  t.stampNs = m->header.stamp.toNSec();
+  t.mac = m->mac.data();
+  t.macSize = m->mac.size();
   progressDirty_ = true;
   std::string why;
   if (loop_->add(t, &why)) return;
@@ -64,6 +77,18 @@ void LearnerNode::onTransition(const Transition::ConstPtr& m) {
     ROS_WARN("learner_node: refusing transition %lu from %s: %s (%ld refused so far)",
              static_cast<unsigned long>(m->seq), m->agent.c_str(), why.c_str(),
              static_cast<long>(loop_->stats().refused));
+}
+
+bool LearnerNode::onGetWeights(GetWeights::Request&, GetWeights::Response& res) {
+  // Runs on the training thread (between updates), like every callback here.
+  res.available = loop_->learner().updates() > 0;
+  if (!res.available) return true;
+  const rl::WeightSnapshot snap = loop_->learner().snapshot();
+  snapshotToMessage(snap, &res);
+  res.run_id = loop_->runId();
+  const Tag tag = loop_->signWeights(snap);
+  if (loop_->authenticated()) res.mac.assign(tag.begin(), tag.end());
+  return true;
 }
 
 void LearnerNode::publishProgress() {

@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "e2dc/GetWeights.h"
 #include "e2dc/Transition.h"
 #include "e2dc/train/learner_loop.h"
 #include "params.h"
@@ -31,6 +32,7 @@ class LearnerNode {
 
  private:
   void onTransition(const Transition::ConstPtr& msg);
+  bool onGetWeights(GetWeights::Request& req, GetWeights::Response& res);
   void publishProgress();
   // learner_node_io.cpp: what leaves the node.
   void publishStats();
@@ -46,6 +48,7 @@ class LearnerNode {
   std::unique_ptr<WeightPusher> pusher_;
 
   ros::Subscriber transitionSub_;
+  ros::ServiceServer getWeightsSrv_;
   ros::Publisher progressPub_, statsPub_;
   bool progressDirty_ = true;
 

@@ -41,6 +41,11 @@ void LearnerNode::publishStats() {
   const PushCounts pc = pusher_->counts();
   s.weight_pushes = pc.accepted;
   s.weight_push_failures = pc.refused + pc.failed + pc.timedOut;
+  s.weight_push_timeouts = pc.timedOut;
+  s.run_id = loop_->runId();
+  s.authenticated = loop_->authenticated();
+  s.unauthenticated = static_cast<uint64_t>(st.unauthenticated);
+  s.over_share = static_cast<uint64_t>(st.overShare);
   s.episodes = static_cast<uint64_t>(st.episodes);
   s.recent_return = st.recentReturn;
   s.checkpoint = settings_.loop.checkpoint;
@@ -76,7 +81,11 @@ void LearnerNode::pushWeights() {
   loop_->markPushed();
   if (loop_->agents().empty()) return;
   auto request = std::make_shared<SetWeights::Request>();
-  snapshotToRequest(loop_->learner().snapshot(), request.get());
+  const rl::WeightSnapshot snap = loop_->learner().snapshot();
+  snapshotToRequest(snap, request.get());
+  request->run_id = loop_->runId();
+  const Tag tag = loop_->signWeights(snap);
+  if (loop_->authenticated()) request->mac.assign(tag.begin(), tag.end());
   pushedVersion_ = request->version;
   for (const auto& kv : loop_->agents()) pusher_->push(kv.first, request);
 }

@@ -3,6 +3,7 @@
 #include <ros/param.h>
 
 #include "e2dc/sim/task.h"
+#include "e2dc/util/key_file.h"
 
 namespace e2dc {
 namespace nodes {
@@ -66,6 +67,21 @@ bool loadSettings(const ros::NodeHandle& pnh, unsigned program, train::Settings*
     *error = "settings under " + pnh.getNamespace() + ": " + why;
     return false;
   }
+  return true;
+}
+
+bool loadKey(const train::Settings& settings, const std::string& node, Key* key, bool* have,
+             std::string* error) {
+  *have = false;
+  if (settings.keyFile.empty()) {
+    ROS_WARN(
+        "%s: no key_file: weights and transitions are NOT authenticated; anyone on the ROS "
+        "graph can push weights and feed transitions (see README, Security)",
+        node.c_str());
+    return true;
+  }
+  if (!loadOrCreateKey(settings.keyFile, /*create=*/true, key, error)) return false;
+  *have = true;
   return true;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "e2dc/train/settings.h"
+#include "e2dc/util/hmac.h"
 
 namespace e2dc {
 namespace nodes {
@@ -27,6 +28,11 @@ inline void require(bool ok, const std::string& error) {
 // validate() for `program`.
 bool loadSettings(const ros::NodeHandle& pnh, unsigned program, train::Settings* out,
                   std::string* error);
+
+// The stack's shared secret from settings.keyFile (created, mode 0600, when absent): true with
+// *have set when there is one; *have false (and a warning logged once) when key_file is empty.
+bool loadKey(const train::Settings& settings, const std::string& node, Key* key, bool* have,
+             std::string* error);
 
 // A list of names given as one string of space or comma separated names.
 std::vector<std::string> splitNames(const std::string& s);

@@ -97,9 +97,9 @@ bool Actor::setSelection(bool ucb, Selection selection, double lambda, double ri
 
 Actor::~Actor() = default;
 
-bool Actor::loadWeights(const WeightSnapshot& snap, std::string* error) {
+bool Actor::loadWeights(const WeightSnapshot& snap, std::string* error, bool requireNewer) {
   if (!checkSnapshot(snap, layout(), error)) return false;
-  if (snap.version <= version_) {
+  if (requireNewer && snap.version <= version_) {
     if (error) {
       *error = "weights version " + std::to_string(snap.version) + " is not newer than " +
                std::to_string(version_);

@@ -2,6 +2,9 @@
 
 #include <stdexcept>
 
+#include <algorithm>
+
+#include "e2dc/rl/signing.h"
 #include "e2dc/util/check_values.h"
 
 namespace e2dc {
@@ -20,6 +23,56 @@ AgentLoop::AgentLoop(const Settings& s)
   // the sampling stream differs per actor.
   rng_.reseed(s.learner.seed * 0x9E3779B97F4A7C15ULL +
               0x1000003ULL * static_cast<uint64_t>(s.agent.actorIndex + 1));
+}
+
+void AgentLoop::setKey(const Key& key) {
+  mac_ = std::make_unique<Hmac>(key);
+}
+
+bool AgentLoop::acceptWeights(const rl::WeightSnapshot& snap, uint64_t runId, const uint8_t* mac,
+                              size_t macSize, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (mac_ && !tagMatches(rl::signWeights(mac_.get(), runId, snap.version, snap), mac, macSize))
+    return fail("not signed with this stack's key (mac of " + std::to_string(macSize) +
+                " bytes does not match)");
+  if (runId == 0) return fail("run id 0 is reserved for weights read from a file");
+  const bool newRun = runId != runId_;
+  if (newRun && std::find(pastRuns_.begin(), pastRuns_.end(), runId) != pastRuns_.end())
+    return fail("weights of learner run " + std::to_string(runId) +
+                ", which this agent has left behind (a replay?)");
+  if (!actor_->loadWeights(snap, error, /*requireNewer=*/!newRun)) return false;
+  if (newRun) {
+    if (runId_ != 0) pastRuns_.push_back(runId_);
+    if (pastRuns_.size() > 1024) pastRuns_.erase(pastRuns_.begin());
+    runId_ = runId;
+  }
+  return true;
+}
+
+Tag AgentLoop::signTransition(const std::string& agent, uint64_t stampNs) {
+  if (!mac_) return Tag{};
+  const TransitionRecord& t = transition_;
+  rl::TransitionFields f;
+  f.agent = agent.data();
+  f.agentSize = agent.size();
+  f.seq = t.seq;
+  f.episode = t.episode;
+  f.step = t.step;
+  f.observation = t.obs.data();
+  f.observationSize = t.obs.size();
+  f.action = t.action.data();
+  f.actionSize = t.action.size();
+  f.reward = t.reward;
+  f.nextObservation = t.nextObs.data();
+  f.nextObservationSize = t.nextObs.size();
+  f.terminal = t.terminal;
+  f.truncated = t.truncated;
+  f.policyVersion = t.policyVersion;
+  f.stampNs = stampNs;
+  return rl::signTransition(mac_.get(), f);
 }
 
 bool AgentLoop::inWarmup() const {

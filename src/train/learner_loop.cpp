@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "e2dc/rl/checkpoint.h"
+#include "e2dc/rl/signing.h"
 #include "e2dc/rl/weights_file.h"
 #include "e2dc/util/binary_io.h"
 #include "e2dc/util/check_values.h"
@@ -30,6 +31,7 @@ std::unique_ptr<LearnerLoop> LearnerLoop::create(const Settings& s, std::vector<
   if (!rl::validate(s.learner, &why)) return fail(why);
   std::unique_ptr<LearnerLoop> l(new LearnerLoop());
   l->settings_ = s;
+  l->runId_ = randomId();
   l->learningStarts_ = s.loop.learningStartsFor(s.learner.batchSize);
   setThreads(s.learner.threads);
   l->learner_ = std::make_unique<rl::Learner<float>>(s.learner);
@@ -58,9 +60,42 @@ std::unique_ptr<LearnerLoop> LearnerLoop::create(const Settings& s, std::vector<
   return l;
 }
 
+void LearnerLoop::setKey(const Key& key) {
+  mac_ = std::make_unique<Hmac>(key);
+}
+
+Tag LearnerLoop::signWeights(const rl::WeightSnapshot& snap) {
+  return mac_ ? rl::signWeights(mac_.get(), runId_, snap.version, snap) : Tag{};
+}
+
 bool LearnerLoop::add(const TransitionView& t, std::string* error) {
   constexpr size_t kMax = 1 << 24;  // sizes beyond an int are refused before any cast
   const LoopSettings& ls = settings_.loop;
+  if (mac_) {
+    rl::TransitionFields f;
+    f.agent = t.agent ? t.agent->data() : "";
+    f.agentSize = t.agent ? t.agent->size() : 0;
+    f.seq = t.seq;
+    f.episode = t.episode;
+    f.step = t.step;
+    f.observation = t.obs;
+    f.observationSize = t.obsSize;
+    f.action = t.action;
+    f.actionSize = t.actionSize;
+    f.reward = static_cast<float>(t.reward);
+    f.nextObservation = t.nextObs;
+    f.nextObservationSize = t.nextObsSize;
+    f.terminal = t.terminal;
+    f.truncated = t.truncated;
+    f.policyVersion = t.policyVersion;
+    f.stampNs = t.stampNs;
+    if (!tagMatches(rl::signTransition(mac_.get(), f), t.mac, t.macSize)) {
+      ++refused_;
+      ++unauthenticated_;
+      if (error) *error = "not signed with this stack's key (unauthenticated transition)";
+      return false;
+    }
+  }
   std::string why = checkFinite("reward", t.reward);
   if (why.empty() && (t.obsSize > kMax || t.actionSize > kMax || t.nextObsSize > kMax))
     why = "an array of more than 2^24 values";
@@ -217,6 +252,7 @@ LoopStats LearnerLoop::stats() const {
   s.learningStarts = learningStarts_;
   s.episodes = episodes_;
   s.overShare = overShare_;
+  s.unauthenticated = unauthenticated_;
   s.updateToDataTarget = settings_.loop.updatesPerStep;
   const int64_t after = s.transitions - learningStarts_ + 1;
   s.updateToData = after > 0 ? static_cast<double>(s.updates) / after : 0.0;

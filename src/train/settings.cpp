@@ -255,6 +255,12 @@ const std::vector<Entry>& table() {
       textE("weights_file", A, "weights to start from (default: <checkpoint>.weights)",
             E2DC_STR(agent.weightsFile)),
       textE("learner_ns", A, "the learner's namespace", E2DC_STR(agent.learnerNs)),
+      dblE("pull_timeout", "s", 0, 3600, A,
+           "at start, wait this long for the learner's current weights (0: do not ask)",
+           E2DC_DBL(agent.pullTimeout)),
+      textE("key_file", L | A,
+            "the stack's shared secret (created, mode 0600, when absent); empty: unauthenticated",
+            E2DC_STR(keyFile)),
       // --- sim_node
       choiceE("sim_mode", kSimModeNames, S,
               "lockstep: one step per action; realtime: step on a clock with the latest action",

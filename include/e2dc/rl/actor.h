@@ -52,9 +52,10 @@ class Actor {
   // The layout a snapshot must have: policy/..., z1/..., z2/... tensors.
   const std::vector<nn::TensorInfo>& layout() const { return layout_; }
 
-  // Takes a snapshot whose layout, sizes and values are all right and whose version is newer than
-  // the current one; otherwise refuses it whole with *error naming the problem.
-  bool loadWeights(const WeightSnapshot& snap, std::string* error);
+  // Takes a snapshot whose layout, sizes and values are all right and (with requireNewer) whose
+  // version is newer than the current one; otherwise refuses it whole with *error naming the
+  // problem. requireNewer is false only for the first weights of a new learner run.
+  bool loadWeights(const WeightSnapshot& snap, std::string* error, bool requireNewer = true);
 
   // Copies the learner's current policy and critics directly (the single-process trainer's path,
   // without building a snapshot). The learner must have this actor's configuration.

@@ -17,6 +17,7 @@
 
 #include "e2dc/rl/actor.h"
 #include "e2dc/train/settings.h"
+#include "e2dc/util/hmac.h"
 #include "e2dc/util/rng.h"
 
 namespace e2dc {
@@ -82,6 +83,20 @@ class AgentLoop {
   // The answer to the current observation, once act() gave it (for a resent observation).
   const ActionRecord* lastAction() const { return acted_ ? &action_ : nullptr; }
 
+  // Authenticated mode: weights are taken only with the key's MAC, and transitions carry one.
+  void setKey(const Key& key);
+  bool authenticated() const { return mac_ != nullptr; }
+  // A pushed or pulled snapshot from learner run `runId`: the MAC is checked (with a key), then
+  // the version against the run's last one: a push from the current run must be newer, the first
+  // from a new run is taken whatever its version (a resumed or fresh learner is not locked out),
+  // and one from a run this agent has left behind is refused (a replay).
+  bool acceptWeights(const rl::WeightSnapshot& snap, uint64_t runId, const uint8_t* mac,
+                     size_t macSize, std::string* error);
+  uint64_t runId() const { return runId_; }
+  // The MAC of transition() as published by `agent` with header stamp stampNs (zeros without a
+  // key).
+  Tag signTransition(const std::string& agent, uint64_t stampNs);
+
   bool eval() const { return eval_; }
   bool throttled() const { return throttle_; }
   bool publishesTransitions() const { return publish_; }
@@ -105,6 +120,9 @@ class AgentLoop {
   LearnerProgress progress_;
   int64_t seq_ = 0, decisions_ = 0;
   double episodeReturn_ = 0;
+  std::unique_ptr<Hmac> mac_;
+  uint64_t runId_ = 0;  // 0: the weights came from a file or are the initial ones
+  std::vector<uint64_t> pastRuns_;
 };
 
 }  // namespace train

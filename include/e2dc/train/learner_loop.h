@@ -27,6 +27,7 @@
 #include "e2dc/rl/learner.h"
 #include "e2dc/rl/replay_buffer.h"
 #include "e2dc/train/settings.h"
+#include "e2dc/util/hmac.h"
 
 namespace e2dc {
 namespace train {
@@ -44,6 +45,11 @@ struct TransitionView {
   size_t nextObsSize = 0;
   bool terminal = false, truncated = false;
   double now = 0;  // arrival time, seconds on the loop's clock
+  // What the MAC covers besides the above (authenticated mode), and the MAC.
+  uint64_t episode = 0, policyVersion = 0, stampNs = 0;
+  uint32_t step = 0;
+  const uint8_t* mac = nullptr;
+  size_t macSize = 0;
 };
 
 struct AgentRecord {
@@ -59,6 +65,7 @@ struct LoopStats {
   int64_t updates = 0, transitions = 0, refused = 0, replaySize = 0, replayCapacity = 0;
   int64_t learningStarts = 0, episodes = 0;
   int64_t overShare = 0;  // refused for running ahead of the others (of `refused`; fair_share)
+  int64_t unauthenticated = 0;  // refused for a missing or wrong MAC (of `refused`)
   double updateToData = 0, updateToDataTarget = 0;
   double recentReturn = 0;  // mean of the last kRecentEpisodes episode returns (0 if none)
   int recentEpisodes = 0;
@@ -76,8 +83,17 @@ class LearnerLoop {
   static std::unique_ptr<LearnerLoop> create(const Settings& s, std::vector<char>* extra,
                                              std::string* error);
 
-  // Refuses wrong sizes and non-finite values (counted, nothing stored) with *error saying why.
+  // Refuses wrong sizes and non-finite values (counted, nothing stored) with *error saying why;
+  // in authenticated mode also a transition without the key's MAC, before anything else.
   bool add(const TransitionView& t, std::string* error);
+
+  // Authenticated mode: transitions need the key's MAC, and pushes carry one.
+  void setKey(const Key& key);
+  bool authenticated() const { return mac_ != nullptr; }
+  // This learner process's run id (random, never 0): agents order versions per run.
+  uint64_t runId() const { return runId_; }
+  // The MAC of a push of snap from this run (zeros without a key).
+  Tag signWeights(const rl::WeightSnapshot& snap);
 
   bool updateDue() const;
   // One gradient step on a batch drawn with the learner's generator.
@@ -129,6 +145,9 @@ class LearnerLoop {
   std::vector<double> recent_;  // ring of the last kRecentEpisodes returns
   static constexpr double kIdleSeconds = 1.0;
   double clock_ = 0;  // the latest arrival time seen
+  std::unique_ptr<Hmac> mac_;
+  uint64_t runId_ = 0;
+  int64_t unauthenticated_ = 0;
   int64_t pushedUpdates_ = 0;
   int64_t checkpointUpdates_ = 0;
   double checkpointTime_ = -1;  // when the last checkpoint (or the start) happened; -1: not yet

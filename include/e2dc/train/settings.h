@@ -85,6 +85,7 @@ struct AgentSettings {
   bool evalCandidates = false;  // eval mode: score ucb_candidates samples instead of tanh(mu)
   std::string weightsFile;
   std::string learnerNs = "/learner";
+  double pullTimeout = 5.0;  // s: wait this long for the learner's get_weights at start
 };
 
 enum class SimMode { kLockstep, kRealtime };
@@ -100,6 +101,7 @@ struct SimSettings {
 };
 
 struct Settings {
+  std::string keyFile;  // the shared secret; empty: unauthenticated
   TaskSettings task;
   rl::LearnerConfig learner;
   rl::ActorConfig actor;
