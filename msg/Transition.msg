@@ -2,7 +2,8 @@
 # common `transitions` topic; the learner refuses wrong sizes and non-finite values.
 std_msgs/Header header      # stamp: wall time when the agent formed it
 string agent                # the agent's namespace; the learner calls <agent>/set_weights
-uint64 seq                  # this agent's transition counter, from 1 (the learner echoes it back)
+uint64 seq                  # this agent's transition counter, from 1 (the learner echoes it back),
+                            # or on from the learner's last_seq for its name where that is higher
 uint64 episode              # simulator episode of the transition
 uint32 step                 # episode step of next_observation (>= 1)
 float32[] observation       # s (obs_dim values)

@@ -85,6 +85,12 @@ ObservationResult AgentLoop::onObservation(const ObservationView& o, std::string
 void AgentLoop::onProgress(const LearnerProgress& p) {
   progress_ = p;
   haveProgress_ = true;
+  // The learner has seen seqs of our name beyond any we sent: from this agent before a restart,
+  // or from a replayed bag of an earlier run. Counting on from there makes its acknowledgement
+  // ours again; else it would acknowledge none of ours until our seq passed its record, and our
+  // transitions in flight would count as none.
+  if (publish_ && p.listed && p.lastSeq > static_cast<uint64_t>(seq_))
+    seq_ = static_cast<int64_t>(p.lastSeq);
 }
 
 bool AgentLoop::mayProceed(bool learnerListening) const {

@@ -143,6 +143,39 @@ TEST(AgentLoop, ThrottleHoldsUntilTheLearnerAllows) {
   EXPECT_TRUE(a.act(true));
 }
 
+// The bug: a learner that had seen higher seqs of this agent's name (a replayed bag of an earlier
+// run, or this agent before a restart) acknowledged none of the new ones until their seq passed its
+// record, so the agent counted nothing in flight and ran on unthrottled whenever the learner was
+// busy (the stack ran 2300 transitions past the allowance in half a second).
+TEST(AgentLoop, CountsOnFromTheLearnersRecordOfItsName) {
+  AgentLoop a(small());
+  Sim sim;
+  a.onObservation(sim.next(), nullptr);
+  LearnerProgress p;
+  p.listed = true;
+  p.lastSeq = 1000;
+  p.transitions = 1000;
+  p.allowed = 1002;
+  a.onProgress(p);
+  ASSERT_TRUE(a.act(true));
+  ASSERT_TRUE(a.onObservation(sim.next(), nullptr).transition);
+  EXPECT_EQ(a.transition().seq, 1001u);
+  ASSERT_TRUE(a.act(true)) << "one in flight: 1000 + 1 < 1002";
+  ASSERT_TRUE(a.onObservation(sim.next(), nullptr).transition);
+  EXPECT_EQ(a.transition().seq, 1002u);
+  EXPECT_FALSE(a.act(true)) << "two in flight use up the allowance";
+  // Old seqs of our name (a bag of this run replayed) change nothing.
+  p.lastSeq = 1001;
+  p.transitions = 1500;
+  p.allowed = 1502;
+  a.onProgress(p);
+  EXPECT_EQ(a.published(), 1002);
+  EXPECT_TRUE(a.act(true)) << "1500 + 1 in flight < 1502";
+  ASSERT_TRUE(a.onObservation(sim.next(), nullptr).transition);
+  EXPECT_EQ(a.transition().seq, 1003u);
+  EXPECT_FALSE(a.act(true)) << "1500 + 2 in flight";
+}
+
 TEST(AgentLoop, TransitionsPairConsecutiveObservations) {
   AgentLoop a(small({{"throttle", "false"}}));
   Sim sim;
