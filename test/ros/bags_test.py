@@ -32,13 +32,14 @@ import rospy
 import rostest
 from e2dc.msg import Action, LearnerStats, Progress
 
-from e2dc_rostest import Collector, wait_for
+from e2dc_rostest import Collector, read_key, sign_transition, wait_for
 
 AGENT = "/actor_0"
 RECORD_UPDATES = 6000  # record until the learner has made this many updates
 PLAY_RATE = 5          # rosbag play -r: 5x the recorded pace (see docs/bags_section.md)
 EARLIER = 1000         # transitions of the "earlier run" bag ...
-SEQ_SHIFT = 10 ** 6    # ... whose seqs are shifted beyond the live agent's
+SEQ_SHIFT = 10 ** 6    # ... whose seqs are shifted beyond the live agent's (and signed again)
+KEY_FILE = os.path.expanduser("~/.ros/e2dc.key")  # train.launch's default key_file
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts",
                       "plot_curves.py")
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -222,8 +223,10 @@ class BagsTest(unittest.TestCase):
         path = os.path.join(self.dir, "earlier.bag")
         msgs = self.bag_transitions()[:EARLIER]
         with rosbag.Bag(path, "w") as bag:
+            key = read_key(KEY_FILE)
             for m in msgs:
                 m.seq += SEQ_SHIFT
+                m.mac = sign_transition(key, m)  # an earlier run's genuine, signed transitions
                 bag.write("/learner/transitions", m, m.header.stamp)
         top = msgs[-1].seq
         self.play(bag=path)

@@ -58,3 +58,42 @@ class RosoutWatch:
 
     def wait(self, node, text, timeout=5.0):
         return wait_for(lambda: self.find(node, text), timeout)
+
+
+def read_key(path):
+    """The stack's shared secret (util/key_file.h: one line of hex)."""
+    with open(path) as f:
+        return bytes.fromhex(f.read().strip())
+
+
+def sign_transition(key, m):
+    """The MAC the agents put on a Transition (rl/signing.h, signTransition), as bytes."""
+    import hashlib
+    import hmac
+    import struct
+    h = hmac.new(key, digestmod=hashlib.sha256)
+
+    def u64(v):
+        h.update(struct.pack("<Q", v))
+
+    def text(b):
+        u64(len(b))
+        h.update(b)
+
+    def floats(a):
+        u64(len(a))
+        h.update(struct.pack("<%df" % len(a), *a))
+
+    text(b"e2dc transition v1")
+    text(m.agent.encode())
+    u64(m.seq)
+    u64(m.episode)
+    h.update(struct.pack("<I", m.step))
+    floats(m.observation)
+    floats(m.action)
+    h.update(struct.pack("<f", m.reward))
+    floats(m.next_observation)
+    h.update(bytes([1 if m.terminal else 0, 1 if m.truncated else 0]))
+    u64(m.policy_version)
+    u64(m.header.stamp.to_nsec())
+    return h.digest()
