@@ -126,7 +126,7 @@ void LearnerNode::run() {
     if (loop_->checkpointDue(now.toSec()) && saveCheckpoint()) publishStats();
     if (progressDirty_) publishProgress();
     if ((now - lastStats_).toSec() >= settings_.learnerNode.statsPeriod) publishStats();
-    if ((now - lastHousekeeping_).toSec() >= 1.0) housekeeping(now);
+    if ((now - lastHousekeeping_).toSec() >= 0.25) housekeeping(now);
     if (settings_.learnerNode.logPeriod > 0 &&
         (now - lastLog_).toSec() >= settings_.learnerNode.logPeriod)
       logProgress();
@@ -137,6 +137,9 @@ void LearnerNode::run() {
 
 void LearnerNode::housekeeping(const ros::WallTime& now) {
   lastHousekeeping_ = now;
+  // fair_share's per-agent limits change as agents fall silent, with no update or transition to
+  // say so: an agent held by a silent one learns it is free here.
+  progressDirty_ = true;
   for (const std::string& gone : loop_->forgetSilent(now.toSec())) {
     pusher_->forget(gone);
     ROS_INFO("learner_node: forgetting agent %s (silent for %g s)", gone.c_str(),

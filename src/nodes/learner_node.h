@@ -38,7 +38,7 @@ class LearnerNode {
   void publishStats();
   void logProgress();
   void pushWeights();
-  // Forgets silent agents and reports late pushes, once a second.
+  // Forgets silent agents, reports late pushes and republishes the progress, 4 times a second.
   void housekeeping(const ros::WallTime& now);
   bool saveCheckpoint();
 

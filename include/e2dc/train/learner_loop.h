@@ -8,9 +8,9 @@
 // The agents may hold `allowedTransitions()` in total before the learner must catch up:
 //   learning_starts + floor(u / ratio) + utd_slack   (unbounded with ratio 0).
 // With fair_share, no agent runs more than share_slack transitions ahead of the slowest agent
-// heard from in the last second (counted from when each joined): a flooding agent thus takes no
+// heard from in the last half second (counted from when each joined): a flooding agent thus takes no
 // more than a live agent's share of the buffer and of the allowance, and a dead agent holds
-// nobody back for more than a second. The price: the agents collect at the pace of the slowest
+// nobody back for more than half a second. The price: the agents collect at the pace of the slowest
 // live one (fair_share: false for trusted agents of very different speeds). agentAllowed() is the
 // seq an agent may publish up to.
 // Agents are known only by an accepted transition (or the `agents` setting), at most max_agents
@@ -143,7 +143,7 @@ class LearnerLoop {
   std::map<std::string, AgentRecord> agents_;
   int64_t refused_ = 0, episodes_ = 0, overShare_ = 0;
   std::vector<double> recent_;  // ring of the last kRecentEpisodes returns
-  static constexpr double kIdleSeconds = 1.0;
+  static constexpr double kIdleSeconds = 0.5;
   double clock_ = 0;  // the latest arrival time seen
   std::unique_ptr<Hmac> mac_;
   uint64_t runId_ = 0;

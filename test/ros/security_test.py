@@ -1,0 +1,143 @@
+#!/usr/bin/python3
+"""Trust nothing on the graph (issue 13): what a hostile node can no longer do to the stack."""
+import os
+import sys
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from e2dc.msg import LearnerStats, Progress, QuantileSummary, Transition
+from e2dc.srv import GetWeights, SetWeights, SetWeightsRequest, SetWeightsResponse
+
+from e2dc_rostest import Collector, RosoutWatch, read_key, sign_transition, wait_for
+
+AGENT = "/actor_0"
+KEY_FILE = os.path.expanduser("~/.ros/e2dc.key")
+
+
+def as_push(w, **changes):
+    """A SetWeights request with the weights of a GetWeights answer, fields changed as given."""
+    req = SetWeightsRequest(version=w.version, run_id=w.run_id, names=w.names, rows=w.rows,
+                            cols=w.cols, offsets=w.offsets, data=w.data, mac=w.mac)
+    for k, v in changes.items():
+        setattr(req, k, v)
+    return req
+
+
+def transition(agent, seq, stamp=None):
+    t = Transition(agent=agent, seq=seq, episode=0, step=seq, observation=[0.0, 0.01, 0.0, 0.0],
+                   action=[0.1], reward=1.0, next_observation=[0.0, 0.02, 0.0, 0.0])
+    t.header.stamp = stamp or rospy.Time.now()
+    return t
+
+
+class SecurityTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("security_test")
+        cls.key = read_key(KEY_FILE)
+        cls.rosout = RosoutWatch()
+        cls.sums = Collector(AGENT + "/quantiles", QuantileSummary, keep=False)
+        cls.stats = Collector("/learner/stats", LearnerStats, keep=False)
+        cls.tr_pub = rospy.Publisher("/learner/transitions", Transition, queue_size=1000)
+        cls.get_weights = rospy.ServiceProxy("/learner/get_weights", GetWeights)
+        cls.set_weights = rospy.ServiceProxy(AGENT + "/set_weights", SetWeights)
+        rospy.wait_for_service("/learner/get_weights", timeout=30)
+        rospy.wait_for_service(AGENT + "/set_weights", timeout=30)
+        ok = wait_for(lambda: cls.tr_pub.get_num_connections() > 0 and cls.stats.last is not None
+                      and cls.stats.last.updates > 300 and cls.sums.last is not None
+                      and cls.sums.last.policy_version > 0, 60)
+        assert ok, "the stack did not start training"
+        assert cls.stats.last.authenticated, "the learner runs without its key"
+
+    def version(self):
+        return self.sums.last.policy_version
+
+    def update_rate(self, seconds):
+        a = self.stats.last
+        time.sleep(seconds)
+        b = self.stats.last
+        return (b.updates - a.updates) / (b.header.stamp - a.header.stamp).to_sec()
+
+    def test_1_forged_and_replayed_pushes_are_refused(self):
+        old = self.get_weights()
+        self.assertTrue(old.available)
+        self.assertEqual(len(old.mac), 32)
+        # Wait until the agent has moved past these weights, then replay them: not newer.
+        self.assertTrue(wait_for(lambda: self.version() > old.version, 30))
+        res = self.set_weights(as_push(old))
+        self.assertFalse(res.accepted, "a replayed push was taken")
+        self.assertIn("not newer", res.reason)
+        for name, forged in (("a huge version", as_push(old, version=10 ** 15)),
+                             ("the largest version", as_push(old, version=2 ** 64 - 1)),
+                             ("another run id", as_push(old, run_id=old.run_id + 1)),
+                             ("no mac", as_push(old, version=10 ** 15, mac=b"")),
+                             ("changed data", as_push(old, data=[0.0] * len(old.data)))):
+            res = self.set_weights(forged)
+            self.assertFalse(res.accepted, name + " was taken")
+            self.assertTrue(res.reason, name + ": no reason")
+        self.assertTrue(self.rosout.wait(AGENT + "/agent", "not signed with this stack's key"))
+        # The forgeries locked nothing: the learner's real pushes still arrive.
+        v = self.version()
+        self.assertLess(v, 10 ** 15)
+        self.assertTrue(wait_for(lambda: self.version() > v, 30), "real pushes stopped")
+
+    def test_2_unsigned_transitions_from_300_names_cost_nothing(self):
+        before = self.stats.last
+        for i in range(300):
+            self.tr_pub.publish(transition("/bogus_%d" % i, 1))
+        self.assertTrue(wait_for(lambda: self.stats.last.unauthenticated >=
+                                 before.unauthenticated + 300, 20),
+                        "unsigned transitions not refused: %s" % self.stats.last)
+        s = self.stats.last
+        self.assertEqual(s.agents, 1, "a bogus name became an agent")
+        self.assertLessEqual(abs(s.update_to_data - 1.0), 0.1)
+
+    def test_3_an_unsigned_flood_changes_nothing(self):
+        before = self.stats.last
+        acted = self.sums.count
+        stop = time.time() + 5.0
+        sent = 0
+        while time.time() < stop:
+            for _ in range(200):
+                sent += 1
+                self.tr_pub.publish(transition("/flood", sent))
+            time.sleep(0.01)
+        self.assertTrue(wait_for(lambda: self.stats.last.unauthenticated >=
+                                 before.unauthenticated + sent * 0.9, 20))
+        s = self.stats.last
+        self.assertLessEqual(abs(s.update_to_data - 1.0), 0.1, str(s))
+        self.assertEqual(s.agents, 1)
+        self.assertGreater(self.sums.count, acted + 100, "the real agent stopped acting")
+        rospy.loginfo("security_test: %d flood transitions sent, %d refused as unauthenticated",
+                      sent, s.unauthenticated - before.unauthenticated)
+
+    def test_4_a_hanging_agent_costs_no_updates(self):
+        baseline = self.update_rate(8.0)
+        hung = threading.Event()
+
+        def hang(req):
+            hung.set()
+            time.sleep(60.0)
+            return SetWeightsResponse(accepted=False, reason="hung", version=0)
+
+        rospy.Service("/hanging_agent/set_weights", SetWeights, hang)
+        # One signed transition makes it a known agent: the learner pushes to it from now on.
+        t = transition("/hanging_agent", 1)
+        t.mac = sign_transition(self.key, t)
+        self.tr_pub.publish(t)
+        self.assertTrue(wait_for(hung.is_set, 30), "the learner never pushed to the hanging agent")
+        # fair_share holds the real agent back until the new one has been silent half a second.
+        time.sleep(2.0)
+        v = self.version()
+        during = self.update_rate(8.0)
+        rospy.loginfo("security_test: %.0f updates/s before, %.0f while a push hangs", baseline,
+                      during)
+        self.assertGreaterEqual(during, 0.9 * baseline)
+        self.assertGreater(self.version(), v, "pushes to the real agent stopped")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("e2dc", "security", SecurityTest, sys.argv)
