@@ -252,6 +252,24 @@ const std::vector<Entry>& table() {
            E2DC_DBL(sim.tfPeriod)),
       textE("world_frame", S, "tf parent frame", E2DC_STR(sim.worldFrame)),
       textE("base_frame", S, "tf child frame (empty: <namespace>/base)", E2DC_STR(sim.baseFrame)),
+      // --- /diagnostics: the period and the thresholds (train/health.h)
+      dblE("diag_period", "s", 0.01, 3600, L | A | S, "period of the node's status on /diagnostics",
+           E2DC_DBL(health.period)),
+      dblE("diag_stall_warn", "s", 0, 1e7, L,
+           "diagnostics WARN: no update this long while updates are due (0: off)",
+           E2DC_DBL(health.stallWarn)),
+      dblE("diag_stall_error", "s", 0, 1e7, L,
+           "diagnostics ERROR: no update this long while updates are due (0: off)",
+           E2DC_DBL(health.stallError)),
+      dblE("diag_utd_tolerance", "", 0, 1, L,
+           "diagnostics WARN: update-to-data this fraction below target, beyond utd_slack",
+           E2DC_DBL(health.utdTolerance)),
+      dblE("diag_held_warn", "s", 0, 1e7, A,
+           "diagnostics WARN: the throttle held the action this long (0: off)",
+           E2DC_DBL(health.heldWarn)),
+      dblE("diag_policy_age_warn", "s", 0, 1e7, A,
+           "diagnostics WARN in train mode after warm-up: weights unchanged this long (0: off)",
+           E2DC_DBL(health.policyAgeWarn)),
   };
   return t;
 }
@@ -617,6 +635,11 @@ bool validate(const Settings& s, unsigned programs, std::string* error) {
   if (acting && !rl::validate(s.learner, s.actor, error)) return false;
   if (learning && s.loop.resume && s.loop.checkpoint.empty())
     return fail("resume: true needs a checkpoint path");
+  if ((programs & kLearnerNode) && s.health.stallWarn > 0 && s.health.stallError > 0 &&
+      s.health.stallError < s.health.stallWarn)
+    return fail("diag_stall_error = " + fmt(s.health.stallError) +
+                " s is below diag_stall_warn = " + fmt(s.health.stallWarn) +
+                " s: a stall turns WARN before ERROR");
   if ((s.task.obsDim > 0) != (s.task.actDim > 0))
     return fail(
         "obs_dim and act_dim are set together (a simulator outside the core) or not at all");

@@ -228,6 +228,20 @@ TEST(Settings, ReadmeTableIsTheTable) {
       << "regenerate it: e2dc_train --settings-markdown";
 }
 
+TEST(Settings, StallErrorIsNotBelowStallWarn) {
+  Settings s;
+  std::string error;
+  ASSERT_TRUE(settingsFrom({{"diag_stall_warn", "30"}, {"diag_stall_error", "20"}}, kLearnerNode,
+                           &s, &error));
+  EXPECT_FALSE(validate(s, kLearnerNode, &error));
+  EXPECT_NE(error.find("diag_stall_error = 20 s is below diag_stall_warn = 30 s"),
+            std::string::npos)
+      << error;
+  ASSERT_TRUE(settingsFrom({{"diag_stall_warn", "30"}, {"diag_stall_error", "0"}}, kLearnerNode, &s,
+                           &error));
+  EXPECT_TRUE(validate(s, kLearnerNode, &error)) << error;  // ERROR off
+}
+
 // Every key the shipped YAML files set is a key of the table, with a valid value.
 TEST(Settings, ShippedConfigsParse) {
   for (const char* f : {"config/ros.yaml", "config/variants/e2dc.yaml", "config/variants/sac.yaml",

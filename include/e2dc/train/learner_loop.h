@@ -73,6 +73,9 @@ class LearnerLoop {
   // A weight push is due every push_every updates (and at once after a resume).
   bool pushDue() const;
   void markPushed() { pushedUpdates_ = learner_->updates(); }
+  // The update count of the last markPushed() (-1 after a resume, before the first push): it
+  // changes with every push, which is how the node's diagnostics see one.
+  int64_t lastPushUpdates() const { return pushedUpdates_; }
 
   // Starts the checkpoint clock (seconds on any steady clock; the same clock as later `now`s).
   void startClock(double now) { checkpointTime_ = now; }

@@ -94,6 +94,17 @@ struct SimSettings {
   std::string baseFrame;  // empty: <namespace>/base
 };
 
+// The OK / WARN / ERROR thresholds of the nodes' /diagnostics (train/health.h). Times are
+// seconds; 0 turns a check off.
+struct HealthSettings {
+  double period = 1;           // s between two reports of a node
+  double stallWarn = 10;       // learner: no update this long while updates are due: WARN
+  double stallError = 60;      // ... this long: ERROR
+  double utdTolerance = 0.1;   // learner: update-to-data this fraction below target: WARN
+  double heldWarn = 10;        // agent: the throttle held its action this long: WARN
+  double policyAgeWarn = 600;  // agent, train mode: its weights unchanged this long: WARN
+};
+
 struct Settings {
   TaskSettings task;
   rl::LearnerConfig learner;
@@ -103,6 +114,7 @@ struct Settings {
   LearnerNodeSettings learnerNode;
   AgentSettings agent;
   SimSettings sim;
+  HealthSettings health;
 };
 
 // A value as it arrives: text (flags, YAML) or typed (ROS parameters).
