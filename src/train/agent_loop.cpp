@@ -22,6 +22,21 @@ AgentLoop::AgentLoop(const Settings& s)
               0x1000003ULL * static_cast<uint64_t>(s.agent.actorIndex + 1));
 }
 
+void AgentLoop::setMode(AgentMode mode) {
+  eval_ = mode == AgentMode::kEval;
+  throttle_ = !eval_ && resolve(settings_.agent.throttle, true);
+  publish_ = !eval_ && resolve(settings_.agent.publishTransitions, true);
+}
+
+rl::Rule AgentLoop::nextRule() const {
+  const rl::ActorConfig& c = actor_->config();
+  const rl::Rule scored = c.selection == rl::Selection::kMean   ? rl::Rule::kMean
+                          : c.selection == rl::Selection::kCvar ? rl::Rule::kCvar
+                                                                : rl::Rule::kUcb;
+  if (eval_) return evalCandidates_ ? scored : rl::Rule::kDeterministic;
+  return c.ucb ? scored : rl::Rule::kSample;
+}
+
 bool AgentLoop::inWarmup() const {
   return !eval_ && decisions_ < settings_.loop.warmupSteps && actor_->version() == 0 &&
          progress_.updates == 0;

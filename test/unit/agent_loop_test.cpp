@@ -1,6 +1,6 @@
 // Tests of the acting side without ROS: warm-up (with and without publishing, and not redone
 // once the learner has started), the throttle, transitions from consecutive observations, resent
-// observations, and what a decision says about how it chose.
+// observations, what a decision says about how it chose, and switching train / eval acting.
 #include "e2dc/train/agent_loop.h"
 
 #include <gtest/gtest.h>
@@ -189,6 +189,79 @@ TEST(AgentLoop, ResentObservationsAreRecognisedAndBadOnesRefused) {
   ObservationView nan = sim.next(std::nan(""));
   EXPECT_TRUE(a.onObservation(nan, &error).refused);
   EXPECT_NE(error.find("reward"), std::string::npos) << error;
+}
+
+// dynamic_reconfigure's agent_mode: eval between two decisions drops the throttle and the
+// transitions and acts deterministically; train brings back what the settings say.
+TEST(AgentLoop, SetModeSwitchesActingThrottleAndTransitions) {
+  AgentLoop a(small({{"warmup_steps", "0"}}));
+  ASSERT_TRUE(a.throttled());
+  ASSERT_TRUE(a.publishesTransitions());
+  Sim sim;
+  a.onObservation(sim.next(), nullptr);
+  EXPECT_FALSE(a.act(true)) << "train: held until the learner speaks";
+  EXPECT_TRUE(a.pending());
+  a.setMode(AgentMode::kEval);
+  EXPECT_EQ(a.mode(), AgentMode::kEval);
+  EXPECT_FALSE(a.throttled());
+  EXPECT_FALSE(a.publishesTransitions());
+  const ActionRecord* act = a.act(false);
+  ASSERT_TRUE(act) << "eval is not throttled: the held observation is answered";
+  EXPECT_FALSE(a.pending());
+  EXPECT_EQ(act->decision->rule, rl::Rule::kDeterministic);
+  EXPECT_EQ(a.nextRule(), rl::Rule::kDeterministic);
+  EXPECT_FALSE(a.onObservation(sim.next(), nullptr).transition) << "eval publishes nothing";
+  ASSERT_TRUE(a.act(false));
+
+  a.setMode(AgentMode::kTrain);
+  EXPECT_TRUE(a.throttled());
+  EXPECT_TRUE(a.publishesTransitions());
+  LearnerProgress p;
+  p.allowed = 100;
+  a.onProgress(p);
+  // The episode goes on: the eval action's step becomes a transition again.
+  const ObservationResult r = a.onObservation(sim.next(), nullptr);
+  EXPECT_TRUE(r.transition);
+  EXPECT_EQ(a.transition().seq, 1u);
+  act = a.act(true);
+  ASSERT_TRUE(act);
+  EXPECT_EQ(act->decision->rule, rl::Rule::kUcb);
+  EXPECT_EQ(a.nextRule(), rl::Rule::kUcb);
+  EXPECT_EQ(act->decision->candidates, 3);
+  // The acting knobs dynamic_reconfigure turns, between two decisions.
+  std::string error;
+  ASSERT_TRUE(a.actor().setSelection(true, rl::Selection::kCvar, 1.0, 0.3, &error)) << error;
+  EXPECT_EQ(a.nextRule(), rl::Rule::kCvar);
+  a.onObservation(sim.next(), nullptr);
+  act = a.act(true);
+  ASSERT_TRUE(act);
+  EXPECT_EQ(act->decision->rule, rl::Rule::kCvar);
+  EXPECT_DOUBLE_EQ(act->decision->riskLevel, 0.3);
+  ASSERT_TRUE(a.actor().setSelection(false, rl::Selection::kCvar, 1.0, 0.3, &error)) << error;
+  EXPECT_EQ(a.nextRule(), rl::Rule::kSample);
+}
+
+TEST(AgentLoop, SetModeKeepsExplicitTrainSettingsAndEvalCandidates) {
+  AgentLoop a(small({{"throttle", "false"},
+                     {"publish_transitions", "false"},
+                     {"eval_candidates", "true"},
+                     {"selection", "mean"}}));
+  a.setMode(AgentMode::kEval);
+  Sim sim;
+  a.onObservation(sim.next(), nullptr);
+  const ActionRecord* act = a.act(false);
+  ASSERT_TRUE(act);
+  EXPECT_EQ(act->decision->rule, rl::Rule::kMean) << "eval_candidates picks by the selection";
+  EXPECT_EQ(a.nextRule(), rl::Rule::kMean);
+  a.setMode(AgentMode::kTrain);
+  EXPECT_FALSE(a.throttled()) << "throttle: false stays false in train mode";
+  EXPECT_FALSE(a.publishesTransitions());
+  // An agent started in eval comes to train with the settings' train values (auto: on).
+  AgentLoop b(small({{"agent_mode", "eval"}}));
+  b.setMode(AgentMode::kTrain);
+  EXPECT_TRUE(b.throttled());
+  EXPECT_TRUE(b.publishesTransitions());
+  EXPECT_TRUE(b.inWarmup()) << "train mode's warm-up applies from here";
 }
 
 TEST(AgentLoop, RefusesSettingsItCannotActOn) {

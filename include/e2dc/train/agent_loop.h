@@ -80,13 +80,25 @@ class AgentLoop {
   // The answer to the current observation, once act() gave it (for a resent observation).
   const ActionRecord* lastAction() const { return acted_ ? &action_ : nullptr; }
 
+  // Switches between train and eval acting between two decisions, without reallocating. Eval
+  // acts deterministically (or by eval_candidates), publishes no transitions, is not throttled
+  // and has no warm-up, whatever `throttle` and `publish_transitions` say; train gives them the
+  // values the settings resolve to in train mode (auto: on). A pending observation is kept: the
+  // next act() answers it in the new mode.
+  void setMode(AgentMode mode);
+  AgentMode mode() const { return eval_ ? AgentMode::kEval : AgentMode::kTrain; }
   bool eval() const { return eval_; }
   bool throttled() const { return throttle_; }
   bool publishesTransitions() const { return publish_; }
   bool inWarmup() const;
+  // An observation waits for its action (act() returned null: the throttle holds it).
+  bool pending() const { return pending_; }
   int64_t decisions() const { return decisions_; }
   int64_t published() const { return seq_; }
   rl::Actor& actor() { return *actor_; }
+  const rl::Actor& actor() const { return *actor_; }
+  // How the next decision chooses (the rule its QuantileSummary will name).
+  rl::Rule nextRule() const;
 
  private:
   Settings settings_;
