@@ -22,7 +22,8 @@ find_path(E2DC_DNNL_INCLUDE oneapi/dnnl/dnnl.hpp REQUIRED)
 find_library(E2DC_DNNL_LIBRARY dnnl REQUIRED)
 
 # ROS is optional for the core: without catkin only the core, tools, tests and benchmarks build.
-find_package(catkin QUIET COMPONENTS roscpp std_msgs geometry_msgs tf2 tf2_ros message_generation)
+find_package(catkin QUIET COMPONENTS roscpp std_msgs geometry_msgs tf2 tf2_ros message_generation
+             diagnostic_updater)
 set(E2DC_WITH_ROS ${catkin_FOUND})
 
 if(E2DC_WITH_ROS)
@@ -38,7 +39,8 @@ if(E2DC_WITH_ROS)
     generate_messages(DEPENDENCIES std_msgs geometry_msgs)
   endif()
   catkin_package(INCLUDE_DIRS include LIBRARIES e2dc_core
-                 CATKIN_DEPENDS roscpp std_msgs geometry_msgs tf2 tf2_ros message_runtime)
+                 CATKIN_DEPENDS roscpp std_msgs geometry_msgs tf2 tf2_ros message_runtime
+                                diagnostic_updater)
   set(E2DC_BIN_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 else()
   set(E2DC_BIN_DIR ${CMAKE_BINARY_DIR}/bin)

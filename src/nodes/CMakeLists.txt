@@ -5,7 +5,10 @@ add_library(e2dc_nodes
   sim_node.cpp
   agent_node.cpp
   learner_node.cpp
-  learner_node_io.cpp)
+  learner_node_io.cpp
+  learner_diagnostics.cpp
+  agent_diagnostics.cpp
+  sim_diagnostics.cpp)
 target_include_directories(e2dc_nodes PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include
                            ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(e2dc_nodes PUBLIC e2dc_core ${catkin_LIBRARIES})

@@ -52,6 +52,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
            loop_->throttled() ? ", throttled by the learner" : "",
            static_cast<long>(loop_->eval() ? 0 : settings_.loop.warmupSteps),
            static_cast<unsigned long>(loop_->actor().version()));
+  diagnostics_ = std::make_unique<AgentDiagnostics>(nh_, pnh_, *loop_, settings_.health);
 }
 
 void AgentNode::loadInitialWeights(const std::string& checkpoint, const std::string& weightsFile) {
@@ -138,7 +139,10 @@ void AgentNode::onProgress(const Progress::ConstPtr& msg) {
 
 void AgentNode::tryAct() {
   const bool listening = !loop_->publishesTransitions() || transitionPub_.getNumSubscribers() > 0;
-  if (const train::ActionRecord* a = loop_->act(listening)) publishAction(*a);
+  const ros::WallTime start = ros::WallTime::now();
+  const train::ActionRecord* a = loop_->act(listening);
+  diagnostics_->afterTry(a != nullptr, start);
+  if (a) publishAction(*a);
 }
 
 void AgentNode::publishAction(const train::ActionRecord& a) {

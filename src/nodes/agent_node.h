@@ -4,6 +4,7 @@
 //   act when the throttle allows: publish `action` and `quantiles`.
 //   `set_weights`: new weights, checked whole by the actor and swapped in between two decisions.
 //   <learner_ns>/progress: the learner's allowance, which the throttle holds the agent to.
+//   /diagnostics (agent_diagnostics.h).
 // Everything runs on one spinner thread, so a weights swap can never interleave with a decision.
 #pragma once
 
@@ -12,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "agent_diagnostics.h"
 #include "e2dc/Observation.h"
 #include "e2dc/Progress.h"
 #include "e2dc/SetWeights.h"
@@ -46,6 +48,7 @@ class AgentNode {
   ros::ServiceServer weightsSrv_;
   ros::WallTimer retryTimer_;
   RefusalLog obsRefusals_, weightRefusals_;
+  std::unique_ptr<AgentDiagnostics> diagnostics_;  // /diagnostics
 };
 
 }  // namespace nodes

@@ -39,6 +39,7 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
       static_cast<long>(loop_->stats().learningStarts), static_cast<long>(ls.pushEvery),
       ls.checkpoint.empty() ? "(none)" : ls.checkpoint.c_str(),
       static_cast<long>(ls.checkpointEveryUpdates), ls.checkpointPeriod, threads());
+  diagnostics_ = std::make_unique<LearnerDiagnostics>(nh_, pnh_, *loop_);
 }
 
 void LearnerNode::onTransition(const Transition::ConstPtr& m) {
@@ -93,6 +94,7 @@ void LearnerNode::run() {
     }
     if (loop_->pushDue() && loop_->learner().updates() > 0) pushWeights();
     const ros::WallTime now = ros::WallTime::now();
+    diagnostics_->observe(*loop_, now);
     if (loop_->checkpointDue(now.toSec()) && saveCheckpoint()) publishStats();
     if (progressDirty_) publishProgress();
     if ((now - lastStats_).toSec() >= settings_.learnerNode.statsPeriod) publishStats();

@@ -15,6 +15,7 @@
 
 #include "e2dc/Transition.h"
 #include "e2dc/train/learner_loop.h"
+#include "learner_diagnostics.h"
 #include "params.h"
 
 namespace e2dc {
@@ -49,6 +50,7 @@ class LearnerNode {
   ros::WallTime lastStats_, lastLog_;
   int64_t logUpdates_ = 0, statsUpdates_ = 0, statsTransitions_ = 0;
   RefusalLog refusals_, pushRefusals_;
+  std::unique_ptr<LearnerDiagnostics> diagnostics_;  // /diagnostics (learner_diagnostics.cpp)
 };
 
 }  // namespace nodes

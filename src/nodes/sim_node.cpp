@@ -40,6 +40,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   ROS_INFO("sim_node: task %s (obs %d, act %d, dt %.4f s, %d steps per episode), %s mode",
            spec.name.c_str(), spec.obsDim, spec.actDim, spec.dt, spec.maxSteps, mode.c_str());
 
+  diagnostics_ = std::make_unique<SimDiagnostics>(nh_, pnh_, lockstep_, settings.health.period);
   startEpisode();
   if (lockstep_) {
     if (resendPeriod_ > 0)
@@ -104,6 +105,7 @@ void SimNode::step() {
   if (result.diverged)
     ROS_WARN("sim_node: episode %lu diverged: %s", static_cast<unsigned long>(episode_),
              result.warning.c_str());
+  diagnostics_->afterStep(result);
   appliedAction_.assign(action_.begin(), action_.end());
   publish(&result);
   publishPose(false);

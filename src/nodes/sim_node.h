@@ -4,7 +4,8 @@
 // Publishes `observation` (e2dc/Observation) after every step and at every episode start, the root
 // body's pose as a tf2 transform, and serves `reset` (e2dc/Reset). Episodes reset themselves at a
 // termination or the time limit. Actions of the wrong size or with NaN/Inf are refused with a
-// warning naming the problem; the simulation is untouched.
+// warning naming the problem; the simulation is untouched. Reports on /diagnostics
+// (sim_diagnostics.h).
 #pragma once
 
 #include <ros/ros.h>
@@ -20,6 +21,7 @@
 #include "e2dc/sim/task.h"
 #include "e2dc/util/rng.h"
 #include "params.h"
+#include "sim_diagnostics.h"
 
 namespace e2dc {
 namespace nodes {
@@ -63,6 +65,7 @@ class SimNode {
   ros::WallTime lastPublish_;
   double resendPeriod_ = 1.0;
   RefusalLog refusals_;
+  std::unique_ptr<SimDiagnostics> diagnostics_;  // /diagnostics
 };
 
 }  // namespace nodes

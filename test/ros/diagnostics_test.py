@@ -1,0 +1,171 @@
+#!/usr/bin/python3
+"""/diagnostics: every node's status appears with the documented keys, a healthy stack is OK, and
+a learner whose training thread is blocked (a checkpoint write into a FIFO nobody reads) while
+updates are due goes WARN, then ERROR, then OK once the write goes through.
+
+Private parameters: stall_checkpoint (the blocked learner's checkpoint path), timeout (s).
+"""
+import os
+import shutil
+import sys
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from e2dc.msg import Transition
+
+from e2dc_rostest import wait_for
+
+# The documented keys, in their order (README, "Diagnostics"; train/health.cpp).
+KEYS = {
+    "learner: training": [
+        "updates", "update_rate", "transitions", "transition_rate", "update_to_data",
+        "update_to_data_target", "learning_starts", "replay_size", "replay_capacity", "replay_fill",
+        "refused", "refused_last_period", "update_due", "stalled_for", "since_update",
+        "since_weight_push", "since_checkpoint", "agents"],
+    "actor_0/agent: acting": [
+        "mode", "rule", "warmup", "decisions", "decision_rate", "decision_latency_ms",
+        "decision_latency_max_ms", "policy_version", "policy_age", "throttle", "held_for",
+        "transitions_published"],
+    "actor_0/sim: simulation": [
+        "mode", "steps", "step_rate", "episodes", "divergences", "divergences_last_period",
+        "last_divergence", "since_step"],
+}
+STALLED = "stall_learner: training"
+
+
+class StatusLog:
+    """Every status on /diagnostics by name, each with the wall time it arrived."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.by_name = {}
+        self.sub = rospy.Subscriber("/diagnostics", DiagnosticArray, self._cb, queue_size=100)
+
+    def _cb(self, msg):
+        now = time.time()
+        with self.lock:
+            for s in msg.status:
+                self.by_name.setdefault(s.name, []).append((now, s))
+
+    def since(self, name, t0):
+        with self.lock:
+            return [(t, s) for t, s in self.by_name.get(name, []) if t >= t0]
+
+    def last(self, name):
+        with self.lock:
+            got = self.by_name.get(name)
+            return got[-1][1] if got else None
+
+
+def values(status):
+    return {kv.key: kv.value for kv in status.values}
+
+
+class DiagnosticsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("diagnostics_test")
+        cls.timeout = float(rospy.get_param("~timeout", 60.0))
+        cls.checkpoint = rospy.get_param("~stall_checkpoint")
+        cls.log = StatusLog()
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(os.path.dirname(cls.checkpoint), ignore_errors=True)
+
+    def test_1_every_node_reports_its_keys(self):
+        # Until the stack trains with pushed weights, so every value has moved.
+        def running():
+            learner, agent = self.log.last("learner: training"), self.log.last("actor_0/agent: acting")
+            return (learner is not None and int(values(learner)["updates"]) > 200 and
+                    agent is not None and int(values(agent)["policy_version"]) > 0 and
+                    self.log.last("actor_0/sim: simulation") is not None)
+        self.assertTrue(wait_for(running, self.timeout),
+                        "no statuses of a training stack in %.0f s: %s" %
+                        (self.timeout, {n: self.log.last(n) for n in KEYS}))
+        for name, keys in KEYS.items():
+            s = self.log.last(name)
+            self.assertEqual([kv.key for kv in s.values], keys, name)
+            self.assertEqual(s.hardware_id, "none", name)
+        # A healthy stack is OK throughout (after the learner's first update).
+        t0 = time.time()
+        time.sleep(2.5)
+        for name in KEYS:
+            recent = self.log.since(name, t0)
+            self.assertGreaterEqual(len(recent), 2, name + ": not every second")
+            for _, s in recent:
+                self.assertEqual(s.level, DiagnosticStatus.OK, "%s: %s" % (name, s.message))
+        learner = values(self.log.last("learner: training"))
+        agent = values(self.log.last("actor_0/agent: acting"))
+        sim = values(self.log.last("actor_0/sim: simulation"))
+        self.assertGreater(float(learner["update_rate"]), 0.0)
+        self.assertEqual(learner["agents"], "1")
+        self.assertNotEqual(learner["since_weight_push"], "never")
+        self.assertEqual(learner["since_checkpoint"], "off (no checkpoint)")
+        self.assertGreater(float(agent["decision_rate"]), 0.0)
+        self.assertGreater(float(agent["decision_latency_ms"]), 0.0)
+        self.assertEqual(agent["mode"], "train")
+        self.assertEqual(agent["rule"], "ucb")
+        self.assertIn(agent["throttle"], ("acting", "held"))
+        self.assertGreater(float(sim["step_rate"]), 0.0)
+        self.assertEqual(sim["divergences"], "0")
+
+    def test_2_a_blocked_learner_goes_warn_then_error(self):
+        os.makedirs(os.path.dirname(self.checkpoint), exist_ok=True)
+        fifo = self.checkpoint + ".weights.tmp"
+        os.mkfifo(fifo)  # opening it for writing blocks until someone reads
+        pub = rospy.Publisher("/stall_learner/transitions", Transition, queue_size=100)
+        self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0, 30), "no stall_learner")
+        self.assertIsNotNone(wait_for(lambda: self.log.last(STALLED), 10), "no stall_learner status")
+        t0 = time.time()
+        for seq in range(1, 41):  # learning_starts: 200 updates are due after these
+            m = Transition()
+            m.header.stamp = rospy.Time.now()
+            m.agent, m.seq, m.episode, m.step = "/diagnostics_test", seq, 0, seq
+            m.observation = [0.01 * seq, 0.0, 0.0, 0.0]
+            m.action = [0.1]
+            m.reward = 1.0
+            m.next_observation = [0.01 * (seq + 1), 0.0, 0.0, 0.0]
+            pub.publish(m)
+
+        def first(level):
+            for t, s in self.log.since(STALLED, t0):
+                if s.level == level:
+                    return t, s
+            return None
+        warn = wait_for(lambda: first(DiagnosticStatus.WARN), 20)
+        error = wait_for(lambda: first(DiagnosticStatus.ERROR), 20)
+        self.assertTrue(warn, "no WARN: %s" % self.log.last(STALLED))
+        self.assertTrue(error, "no ERROR: %s" % self.log.last(STALLED))
+        self.assertLess(warn[0], error[0], "WARN comes before ERROR")
+        for _, s in (warn, error):
+            self.assertIn("stalled: no update for", s.message)
+            self.assertEqual(values(s)["update_due"], "true")
+        self.assertGreaterEqual(float(values(warn[1])["stalled_for"]), 1.0)
+        self.assertGreaterEqual(float(values(error[1])["stalled_for"]), 4.0)
+        self.assertEqual(values(error[1])["updates"], "50", "blocked at the 50th update's checkpoint")
+
+        # Read the FIFO: the write goes through (and fails at fsync, as a pipe cannot sync; the
+        # learner logs it and writes a real file next), the loop resumes and catches up.
+        def drain():
+            with open(fifo, "rb") as f:
+                f.read()
+        threading.Thread(target=drain, daemon=True).start()
+        t1 = time.time()
+
+        def recovered():
+            for _, s in self.log.since(STALLED, t1):
+                if s.level == DiagnosticStatus.OK and int(values(s)["updates"]) >= 200:
+                    return s
+            return None
+        ok = wait_for(recovered, 30)
+        self.assertTrue(ok, "not OK again after the write: %s" % self.log.last(STALLED))
+        self.assertNotEqual(values(ok)["since_checkpoint"], "never")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("e2dc", "diagnostics_test", DiagnosticsTest, sys.argv)
