@@ -23,7 +23,7 @@ find_library(E2DC_DNNL_LIBRARY dnnl REQUIRED)
 
 # ROS is optional for the core: without catkin only the core, tools, tests and benchmarks build.
 find_package(catkin QUIET COMPONENTS roscpp std_msgs geometry_msgs tf2 tf2_ros message_generation
-             diagnostic_updater)
+             diagnostic_updater dynamic_reconfigure)
 set(E2DC_WITH_ROS ${catkin_FOUND})
 
 if(E2DC_WITH_ROS)
@@ -38,9 +38,11 @@ if(E2DC_WITH_ROS)
   if(E2DC_MSGS OR E2DC_SRVS)
     generate_messages(DEPENDENCIES std_msgs geometry_msgs)
   endif()
+  # The agent's run-time knobs (cfg/Agent.cfg -> e2dc/AgentConfig.h); before catkin_package.
+  generate_dynamic_reconfigure_options(cfg/Agent.cfg)
   catkin_package(INCLUDE_DIRS include LIBRARIES e2dc_core
                  CATKIN_DEPENDS roscpp std_msgs geometry_msgs tf2 tf2_ros message_runtime
-                                diagnostic_updater)
+                                diagnostic_updater dynamic_reconfigure)
   set(E2DC_BIN_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 else()
   set(E2DC_BIN_DIR ${CMAKE_BINARY_DIR}/bin)

@@ -19,6 +19,7 @@
   <depend>tf2_ros</depend>
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
   <depend>mujoco</depend>
   <depend>libdnnl-dev</depend>  <!-- oneDNN, the Debian package (scripts/install_deps.sh) -->

@@ -8,11 +8,12 @@ add_library(e2dc_nodes
   learner_node_io.cpp
   learner_diagnostics.cpp
   agent_diagnostics.cpp
+  agent_reconfigure.cpp
   sim_diagnostics.cpp)
 target_include_directories(e2dc_nodes PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include
                            ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(e2dc_nodes PUBLIC e2dc_core ${catkin_LIBRARIES})
-add_dependencies(e2dc_nodes ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(e2dc_nodes ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 foreach(node sim agent learner)
   add_executable(${node}_node ${node}_node_main.cpp)

@@ -27,15 +27,10 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   loadInitialWeights(settings_.loop.checkpoint, settings_.agent.weightsFile);
 
   agentId_ = ros::this_node::getNamespace();
-  const std::string& learnerNs = settings_.agent.learnerNs;
   const auto noDelay = ros::TransportHints().tcpNoDelay();
   actionPub_ = nh_.advertise<Action>("action", 10);
   summaryPub_ = nh_.advertise<QuantileSummary>("quantiles", 10);
-  if (loop_->publishesTransitions())
-    transitionPub_ = nh_.advertise<Transition>(ros::names::append(learnerNs, "transitions"), 1000);
-  if (loop_->throttled())
-    progressSub_ = nh_.subscribe(ros::names::append(learnerNs, "progress"), 10,
-                                 &AgentNode::onProgress, this, noDelay);
+  connectLearner();
   weightsSrv_ = nh_.advertiseService("set_weights", &AgentNode::onSetWeights, this);
   obsSub_ = nh_.subscribe("observation", 10, &AgentNode::onObservation, this, noDelay);
   // Picks up a held action when the allowance or the learner's subscription changed silently.
@@ -53,6 +48,19 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
            static_cast<long>(loop_->eval() ? 0 : settings_.loop.warmupSteps),
            static_cast<unsigned long>(loop_->actor().version()));
   diagnostics_ = std::make_unique<AgentDiagnostics>(nh_, pnh_, *loop_, settings_.health);
+  reconfigure_ = std::make_unique<AgentReconfigure>(pnh_, loop_.get(), agentId_, [this] {
+    logEpisodes_ = train::resolve(settings_.agent.logEpisodes, loop_->eval());
+    connectLearner();
+  });
+}
+
+void AgentNode::connectLearner() {
+  const std::string& learnerNs = settings_.agent.learnerNs;
+  if (loop_->publishesTransitions() && !transitionPub_)
+    transitionPub_ = nh_.advertise<Transition>(ros::names::append(learnerNs, "transitions"), 1000);
+  if (loop_->throttled() && !progressSub_)
+    progressSub_ = nh_.subscribe(ros::names::append(learnerNs, "progress"), 10,
+                                 &AgentNode::onProgress, this, ros::TransportHints().tcpNoDelay());
 }
 
 void AgentNode::loadInitialWeights(const std::string& checkpoint, const std::string& weightsFile) {

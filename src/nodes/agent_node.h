@@ -4,7 +4,8 @@
 //   act when the throttle allows: publish `action` and `quantiles`.
 //   `set_weights`: new weights, checked whole by the actor and swapped in between two decisions.
 //   <learner_ns>/progress: the learner's allowance, which the throttle holds the agent to.
-//   /diagnostics (agent_diagnostics.h).
+//   /diagnostics (agent_diagnostics.h) and dynamic_reconfigure's ~set_parameters
+//   (agent_reconfigure.h: ucb, selection, ucb_lambda, risk_level, agent_mode).
 // Everything runs on one spinner thread, so a weights swap can never interleave with a decision.
 #pragma once
 
@@ -14,6 +15,7 @@
 #include <string>
 
 #include "agent_diagnostics.h"
+#include "agent_reconfigure.h"
 #include "e2dc/Observation.h"
 #include "e2dc/Progress.h"
 #include "e2dc/SetWeights.h"
@@ -35,6 +37,9 @@ class AgentNode {
   void loadInitialWeights(const std::string& checkpoint, const std::string& weightsFile);
   // Acts on the pending observation if there is one and the learner allows it.
   void tryAct();
+  // The transition topic and the learner's progress, when this agent's mode needs them (at
+  // start, and after a switch to train mode).
+  void connectLearner();
   void publishAction(const train::ActionRecord& a);
 
   ros::NodeHandle nh_, pnh_;
@@ -49,6 +54,7 @@ class AgentNode {
   ros::WallTimer retryTimer_;
   RefusalLog obsRefusals_, weightRefusals_;
   std::unique_ptr<AgentDiagnostics> diagnostics_;  // /diagnostics
+  std::unique_ptr<AgentReconfigure> reconfigure_;  // dynamic_reconfigure: the acting knobs
 };
 
 }  // namespace nodes

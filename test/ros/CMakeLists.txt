@@ -1,9 +1,10 @@
 # rostests of what crosses ROS: the whole stack, a swapped-in simulator, two actors, bad input, a
-# learner relaunched from its checkpoint and /diagnostics. Headless; each has a time limit in its
-# .test file.
+# learner relaunched from its checkpoint, /diagnostics and the agent's dynamic_reconfigure knobs.
+# Headless; each has a time limit in its .test file.
 find_package(rostest REQUIRED)
 set(E2DC_ROSTEST_DEPS sim_node agent_node learner_node ${PROJECT_NAME}_generate_messages_py)
-foreach(t stack stack_python two_actors bad_input resume quantile_image plot_curves diagnostics)
+foreach(t stack stack_python two_actors bad_input resume quantile_image plot_curves diagnostics
+          reconfigure)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.test)
     add_rostest(${t}.test DEPENDENCIES ${E2DC_ROSTEST_DEPS})
   endif()

@@ -1,12 +1,15 @@
 // Tests of the settings table: the variant first whatever the order, one meaning and unit per
 // key, ranges checked before any cast, typed values as ROS gives them, the rules between fields,
-// and the README's table being the table's own.
+// the README's table being the table's own, and the agent's dynamic_reconfigure knobs being keys.
 #include "e2dc/train/settings.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -226,6 +229,52 @@ TEST(Settings, ReadmeTableIsTheTable) {
   ASSERT_NE(b, std::string::npos);
   EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), settingsMarkdown())
       << "regenerate it: e2dc_train --settings-markdown";
+}
+
+// cfg/Agent.cfg (dynamic_reconfigure) names keys the agent reads, with the table's types, ranges,
+// defaults and choices: what the server writes into the private namespace reads back at a restart.
+TEST(Settings, AgentReconfigureKnobsAreAgentKeys) {
+  std::ifstream in(std::string(E2DC_SOURCE_DIR) + "/cfg/Agent.cfg");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string cfg = ss.str();
+  ASSERT_FALSE(cfg.empty());
+  const std::regex add(
+      R"re(gen\.add\(\s*"(\w+)",\s*(\w+),\s*0,\s*"[^"]*",\s*([^,)]+)(?:,\s*([^,)]+),\s*([^,)]+))?)re");
+  std::vector<std::string> keys;
+  for (auto m = std::sregex_iterator(cfg.begin(), cfg.end(), add); m != std::sregex_iterator();
+       ++m) {
+    const std::string key = (*m)[1], type = (*m)[2], dflt = (*m)[3];
+    SCOPED_TRACE(key);
+    keys.push_back(key);
+    const auto table = settingsTable();
+    auto it = std::find_if(table.begin(), table.end(),
+                           [&](const SettingInfo& i) { return i.key == key; });
+    ASSERT_NE(it, table.end()) << "not a settings key";
+    EXPECT_TRUE(it->programs & kAgentNode);
+    if (type == "bool_t") {
+      EXPECT_EQ(it->type, "bool");
+      EXPECT_EQ(dflt == "True" ? "true" : "false", it->defaultValue);
+    } else if (type == "double_t") {
+      EXPECT_EQ(it->type, "float");
+      EXPECT_DOUBLE_EQ(std::stod(dflt), std::stod(it->defaultValue));
+      double lo = 0, hi = 0;
+      ASSERT_EQ(std::sscanf(it->range.c_str(), "[%lf, %lf]", &lo, &hi), 2) << it->range;
+      EXPECT_DOUBLE_EQ(std::stod((*m)[4]), lo);
+      EXPECT_DOUBLE_EQ(std::stod((*m)[5]), hi);
+    } else {
+      ASSERT_EQ(type, "str_t");
+      EXPECT_EQ(it->type, "choice");
+      EXPECT_EQ(dflt, "\"" + it->defaultValue + "\"");
+      std::stringstream choices(it->range);
+      for (std::string c; choices >> c;) {
+        if (c == "|") continue;
+        EXPECT_NE(cfg.find("str_t, \"" + c + "\""), std::string::npos) << "choice " << c;
+      }
+    }
+  }
+  EXPECT_EQ(keys, std::vector<std::string>(
+                      {"ucb", "selection", "ucb_lambda", "risk_level", "agent_mode"}));
 }
 
 TEST(Settings, StallErrorIsNotBelowStallWarn) {

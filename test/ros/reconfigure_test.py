@@ -1,0 +1,111 @@
+#!/usr/bin/python3
+"""dynamic_reconfigure on the agent: the server starts from the agent's settings; a change applies
+between two decisions and every later QuantileSummary shows it (rule, lambda, risk_level,
+candidates); agent_mode eval acts deterministically and publishes no transitions, train brings
+them back; an impossible change is refused, logged, and the server keeps the current values.
+"""
+import sys
+import time
+import unittest
+
+import rospy
+import rostest
+from dynamic_reconfigure.client import Client
+from e2dc.msg import QuantileSummary, Transition
+
+from e2dc_rostest import Collector, RosoutWatch, wait_for
+
+AGENT, SAC_AGENT = "/actor_0/agent", "/sac_actor/agent"
+
+
+class ReconfigureTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("reconfigure_test")
+        cls.rosout = RosoutWatch()
+        cls.sums = Collector("/actor_0/quantiles", QuantileSummary)
+        cls.transitions = Collector("/learner/transitions", Transition, keep=False)
+        assert wait_for(lambda: cls.sums.count > 0, 60), "no quantile summaries"
+        cls.client = Client(AGENT, timeout=30)
+        cls.initial = cls.client.get_configuration(timeout=10)
+
+    def change(self, **values):
+        """Sets values; returns the server's answer and a stamp that every decision made with
+        the new values is later than (the change ran on the agent's one thread before it
+        answered)."""
+        config = self.client.update_configuration(values)
+        return config, rospy.Time.now()
+
+    def after(self, stamp, n=20, timeout=20.0):
+        """The first n summaries of decisions made after stamp."""
+        later = lambda: [m for m in self.sums.snapshot() if m.header.stamp > stamp]
+        self.assertTrue(wait_for(lambda: len(later()) >= n, timeout),
+                        "fewer than %d summaries after the change" % n)
+        return later()[:n]
+
+    def test_1_the_server_starts_from_the_settings(self):
+        c = self.initial
+        self.assertEqual((c["ucb"], c["selection"], c["agent_mode"]), (True, "ucb", "train"))
+        self.assertAlmostEqual(c["risk_level"], 0.25)
+        last = self.sums.last
+        self.assertEqual(last.rule, "ucb")
+        self.assertAlmostEqual(c["ucb_lambda"], last.lambda_, places=5)  # cartpole.yaml's 1
+        # The sac variant's ucb: false, not the .cfg's default true.
+        sac = Client(SAC_AGENT, timeout=30).get_configuration(timeout=10)
+        self.assertFalse(sac["ucb"])
+
+    def test_2_cvar(self):
+        config, stamp = self.change(selection="cvar", risk_level=0.3)
+        self.assertEqual(config["selection"], "cvar")
+        self.assertAlmostEqual(config["risk_level"], 0.3)
+        for m in self.after(stamp):
+            self.assertEqual(m.rule, "cvar")
+            self.assertAlmostEqual(m.risk_level, 0.3, places=5)
+            self.assertEqual(m.lambda_, 0.0)
+            self.assertEqual(m.candidates, 4)
+        # Written where the settings are read at a restart, as the settings' own type.
+        self.assertEqual(rospy.get_param(AGENT + "/selection"), "cvar")
+
+    def test_3_one_sample(self):
+        config, stamp = self.change(ucb=False)
+        self.assertFalse(config["ucb"])
+        for m in self.after(stamp):
+            self.assertEqual(m.rule, "sample")
+            self.assertEqual(m.candidates, 1)
+            self.assertEqual(m.lambda_, 0.0)
+
+    def test_4_eval_and_back_to_train(self):
+        config, stamp = self.change(agent_mode="eval")
+        self.assertEqual(config["agent_mode"], "eval")
+        for m in self.after(stamp):
+            self.assertEqual(m.rule, "deterministic")
+            self.assertFalse(m.random)
+        # No transitions while the agent keeps acting (and is not held: the learner gets none).
+        time.sleep(0.5)
+        before, decisions = self.transitions.count, self.sums.count
+        time.sleep(1.5)
+        self.assertEqual(self.transitions.count, before, "eval published transitions")
+        self.assertGreater(self.sums.count, decisions + 10, "eval stopped acting")
+        config, stamp = self.change(agent_mode="train", ucb=True, selection="ucb")
+        self.assertEqual((config["agent_mode"], config["ucb"]), ("train", True))
+        for m in self.after(stamp):
+            self.assertEqual(m.rule, "ucb")
+            self.assertAlmostEqual(m.lambda_, self.initial["ucb_lambda"], places=5)
+        self.assertTrue(wait_for(lambda: self.transitions.count > before + 10, 20),
+                        "train mode publishes transitions again")
+
+    def test_5_impossible_changes_are_refused(self):
+        config, _ = self.change(selection="median")
+        self.assertEqual(config["selection"], "ucb", "the server keeps the current value")
+        self.assertTrue(self.rosout.wait(AGENT, "selection = 'median' is not one of"),
+                        "no refusal logged")
+        self.assertEqual(self.client.get_configuration(timeout=10)["selection"], "ucb")
+        sac = Client(SAC_AGENT, timeout=30)
+        config = sac.update_configuration({"ucb": True, "ucb_lambda": 2.0})
+        self.assertFalse(config["ucb"], "a scalar critic cannot score by ucb")
+        self.assertNotAlmostEqual(config["ucb_lambda"], 2.0, msg="refused whole")
+        self.assertTrue(self.rosout.wait(SAC_AGENT, "needs a quantile critic"), "no refusal logged")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("e2dc", "reconfigure_test", ReconfigureTest, sys.argv)
