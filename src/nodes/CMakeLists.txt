@@ -6,11 +6,15 @@ add_library(e2dc_nodes
   sim_node.cpp
   agent_node.cpp
   learner_node.cpp
-  learner_node_io.cpp)
+  learner_node_io.cpp
+  learner_diagnostics.cpp
+  agent_diagnostics.cpp
+  agent_reconfigure.cpp
+  sim_diagnostics.cpp)
 target_include_directories(e2dc_nodes PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include
                            ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(e2dc_nodes PUBLIC e2dc_core ${catkin_LIBRARIES})
-add_dependencies(e2dc_nodes ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(e2dc_nodes ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 install(TARGETS e2dc_nodes
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

@@ -4,6 +4,8 @@
 //   act when the throttle allows: publish `action` and `quantiles`.
 //   `set_weights`: new weights, checked whole by the actor and swapped in between two decisions.
 //   <learner_ns>/progress: the learner's allowance, which the throttle holds the agent to.
+//   /diagnostics (agent_diagnostics.h) and dynamic_reconfigure's ~set_parameters
+//   (agent_reconfigure.h: ucb, selection, ucb_lambda, risk_level, agent_mode).
 // Everything runs on one spinner thread, so a weights swap can never interleave with a decision.
 #pragma once
 
@@ -14,6 +16,8 @@
 #include <string>
 #include <thread>
 
+#include "agent_diagnostics.h"
+#include "agent_reconfigure.h"
 #include "e2dc/GetWeights.h"
 #include "e2dc/Observation.h"
 #include "e2dc/Progress.h"
@@ -36,6 +40,9 @@ class AgentNode {
   void loadInitialWeights(const std::string& checkpoint, const std::string& weightsFile);
   // Acts on the pending observation if there is one and the learner allows it.
   void tryAct();
+  // The transition topic and the learner's progress, when this agent's mode needs them (at
+  // start, and after a switch to train mode).
+  void connectLearner();
   void publishAction(const train::ActionRecord& a);
   // Asks the learner for its current weights off the spinner thread (a restarted agent should not
   // act on stale or initial weights until the next push); the answer is taken on the spinner.
@@ -65,6 +72,8 @@ class AgentNode {
 
  public:
   ~AgentNode();
+  std::unique_ptr<AgentDiagnostics> diagnostics_;  // /diagnostics
+  std::unique_ptr<AgentReconfigure> reconfigure_;  // dynamic_reconfigure: the acting knobs
 };
 
 }  // namespace nodes

@@ -48,6 +48,7 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
       static_cast<long>(ls.checkpointEveryUpdates), ls.checkpointPeriod, threads(),
       static_cast<unsigned long>(loop_->runId()),
       loop_->authenticated() ? "authenticated" : "UNAUTHENTICATED");
+  diagnostics_ = std::make_unique<LearnerDiagnostics>(nh_, pnh_, *loop_);
 }
 
 void LearnerNode::onTransition(const Transition::ConstPtr& m) {
@@ -123,6 +124,7 @@ void LearnerNode::run() {
     if (loop_->pushDue() && loop_->learner().updates() > 0) pushWeights();
     const ros::WallTime now = ros::WallTime::now();
     loop_->tick(now.toSec());
+    diagnostics_->observe(*loop_, now);
     if (loop_->checkpointDue(now.toSec()) && saveCheckpoint()) publishStats();
     if (progressDirty_) publishProgress();
     if ((now - lastStats_).toSec() >= settings_.learnerNode.statsPeriod) publishStats();

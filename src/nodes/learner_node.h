@@ -17,6 +17,7 @@
 #include "e2dc/GetWeights.h"
 #include "e2dc/Transition.h"
 #include "e2dc/train/learner_loop.h"
+#include "learner_diagnostics.h"
 #include "params.h"
 #include "weight_pusher.h"
 
@@ -56,6 +57,7 @@ class LearnerNode {
   ros::WallTime lastStats_, lastLog_, lastHousekeeping_;
   int64_t logUpdates_ = 0, statsUpdates_ = 0, statsTransitions_ = 0;
   RefusalLog refusals_;
+  std::unique_ptr<LearnerDiagnostics> diagnostics_;  // /diagnostics (learner_diagnostics.cpp)
 };
 
 }  // namespace nodes

@@ -8,8 +8,8 @@
 // The agents may hold `allowedTransitions()` in total before the learner must catch up:
 //   learning_starts + floor(u / ratio) + utd_slack   (unbounded with ratio 0).
 // With fair_share, no agent runs more than share_slack transitions ahead of the slowest agent
-// heard from in the last half second (counted from when each joined): a flooding agent thus takes no
-// more than a live agent's share of the buffer and of the allowance, and a dead agent holds
+// heard from in the last half second (counted from when each joined): a flooding agent thus takes
+// no more than a live agent's share of the buffer and of the allowance, and a dead agent holds
 // nobody back for more than half a second. The price: the agents collect at the pace of the slowest
 // live one (fair_share: false for trusted agents of very different speeds). agentAllowed() is the
 // seq an agent may publish up to.
@@ -113,6 +113,9 @@ class LearnerLoop {
   // A weight push is due every push_every updates (and at once after a resume).
   bool pushDue() const;
   void markPushed() { pushedUpdates_ = learner_->updates(); }
+  // The update count of the last markPushed() (-1 after a resume, before the first push): it
+  // changes with every push, which is how the node's diagnostics see one.
+  int64_t lastPushUpdates() const { return pushedUpdates_; }
 
   // Starts the checkpoint clock (seconds on any steady clock; the same clock as later `now`s).
   void startClock(double now) { checkpointTime_ = now; }
