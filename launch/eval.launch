@@ -1,7 +1,9 @@
 <!-- Evaluate a learner checkpoint: the deterministic policy tanh(mu) on `actors` simulators, no
-     learner. Each agent logs every episode's return.
+     learner; or, with selection:=cvar|mean|ucb, the best of L policy samples by that rule (a
+     risk-averse deployment: selection:=cvar risk_level:=0.1). Each agent logs every episode's return.
      roslaunch e2dc eval.launch checkpoint:=/path/learner.ckpt [task:=cartpole] [variant:=e2dc]
          [seed:=0] [actors:=1] [sim:=mujoco|python] [mode:=lockstep|realtime]
+         [selection:=cvar] [risk_level:=0.25]
      The agent reads <checkpoint>.weights (written beside every learner checkpoint), or the whole
      checkpoint when there is none. -->
 <launch>
@@ -18,6 +20,8 @@
   <!-- The stack's shared secret: weight pushes and transitions are signed with it (created, mode
        0600, when absent; copy it to every machine of a multi-machine run). '' = unauthenticated. -->
   <arg name="key_file" default="$(env HOME)/.ros/e2dc.key"/>
+  <arg name="selection" default=""/>   <!-- '': tanh(mu); ucb | mean | cvar: best of L samples -->
+  <arg name="risk_level" default=""/>  <!-- cvar's level ('': the setting's, 0.25) -->
 
   <include file="$(find e2dc)/launch/include/actors.launch">
     <arg name="index" value="$(arg first_actor)"/>
@@ -32,5 +36,7 @@
     <arg name="overrides" value="$(arg overrides)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="key_file" value="$(arg key_file)"/>
+    <arg name="selection" value="$(arg selection)"/>
+    <arg name="risk_level" value="$(arg risk_level)"/>
   </include>
 </launch>

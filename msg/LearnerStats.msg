@@ -30,6 +30,8 @@ uint64 run_id                   # this learner process's random run id (agents o
 bool authenticated              # a key_file is in use: unsigned transitions are refused
 uint64 unauthenticated          # transitions refused for a missing or wrong MAC (of refused)
 uint64 over_share               # transitions refused by fair_share (of refused)
+uint64 dropped                  # transitions dropped before the training thread saw them:
+                                # larger than this task's, or beyond transition_queue_bytes
 string checkpoint               # checkpoint path ('' when checkpoints are off)
 uint64 checkpoint_updates       # updates in the last checkpoint written (0: none yet)
 bool resumed                    # this learner started from a checkpoint

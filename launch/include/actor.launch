@@ -12,6 +12,8 @@
   <arg name="overrides"/>
   <arg name="output"/>
   <arg name="key_file"/>
+  <arg name="selection" default=""/>   <!-- eval: pick among L samples by ucb | mean | cvar -->
+  <arg name="risk_level" default=""/>
 
   <group ns="actor_$(arg index)">
     <node if="$(eval sim == 'mujoco')" name="sim" pkg="e2dc" type="sim_node"
@@ -39,6 +41,10 @@
       <param name="agent_mode" value="$(arg agent_mode)"/>
       <param name="checkpoint" value="$(arg checkpoint)"/>
       <param name="key_file" value="$(arg key_file)"/>
+      <param if="$(eval selection != '')" name="selection" value="$(arg selection)"/>
+      <param if="$(eval selection != '' and agent_mode == 'eval')" name="eval_candidates"
+             value="true"/>
+      <param if="$(eval risk_level != '')" name="risk_level" value="$(arg risk_level)"/>
       <param name="throttle" value="$(eval agent_mode == 'train' and mode == 'lockstep')"/>
     </node>
   </group>

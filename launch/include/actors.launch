@@ -13,6 +13,8 @@
   <arg name="overrides"/>
   <arg name="output"/>
   <arg name="key_file"/>
+  <arg name="selection" default=""/>
+  <arg name="risk_level" default=""/>
 
   <group if="$(eval int(count) > 0)">
     <include file="$(find e2dc)/launch/include/actor.launch" pass_all_args="true"/>
@@ -29,6 +31,8 @@
       <arg name="overrides" value="$(arg overrides)"/>
       <arg name="output" value="$(arg output)"/>
       <arg name="key_file" value="$(arg key_file)"/>
+      <arg name="selection" value="$(arg selection)"/>
+      <arg name="risk_level" value="$(arg risk_level)"/>
     </include>
   </group>
 </launch>

@@ -31,9 +31,15 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   pusher_ = std::make_unique<WeightPusher>(nh_, settings_.learnerNode.pushTimeout);
   for (const std::string& id : splitNames(settings_.learnerNode.agents))
     loop_->addKnownAgent(id, ros::WallTime::now().toSec());
-  const uint32_t queue = 10000;  // transitions wait here while an update runs
-  transitionSub_ = pnh_.subscribe("transitions", queue, &LearnerNode::onTransition, this,
-                                  ros::TransportHints().tcpNoDelay());
+  inbox_ = std::make_unique<ByteBoundedQueue<Transition::ConstPtr>>(
+      static_cast<size_t>(settings_.learnerNode.transitionQueueBytes));
+  ros::SubscribeOptions so = ros::SubscribeOptions::create<Transition>(
+      "transitions", 10000, [this](const Transition::ConstPtr& m) { onTransitionIntake(m); },
+      ros::VoidPtr(), &intakeQueue_);
+  so.transport_hints = ros::TransportHints().tcpNoDelay();
+  transitionSub_ = pnh_.subscribe(so);
+  intakeSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &intakeQueue_);
+  intakeSpinner_->start();
   getWeightsSrv_ = pnh_.advertiseService("get_weights", &LearnerNode::onGetWeights, this);
   progressPub_ = pnh_.advertise<Progress>("progress", 10, /*latch=*/true);
   statsPub_ = pnh_.advertise<LearnerStats>("stats", 10, /*latch=*/true);
@@ -49,6 +55,29 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
       static_cast<unsigned long>(loop_->runId()),
       loop_->authenticated() ? "authenticated" : "UNAUTHENTICATED");
   diagnostics_ = std::make_unique<LearnerDiagnostics>(nh_, pnh_, *loop_);
+}
+
+void LearnerNode::onTransitionIntake(const Transition::ConstPtr& m) {
+  const size_t O = static_cast<size_t>(settings_.learner.obsDim);
+  const size_t A = static_cast<size_t>(settings_.learner.actDim);
+  if (m->observation.size() > O || m->next_observation.size() > O || m->action.size() > A ||
+      m->agent.size() > 4096 || m->mac.size() > 64) {
+    // Far too large to be one of this task's transitions: dropped here, before it can queue.
+    ++oversize_;
+    ROS_WARN_THROTTLE(5,
+                      "learner_node: dropping oversized transitions (%lu so far; obs %zu, "
+                      "action %zu values from %.64s)",
+                      static_cast<unsigned long>(oversize_.load()), m->observation.size(),
+                      m->action.size(), m->agent.c_str());
+    return;
+  }
+  const size_t bytes = sizeof(Transition) +
+                       4 * (m->observation.size() + m->next_observation.size() + m->action.size()) +
+                       m->agent.size() + m->mac.size();
+  if (!inbox_->push(m, bytes))
+    ROS_WARN_THROTTLE(5, "learner_node: the transition queue is full (%ld bytes): dropped %lu",
+                      static_cast<long>(settings_.learnerNode.transitionQueueBytes),
+                      static_cast<unsigned long>(inbox_->dropped()));
 }
 
 void LearnerNode::onTransition(const Transition::ConstPtr& m) {
@@ -117,6 +146,7 @@ void LearnerNode::run() {
   while (ros::ok()) {
     // Take every transition that has arrived; sleep briefly only when there is nothing to do.
     queue->callAvailable(ros::WallDuration(loop_->updateDue() ? 0.0 : 0.002));
+    for (Transition::ConstPtr m; inbox_->pop(&m);) onTransition(m);
     if (loop_->updateDue()) {
       loop_->update();
       progressDirty_ = true;
@@ -133,6 +163,8 @@ void LearnerNode::run() {
         (now - lastLog_).toSec() >= settings_.learnerNode.logPeriod)
       logProgress();
   }
+  intakeSpinner_->stop();
+  for (Transition::ConstPtr m; inbox_->pop(&m);) onTransition(m);
   if (!settings_.loop.checkpoint.empty()) saveCheckpoint();
   pusher_.reset();
 }

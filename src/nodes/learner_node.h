@@ -10,6 +10,10 @@
 
 #include <ros/ros.h>
 
+#include <ros/callback_queue.h>
+#include <ros/spinner.h>
+
+#include <atomic>
 #include <map>
 #include <memory>
 #include <string>
@@ -17,6 +21,7 @@
 #include "e2dc/GetWeights.h"
 #include "e2dc/Transition.h"
 #include "e2dc/train/learner_loop.h"
+#include "e2dc/util/byte_bounded_queue.h"
 #include "learner_diagnostics.h"
 #include "params.h"
 #include "weight_pusher.h"
@@ -32,6 +37,9 @@ class LearnerNode {
   void run();
 
  private:
+  // Runs on the intake thread: sizes the message, drops one larger than this task's transitions
+  // or beyond transition_queue_bytes, and queues the rest for the training thread.
+  void onTransitionIntake(const Transition::ConstPtr& msg);
   void onTransition(const Transition::ConstPtr& msg);
   bool onGetWeights(GetWeights::Request& req, GetWeights::Response& res);
   void publishProgress();
@@ -49,6 +57,12 @@ class LearnerNode {
   std::unique_ptr<WeightPusher> pusher_;
 
   ros::Subscriber transitionSub_;
+  // Transitions arrive on their own queue and thread, so roscpp's queue (counted in messages)
+  // never fills while an update runs; ours is counted in bytes.
+  ros::CallbackQueue intakeQueue_;
+  std::unique_ptr<ros::AsyncSpinner> intakeSpinner_;
+  std::unique_ptr<ByteBoundedQueue<Transition::ConstPtr>> inbox_;
+  std::atomic<uint64_t> oversize_{0};
   ros::ServiceServer getWeightsSrv_;
   ros::Publisher progressPub_, statsPub_;
   bool progressDirty_ = true;

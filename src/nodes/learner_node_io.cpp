@@ -46,6 +46,7 @@ void LearnerNode::publishStats() {
   s.authenticated = loop_->authenticated();
   s.unauthenticated = static_cast<uint64_t>(st.unauthenticated);
   s.over_share = static_cast<uint64_t>(st.overShare);
+  s.dropped = oversize_.load() + inbox_->dropped();
   s.episodes = static_cast<uint64_t>(st.episodes);
   s.recent_return = st.recentReturn;
   s.checkpoint = settings_.loop.checkpoint;

@@ -231,6 +231,9 @@ const std::vector<Entry>& table() {
       dblE("push_timeout", "s", 0.01, 3600, L,
            "a weight push still unanswered this long counts as timed out (training goes on)",
            E2DC_DBL(learnerNode.pushTimeout)),
+      intE("transition_queue_bytes", "bytes", 1 << 16, 1e11, L,
+           "received transitions waiting for the training thread, at most (more are dropped)",
+           E2DC_INT(learnerNode.transitionQueueBytes)),
       textE("agents", L, "agent namespaces to push weights to from the start (space separated)",
             E2DC_STR(learnerNode.agents)),
       // --- agent_node

@@ -138,6 +138,20 @@ class SecurityTest(unittest.TestCase):
         self.assertGreaterEqual(during, 0.9 * baseline)
         self.assertGreater(self.version(), v, "pushes to the real agent stopped")
 
+    def test_5_oversized_transitions_are_dropped_on_arrival(self):
+        # 20 transitions of 4 MB each (the finding: 20 x 40 MB took the learner to 901 MB while
+        # they queued): dropped by the intake thread before they can queue, and counted.
+        before = self.stats.last
+        big = [0.0] * (1 << 20)
+        for i in range(20):
+            t = transition("/big", i + 1)
+            t.observation = big
+            self.tr_pub.publish(t)
+        self.assertTrue(wait_for(lambda: self.stats.last.dropped >= before.dropped + 20, 30),
+                        "oversized transitions not dropped: %s" % self.stats.last)
+        v = self.version()
+        self.assertTrue(wait_for(lambda: self.version() > v, 30), "training stopped")
+
 
 if __name__ == "__main__":
     rostest.rosrun("e2dc", "security", SecurityTest, sys.argv)

@@ -66,6 +66,7 @@ struct LearnerNodeSettings {
   double logPeriod = 5.0;    // s; 0: quiet
   std::string agents;        // agent namespaces known from the start, space or comma separated
   double pushTimeout = 5.0;  // s: a weight push still running this long counts as timed out
+  int64_t transitionQueueBytes = 64 << 20;  // bytes of received transitions waiting for training
 };
 
 enum class AgentMode { kTrain, kEval };
