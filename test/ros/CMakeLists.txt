@@ -4,7 +4,7 @@
 find_package(rostest REQUIRED)
 set(E2DC_ROSTEST_DEPS sim_node agent_node learner_node ${PROJECT_NAME}_generate_messages_py)
 foreach(t stack stack_python two_actors bad_input resume quantile_image plot_curves bags security
-          hosts diagnostics reconfigure)
+          hosts diagnostics reconfigure crash)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.test)
     add_rostest(${t}.test DEPENDENCIES ${E2DC_ROSTEST_DEPS})
   endif()
