@@ -102,6 +102,12 @@ class StackTest(unittest.TestCase):
         self.assertLessEqual(abs(measured - s.update_to_data_target), 0.1 * s.update_to_data_target)
         self.assertEqual(s.refused, 0)
 
+    def test_7_nodes_advertise_loopback(self):
+        import rosgraph
+        master = rosgraph.Master("/stack_test")
+        for node in ["/learner"] + [ns + "/agent" for ns in self.namespaces]:
+            self.assertIn("//127.0.0.1:", master.lookupNode(node), node)
+
     def test_6_tf(self):
         if not self.check_tf:
             return
