@@ -18,13 +18,47 @@ constexpr size_t kMaxCheckpointBytes = size_t(1) << 40;
 constexpr size_t kMaxWeightsBytes = size_t(1) << 32;
 }  // namespace
 
+CheckpointParts captureCheckpoint(const Learner<float>& learner, const std::vector<char>& extra) {
+  CheckpointParts p;
+  p.weights = encodeWeights(learner.snapshot());
+  ByteWriter head;
+  head.putVector(p.weights);
+  learner.save(head);
+  p.head = std::move(head.bytes());
+  ByteWriter tail;
+  tail.putVector(extra);
+  p.tail = std::move(tail.bytes());
+  p.updates = learner.updates();
+  return p;
+}
+
+bool writeCheckpointTemporary(const std::string& path, const CheckpointParts& parts,
+                              const ReplayBuffer& replay, uint64_t* checksum, std::string* error) {
+  ContainerStream out(kCheckpoint, path);
+  std::string why;
+  bool ok = out.open(&why);
+  if (ok) {
+    ByteWriter& w = out.payload();
+    w.putBytes(parts.head);
+    replay.save(w);
+    w.putBytes(parts.tail);
+    ok = out.finish(&why);
+  }
+  if (!ok) {
+    if (error) *error = "checkpoint '" + path + "': " + why;
+    return false;
+  }
+  if (checksum) *checksum = out.checksum();
+  return true;
+}
+
 std::vector<char> encodeCheckpoint(const Learner<float>& learner, const ReplayBuffer& replay,
                                    const std::vector<char>& extra) {
+  const CheckpointParts parts = captureCheckpoint(learner, extra);
   ByteWriter payload;
-  payload.putVector(encodeWeights(learner.snapshot()));
-  learner.save(payload);
+  payload.putBytes(parts.head);
   replay.save(payload);
-  payload.putVector(extra);
+  payload.putBytes(parts.tail);
   const std::vector<char>& p = payload.bytes();
   return encodeContainer(kCheckpoint, p.data(), p.size());
 }
@@ -58,7 +92,9 @@ bool saveCheckpoint(const std::string& path, const Learner<float>& learner,
                     const ReplayBuffer& replay, const std::vector<char>& extra,
                     std::string* error) {
   std::string why;
-  if (!writeFileAtomically(path, encodeCheckpoint(learner, replay, extra), &why)) {
+  if (!writeCheckpointTemporary(path, captureCheckpoint(learner, extra), replay, nullptr, error))
+    return false;
+  if (!commitTemporary(path, &why) || !syncDirectoryOf(path, &why)) {
     if (error) *error = "checkpoint '" + path + "': " + why;
     return false;
   }

@@ -42,16 +42,55 @@ bool ReplayBuffer::add(const float* obs, int obsLen, const float* action, int ac
     if (error) *error = badReward;
     return false;
   }
+  if (frozen_) {
+    if (sideCount_ >= sideCapacity_) {
+      if (error)
+        *error = "the replay buffer is frozen for a checkpoint and its side list of " +
+                 std::to_string(sideCapacity_) + " transitions is full";
+      return false;
+    }
+    sObs_.insert(sObs_.end(), obs, obs + obsDim_);
+    sAction_.insert(sAction_.end(), action, action + actDim_);
+    sReward_.push_back(reward);
+    sNextObs_.insert(sNextObs_.end(), nextObs, nextObs + obsDim_);
+    sTerminal_.push_back(terminal ? 1.f : 0.f);
+    ++sideCount_;
+    return true;
+  }
+  store(obs, action, reward, nextObs, terminal ? 1.f : 0.f);
+  return true;
+}
+
+void ReplayBuffer::store(const float* obs, const float* action, float reward, const float* nextObs,
+                         float terminal) {
   const size_t i = static_cast<size_t>(head_);
   std::copy(obs, obs + obsDim_, &obs_[i * obsDim_]);
   std::copy(action, action + actDim_, &action_[i * actDim_]);
   reward_[i] = reward;
   std::copy(nextObs, nextObs + obsDim_, &nextObs_[i * obsDim_]);
-  terminal_[i] = terminal ? 1.f : 0.f;
+  terminal_[i] = terminal;
   head_ = (head_ + 1) % capacity_;
   size_ = std::min(size_ + 1, capacity_);
   ++added_;
-  return true;
+}
+
+void ReplayBuffer::freeze(int64_t sideCapacity) {
+  if (frozen_) throw std::logic_error("ReplayBuffer::freeze: already frozen");
+  frozen_ = true;
+  sideCapacity_ = std::max<int64_t>(sideCapacity, 0);
+}
+
+void ReplayBuffer::thaw() {
+  if (!frozen_) return;
+  for (int64_t k = 0; k < sideCount_; ++k) {
+    const size_t j = static_cast<size_t>(k);
+    store(&sObs_[j * obsDim_], &sAction_[j * actDim_], sReward_[j], &sNextObs_[j * obsDim_],
+          sTerminal_[j]);
+  }
+  // clear() keeps the capacity: the next freeze fills the same memory (bounded by sideCapacity).
+  for (auto* v : {&sObs_, &sAction_, &sReward_, &sNextObs_, &sTerminal_}) v->clear();
+  sideCount_ = 0;
+  frozen_ = false;
 }
 
 void ReplayBuffer::reserveBatch(int n) {
@@ -87,24 +126,26 @@ void ReplayBuffer::save(ByteWriter& w) const {
   w.put<int32_t>(actDim_);
   w.put<int64_t>(size_);
   w.put<int64_t>(added_);
-  // Oldest first, so a buffer of another capacity can take it.
-  std::vector<float> o, a, r, no, t;
-  o.reserve(size_ * obsDim_);
-  for (int64_t i = 0; i < size_; ++i) {
-    o.insert(o.end(), obsAt(i), obsAt(i) + obsDim_);
-    a.insert(a.end(), actionAt(i), actionAt(i) + actDim_);
-    r.push_back(rewardAt(i));
-    no.insert(no.end(), nextObsAt(i), nextObsAt(i) + obsDim_);
-    t.push_back(terminal_[slot(i)]);
-  }
-  w.putVector(o);
-  w.putVector(a);
-  w.putVector(r);
-  w.putVector(no);
-  w.putVector(t);
+  // Oldest first, so a buffer of another capacity can take it: the ring holds that order as two
+  // runs of slots, [slot(0), capacity) and [0, rest).
+  const size_t n = static_cast<size_t>(size_);
+  const size_t first = n == 0 ? 0 : slot(0);
+  const size_t run = std::min(n, static_cast<size_t>(capacity_) - first);
+  auto put = [&](const std::vector<float>& v, int width) {
+    const size_t wd = static_cast<size_t>(width);
+    w.put<uint64_t>(n * wd);
+    w.putRaw(v.data() + first * wd, run * wd);
+    w.putRaw(v.data(), (n - run) * wd);
+  };
+  put(obs_, obsDim_);
+  put(action_, actDim_);
+  put(reward_, 1);
+  put(nextObs_, obsDim_);
+  put(terminal_, 1);
 }
 
 bool ReplayBuffer::load(ByteReader& r, std::string* error, bool validateOnly) {
+  if (frozen_) throw std::logic_error("ReplayBuffer::load: frozen for a checkpoint");
   int32_t od = 0, ad = 0;
   int64_t size = 0, added = 0;
   if (!r.get(&od) || !r.get(&ad) || !r.get(&size) || !r.get(&added)) {

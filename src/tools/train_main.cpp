@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "e2dc_train: %s\n", error.c_str());
     return 2;
   }
+  for (const std::string& note : trainer->loop().startNotes())
+    std::fprintf(stderr, "e2dc_train: %s\n", note.c_str());
   const auto& c = trainer->config();
   std::printf(
       "e2dc_train: task %s, variant %s, seed %llu, %lld steps (warm-up %lld), batch %d, "

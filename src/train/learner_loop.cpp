@@ -1,14 +1,13 @@
 #include "e2dc/train/learner_loop.h"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <system_error>
 
-#include "e2dc/rl/checkpoint.h"
 #include "e2dc/rl/weights_file.h"
 #include "e2dc/util/binary_io.h"
 #include "e2dc/util/check_values.h"
-#include "e2dc/util/container_file.h"
 #include "e2dc/util/threads.h"
 
 namespace e2dc {
@@ -17,6 +16,10 @@ namespace train {
 namespace {
 constexpr uint32_t kLoopTag = 0x504f4f4c;  // "LOOP": the loop's block in a checkpoint
 constexpr size_t kMaxCallerBlock = size_t(1) << 30;
+
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 }  // namespace
 
@@ -29,6 +32,10 @@ std::unique_ptr<LearnerLoop> LearnerLoop::create(const Settings& s, std::vector<
   std::string why;
   if (!rl::validate(s.learner, &why)) return fail(why);
   std::unique_ptr<LearnerLoop> l(new LearnerLoop());
+  const std::string& path = s.loop.checkpoint;
+  if (!path.empty() &&
+      !prepareCheckpointPath(path, s.loop.resume, s.loop.overwrite, &l->notes_, &why))
+    return fail(why);
   l->settings_ = s;
   l->learningStarts_ = s.loop.learningStartsFor(s.learner.batchSize);
   setThreads(s.learner.threads);
@@ -36,6 +43,10 @@ std::unique_ptr<LearnerLoop> LearnerLoop::create(const Settings& s, std::vector<
   l->replay_ =
       std::make_unique<rl::ReplayBuffer>(s.learner.obsDim, s.learner.actDim, s.loop.replayCapacity);
   l->replay_->reserveBatch(s.learner.batchSize);
+  const int64_t perTransition =
+      static_cast<int64_t>(sizeof(float)) * (2 * s.learner.obsDim + s.learner.actDim + 2);
+  l->sideCapacity_ = std::min<int64_t>(s.loop.replayCapacity,
+                                       std::max<int64_t>(1, kSideListBytes / perTransition));
   if (s.loop.resume) {
     std::vector<char> block;
     if (!rl::loadCheckpoint(s.loop.checkpoint, l->learner_.get(), l->replay_.get(), &block, &why))
@@ -51,15 +62,24 @@ std::unique_ptr<LearnerLoop> LearnerLoop::create(const Settings& s, std::vector<
     l->recent_ = recent;
     if (extra) *extra = std::move(caller);
     l->resumed_ = true;
-    l->resumedUpdates_ = l->checkpointUpdates_ = l->learner_->updates();
+    l->resumedUpdates_ = l->checkpointUpdates_ = l->attemptUpdates_ = l->learner_->updates();
     l->resumedReplay_ = l->replay_->size();
     l->pushedUpdates_ = -1;  // push the resumed weights at once
+    reconcileCompanions(path, rl::encodeWeights(l->learner_->snapshot()), l->summary(), &l->notes_);
   }
   return l;
 }
 
+LearnerLoop::~LearnerLoop() {
+  if (writer_.joinable()) writer_.join();
+}
+
 bool LearnerLoop::add(const TransitionView& t, std::string* error) {
   constexpr size_t kMax = 1 << 24;  // sizes beyond an int are refused before any cast
+  if (replay_->sideFull()) {        // a save slower than the side list is long: wait, lose nothing
+    ++checkpointWaits_;
+    completeCheckpoint();
+  }
   const LoopSettings& ls = settings_.loop;
   std::string why = checkFinite("reward", t.reward);
   if (why.empty() && (t.obsSize > kMax || t.actionSize > kMax || t.nextObsSize > kMax))
@@ -172,8 +192,8 @@ bool LearnerLoop::pushDue() const {
 }
 
 bool LearnerLoop::checkpointDue(double now) const {
-  if (settings_.loop.checkpoint.empty()) return false;
-  const int64_t since = learner_->updates() - checkpointUpdates_;
+  if (settings_.loop.checkpoint.empty() || pending_) return false;
+  const int64_t since = learner_->updates() - attemptUpdates_;
   if (since <= 0) return false;
   const int64_t every = settings_.loop.checkpointEveryUpdates;
   if (every > 0 && since >= every) return true;
@@ -181,30 +201,110 @@ bool LearnerLoop::checkpointDue(double now) const {
   return period > 0 && checkpointTime_ >= 0 && now - checkpointTime_ >= period;
 }
 
-bool LearnerLoop::saveCheckpoint(const std::vector<char>& extra, double now, std::string* error) {
-  const std::string& path = settings_.loop.checkpoint;
+void LearnerLoop::captureCheckpoint(const std::vector<char>& extra, double now) {
   ByteWriter block;
   block.put<uint32_t>(kLoopTag);
   block.put<int64_t>(refused_);
   block.put<int64_t>(episodes_);
   block.putVector(recent_);
   block.putVector(extra);
-  if (!rl::saveWeightsFile(path + ".weights", learner_->snapshot(), error) ||
-      !rl::saveCheckpoint(path, *learner_, *replay_, block.bytes(), error))
-    return false;
-  std::ostringstream info;
-  info << "# e2dc learner checkpoint " << path << "\n"
-       << "variant: " << rl::variantName(settings_.learner.variant) << "\n"
-       << "updates: " << learner_->updates() << "\n"
-       << "transitions: " << replay_->added() << "\n"
-       << "replay_size: " << replay_->size() << "\n"
-       << "refused: " << refused_ << "\n";
-  const std::string text = info.str();
-  if (!writeFileAtomically(path + ".yaml", std::vector<char>(text.begin(), text.end()), error))
-    return false;
-  checkpointUpdates_ = learner_->updates();
+  job_ = rl::captureCheckpoint(*learner_, block.bytes());
+  jobSummary_ = summary();
+  jobStarted_ = steadySeconds();
+  attemptUpdates_ = learner_->updates();
   checkpointTime_ = now;
+}
+
+CheckpointSummary LearnerLoop::summary() const {
+  CheckpointSummary s;
+  s.variant = rl::variantName(settings_.learner.variant);
+  s.updates = learner_->updates();
+  s.transitions = replay_->added();
+  s.replaySize = replay_->size();
+  s.refused = refused_;
+  return s;
+}
+
+void LearnerLoop::bookOutcome(bool ok, double seconds) {
+  if (ok) {
+    checkpointUpdates_ = job_.updates;
+    checkpointSeconds_ = seconds;
+  } else {
+    ++checkpointFailures_;
+  }
+  job_ = rl::CheckpointParts();  // the learner's state as bytes: tens of MB at the paper's sizes
+}
+
+bool LearnerLoop::saveCheckpoint(const std::vector<char>& extra, double now, std::string* error) {
+  if (pending_) {
+    std::string superseded;  // by this newer checkpoint
+    finishCheckpoint(&superseded);
+  }
+  const std::string& path = settings_.loop.checkpoint;
+  if (path.empty()) {
+    if (error) *error = "no checkpoint path is set";
+    return false;
+  }
+  captureCheckpoint(extra, now);
+  std::string why;
+  const bool ok = writeCheckpointSet(path, job_, *replay_, jobSummary_, &why);
+  bookOutcome(ok, steadySeconds() - jobStarted_);
+  if (!ok && error) *error = why;
+  return ok;
+}
+
+bool LearnerLoop::startCheckpoint(const std::vector<char>& extra, double now, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  const std::string& path = settings_.loop.checkpoint;
+  if (path.empty()) return fail("no checkpoint path is set");
+  if (pending_) return fail("checkpoint '" + path + "' is being written already");
+  captureCheckpoint(extra, now);
+  replay_->freeze(sideCapacity_);
+  writerDone_.store(false);
+  jobOk_ = false;
+  jobError_.clear();
+  try {
+    // Reads only job_, jobSummary_ and the frozen buffer; the training thread leaves all three
+    // alone until it joins this thread.
+    writer_ = std::thread([this, path]() {
+      jobOk_ = writeCheckpointSet(path, job_, *replay_, jobSummary_, &jobError_);
+      jobSeconds_ = steadySeconds() - jobStarted_;
+      writerDone_.store(true, std::memory_order_release);
+    });
+  } catch (const std::system_error& e) {
+    replay_->thaw();
+    ++checkpointFailures_;
+    return fail("checkpoint '" + path + "': cannot start its writer thread: " + e.what());
+  }
+  pending_ = true;
+  completed_ = false;
   return true;
+}
+
+bool LearnerLoop::checkpointBusy() const {
+  return pending_ && !completed_ && !writerDone_.load(std::memory_order_acquire);
+}
+
+void LearnerLoop::completeCheckpoint() {
+  if (!pending_ || completed_) return;
+  writer_.join();
+  replay_->thaw();
+  bookOutcome(jobOk_, jobSeconds_);
+  completed_ = true;
+}
+
+bool LearnerLoop::finishCheckpoint(std::string* error) {
+  if (!pending_) {
+    if (error) *error = "no checkpoint is being written";
+    return false;
+  }
+  completeCheckpoint();
+  pending_ = false;
+  if (!jobOk_ && error) *error = jobError_;
+  return jobOk_;
 }
 
 LoopStats LearnerLoop::stats() const {
@@ -225,6 +325,10 @@ LoopStats LearnerLoop::stats() const {
   s.recentEpisodes = static_cast<int>(recent_.size());
   s.recentReturn = recent_.empty() ? 0.0 : sum / recent_.size();
   s.checkpointUpdates = checkpointUpdates_;
+  s.checkpointBusy = checkpointBusy();
+  s.checkpointFailures = checkpointFailures_;
+  s.checkpointWaits = checkpointWaits_;
+  s.checkpointSeconds = checkpointSeconds_;
   s.resumed = resumed_;
   s.resumedUpdates = resumedUpdates_;
   s.resumedReplaySize = resumedReplay_;

@@ -200,6 +200,10 @@ const std::vector<Entry>& table() {
            "write the checkpoint after this much training time (0: not by time)",
            E2DC_DBL(loop.checkpointPeriod)),
       boolE("resume", T | L, "start from the checkpoint", E2DC_INT(loop.resume)),
+      boolE("overwrite", T | L,
+            "with resume false, replace an existing checkpoint (at the first save); without it "
+            "such a start is refused",
+            E2DC_INT(loop.overwrite)),
       intE("max_agents", "agents", 1, 1 << 16, L,
            "agents the learner keeps at once; transitions from more are refused",
            E2DC_INT(loop.maxAgents)),

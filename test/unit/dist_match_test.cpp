@@ -94,6 +94,7 @@ class TrainedCartPole : public ::testing::Test {
   static void SetUpTestSuite() {
     TrainerConfig c = cartPoleConfig();
     c.loop.checkpoint = tempPath("cartpole.ckpt");
+    c.loop.overwrite = true;  // the previous run's
     std::string error;
     auto t0 = std::chrono::steady_clock::now();
     auto trainer = Trainer::create(c, &error);
@@ -267,6 +268,7 @@ TEST(DistMatch, RefusesAScalarCritic) {
   c.run.steps = 0;
   c.run.logEvery = 0;
   c.loop.checkpoint = tempPath("sac.ckpt");
+  c.loop.overwrite = true;
   auto t = Trainer::create(c, &error);
   ASSERT_TRUE(t) << error;
   ASSERT_TRUE(t->run(nullptr, &error)) << error;

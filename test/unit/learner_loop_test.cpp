@@ -141,6 +141,7 @@ TEST(LearnerLoop, AgentSeqNeverGoesBackAndEpisodesAreCounted) {
 TEST(LearnerLoop, CheckpointsByCountAndByTime) {
   Settings s = small();
   s.loop.checkpoint = ::testing::TempDir() + "/e2dc_loop_test.ckpt";
+  s.loop.overwrite = true;  // the previous run's
   s.loop.checkpointEveryUpdates = 7;
   s.loop.checkpointPeriod = 100;
   auto loop = make(s);
@@ -170,6 +171,7 @@ TEST(LearnerLoop, CheckpointsByCountAndByTime) {
 TEST(LearnerLoop, ResumesCountersAndPushesAtOnce) {
   Settings s = small();
   s.loop.checkpoint = ::testing::TempDir() + "/e2dc_loop_resume.ckpt";
+  s.loop.overwrite = true;  // the previous run's
   auto loop = make(s);
   Feed f;
   for (int i = 0; i < 20; ++i) {

@@ -61,6 +61,7 @@ TEST_P(TrainerResume, ContinuesBitIdentically) {
   TrainerConfig first = config();
   first.run.steps = 120;
   first.loop.checkpoint = path;
+  first.loop.overwrite = true;  // a previous run's, if it stopped early
   auto b = Trainer::create(first, &error);
   ASSERT_TRUE(b) << error;
   ASSERT_TRUE(b->run(nullptr, &error)) << error;
@@ -135,6 +136,7 @@ TEST(Trainer, RefusesACheckpointOfAnotherConfiguration) {
   TrainerConfig c = smallConfig("e2dc");
   c.run.steps = 80;
   c.loop.checkpoint = path;
+  c.loop.overwrite = true;
   auto t = Trainer::create(c, &error);
   ASSERT_TRUE(t) << error;
   ASSERT_TRUE(t->run(nullptr, &error)) << error;

@@ -19,6 +19,21 @@ namespace rl {
 // 2: the learner section holds gamma; 3: the shared container, weights first.
 constexpr uint32_t kCheckpointFormatVersion = 3;
 
+// The sections around the replay buffer's, as bytes.
+struct CheckpointParts {
+  std::vector<char> weights;  // the agent's weights file (rl/weights_file.h), also `<path>.weights`
+  std::vector<char> head;     // payload before the replay section: weights section, learner
+  std::vector<char> tail;     // payload after it: the caller's block
+  int64_t updates = 0;        // the learner's, when captured
+};
+CheckpointParts captureCheckpoint(const Learner<float>& learner, const std::vector<char>& extra);
+
+// Streams parts and replay to `path.tmp` and flushes it, without renaming it (commitTemporary in
+// util/container_file.h does); *checksum gets the payload's FNV-1a. replay must not change
+// meanwhile.
+bool writeCheckpointTemporary(const std::string& path, const CheckpointParts& parts,
+                              const ReplayBuffer& replay, uint64_t* checksum, std::string* error);
+
 std::vector<char> encodeCheckpoint(const Learner<float>& learner, const ReplayBuffer& replay,
                                    const std::vector<char>& extra);
 bool decodeCheckpoint(const char* data, size_t size, Learner<float>* learner, ReplayBuffer* replay,

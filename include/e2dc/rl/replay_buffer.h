@@ -1,5 +1,7 @@
 // Fixed-capacity ring of transitions (obs, action, reward, next obs, terminal), sampled uniformly
 // with replacement from a seeded generator. Nothing non-finite or of the wrong size gets in.
+// It can be frozen while another thread saves it (a checkpoint written in the background): new
+// transitions then wait on a bounded side list and join the ring at thaw().
 #pragma once
 
 #include <cstdint>
@@ -34,8 +36,8 @@ class ReplayBuffer {
   int obsDim() const { return obsDim_; }
   int actDim() const { return actDim_; }
   int64_t capacity() const { return capacity_; }
-  int64_t size() const { return size_; }
-  int64_t added() const { return added_; }  // transitions ever accepted
+  int64_t size() const { return size_; }  // transitions in the ring: what sample() draws from
+  int64_t added() const { return added_ + sideCount_; }  // ever accepted (side list included)
 
   // Adds one transition; refuses (false, *error names the problem) a wrong size or any NaN/Inf.
   bool add(const float* obs, int obsLen, const float* action, int actLen, float reward,
@@ -53,6 +55,18 @@ class ReplayBuffer {
   const float* nextObsAt(int64_t i) const { return &nextObs_[slot(i) * obsDim_]; }
   bool terminalAt(int64_t i) const { return terminal_[slot(i)] != 0; }
 
+  // Freezing, so that another thread may run save() while training goes on: while frozen nothing
+  // save() reads changes. add() puts transitions on a side list of at most sideCapacity instead
+  // (a full one refuses them: the owner thaws first, see sideFull()), sample() draws from the ring
+  // alone, and added() counts both. thaw() moves the side list into the ring in arrival order, as
+  // if each had been added then. Only save() may run on another thread, and only while frozen.
+  void freeze(int64_t sideCapacity);
+  void thaw();
+  bool frozen() const { return frozen_; }
+  int64_t sideCount() const { return sideCount_; }
+  bool sideFull() const { return frozen_ && sideCount_ >= sideCapacity_; }
+
+  // Oldest first, straight from the ring (no copy: a streaming writer sends it to a file as is).
   void save(ByteWriter& w) const;
   // Refuses a buffer of other dimensions, a capacity smaller than the saved size, or non-finite
   // values. With validateOnly, checks everything and changes nothing.
@@ -62,11 +76,17 @@ class ReplayBuffer {
   size_t slot(int64_t i) const {
     return static_cast<size_t>((head_ - size_ + i + capacity_) % capacity_);
   }
+  // Writes a checked transition at the head of the ring.
+  void store(const float* obs, const float* action, float reward, const float* nextObs,
+             float terminal);
 
   int obsDim_, actDim_;
   int64_t capacity_;
   int64_t size_ = 0, head_ = 0, added_ = 0;
   std::vector<float> obs_, action_, reward_, nextObs_, terminal_;
+  bool frozen_ = false;
+  int64_t sideCount_ = 0, sideCapacity_ = 0;
+  std::vector<float> sObs_, sAction_, sReward_, sNextObs_, sTerminal_;  // the side list
   AlignedVector<float> bObs_, bAction_, bReward_, bNextObs_, bTerminal_;
 };
 

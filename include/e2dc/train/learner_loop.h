@@ -15,17 +15,32 @@
 // seq an agent may publish up to.
 // Agents are known only by an accepted transition (or the `agents` setting), at most max_agents
 // of them, and forgotten after agent_timeout seconds of silence.
+//
+// Checkpoints (train/checkpoint_set.h: the checkpoint and its two companions, replaced as a set)
+// are written either blocking (saveCheckpoint: the trainer, and learner_node at shutdown) or
+// beside training (startCheckpoint, then poll checkpointBusy and call finishCheckpoint): the
+// learner's state is captured on the calling thread (megabytes: tens of ms) and the replay
+// buffer frozen, so that a thread of the loop's own streams the file from the ring itself, never
+// copying it. Meanwhile updates go on sampling the frozen ring, and new transitions wait on its
+// side list of at most kSideListBytes (and at most replay_capacity transitions), which joins the
+// ring at finishCheckpoint; were it to fill, add() waits for the writer first (counted in
+// LoopStats::checkpointWaits) rather than lose a transition. The price: transitions that arrive
+// during a save are sampled only after it.
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "e2dc/rl/checkpoint.h"
 #include "e2dc/rl/learner.h"
 #include "e2dc/rl/replay_buffer.h"
+#include "e2dc/train/checkpoint_set.h"
 #include "e2dc/train/settings.h"
 
 namespace e2dc {
@@ -62,7 +77,11 @@ struct LoopStats {
   double updateToData = 0, updateToDataTarget = 0;
   double recentReturn = 0;  // mean of the last kRecentEpisodes episode returns (0 if none)
   int recentEpisodes = 0;
-  int64_t checkpointUpdates = 0;  // updates in the last checkpoint written (0: none)
+  int64_t checkpointUpdates = 0;   // updates in the last checkpoint written (0: none)
+  bool checkpointBusy = false;     // a background checkpoint is being written
+  int64_t checkpointFailures = 0;  // saves that failed (each reported by its call)
+  int64_t checkpointWaits = 0;     // times add() waited for a save (the side list was full)
+  double checkpointSeconds = 0;    // how long the last checkpoint written took (0: none yet)
   bool resumed = false;
   int64_t resumedUpdates = 0, resumedReplaySize = 0;
 };
@@ -70,11 +89,17 @@ struct LoopStats {
 class LearnerLoop {
  public:
   static constexpr int kRecentEpisodes = 20;
+  static constexpr int64_t kSideListBytes = int64_t(64) << 20;
 
   // Builds the learner and the buffer; with s.loop.resume, loads the checkpoint (its caller
-  // block goes to *extra). Null with *error for bad settings or a checkpoint that does not load.
+  // block goes to *extra). Null with *error for bad settings, a checkpoint that does not load, an
+  // existing checkpoint with resume and overwrite false, or a checkpoint directory that does not
+  // take a file (checkpoint_set.h's prepareCheckpointPath). What it cleaned up or repaired on the
+  // way (stale temporaries, companions rewritten) is in startNotes(), for the caller to log.
   static std::unique_ptr<LearnerLoop> create(const Settings& s, std::vector<char>* extra,
                                              std::string* error);
+  ~LearnerLoop();  // waits for a checkpoint being written
+  const std::vector<std::string>& startNotes() const { return notes_; }
 
   // Refuses wrong sizes and non-finite values (counted, nothing stored) with *error saying why.
   bool add(const TransitionView& t, std::string* error);
@@ -100,10 +125,21 @@ class LearnerLoop {
 
   // Starts the checkpoint clock (seconds on any steady clock; the same clock as later `now`s).
   void startClock(double now) { checkpointTime_ = now; }
-  // By count (checkpoint_every_updates) or by training time since the last one (seconds).
+  // By count (checkpoint_every_updates) or by training time since the last attempt (seconds);
+  // never while a checkpoint is being written. A failed save is retried after as long again.
   bool checkpointDue(double now) const;
   // The checkpoint, `<path>.weights` and a `<path>.yaml` summary; `extra` is the caller's block.
+  // Blocking; a background save still pending is finished first (call finishCheckpoint before to
+  // hear how it went). False with *error naming the file and the reason.
   bool saveCheckpoint(const std::vector<char>& extra, double now, std::string* error);
+  // The same state captured now and written on another thread (see the top of this file). False
+  // (nothing started) without a checkpoint path or while one is pending.
+  bool startCheckpoint(const std::vector<char>& extra, double now, std::string* error);
+  bool checkpointPending() const { return pending_; }  // started, not yet finished
+  bool checkpointBusy() const;                         // its writer still running
+  // Waits for the writer if it still runs, merges the side list into the ring and says whether the
+  // files were written (*error: which and why). False with *error when none is pending.
+  bool finishCheckpoint(std::string* error);
 
   LoopStats stats() const;
   const std::map<std::string, AgentRecord>& agents() const { return agents_; }
@@ -117,6 +153,13 @@ class LearnerLoop {
   LearnerLoop() = default;
   // The least count among the live agents other than *except (-1: none).
   int64_t leastActiveCount(const std::string* except) const;
+  // The state to write: the learner and the loop's block, and the summary's numbers.
+  void captureCheckpoint(const std::vector<char>& extra, double now);
+  // Joins the writer (if any runs), thaws the buffer and books the outcome.
+  void completeCheckpoint();
+  // Counts a save written or failed, and frees what was captured for it.
+  void bookOutcome(bool ok, double seconds);
+  CheckpointSummary summary() const;
 
   Settings settings_;
   int64_t learningStarts_ = 0;
@@ -130,8 +173,25 @@ class LearnerLoop {
   static constexpr double kIdleSeconds = 1.0;
   double clock_ = 0;  // the latest arrival time seen
   int64_t pushedUpdates_ = 0;
-  int64_t checkpointUpdates_ = 0;
-  double checkpointTime_ = -1;  // when the last checkpoint (or the start) happened; -1: not yet
+  int64_t checkpointUpdates_ = 0;  // of the last checkpoint written
+  int64_t attemptUpdates_ = 0;     // of the last one tried
+  double checkpointTime_ = -1;     // when the last attempt (or the start) happened; -1: not yet
+  int64_t checkpointFailures_ = 0, checkpointWaits_ = 0;
+  double checkpointSeconds_ = 0;
+  std::vector<std::string> notes_;
+  int64_t sideCapacity_ = 0;  // transitions
+  // The checkpoint being written: set before the writer starts, read by it, and not touched by
+  // the training thread again until it is joined (the replay buffer is frozen meanwhile).
+  rl::CheckpointParts job_;
+  CheckpointSummary jobSummary_;
+  double jobStarted_ = 0;  // steady-clock seconds
+  bool jobOk_ = false;     // the writer's result, its message and how long it took
+  std::string jobError_;
+  double jobSeconds_ = 0;
+  std::thread writer_;
+  std::atomic<bool> writerDone_{false};
+  bool pending_ = false;    // started; finishCheckpoint not yet called
+  bool completed_ = false;  // joined and booked (by finishCheckpoint or a full side list)
   bool resumed_ = false;
   int64_t resumedUpdates_ = 0, resumedReplay_ = 0;
 };

@@ -42,7 +42,8 @@ struct LoopSettings {
   int64_t checkpointEveryUpdates = 0;  // updates; 0: not by count
   double checkpointPeriod = 300;       // seconds of training; 0: not by time
   bool resume = false;
-  int64_t maxAgents = 64;    // agents the learner keeps at once
+  bool overwrite = false;  // with resume false: replace an existing checkpoint instead of refusing
+  int64_t maxAgents = 64;  // agents the learner keeps at once
   double agentTimeout = 60;  // s: agents silent this long are forgotten (0: never)
   bool fairShare = true;     // no agent runs more than shareSlack ahead of the slowest live one
   int64_t shareSlack = 100;  // transitions
