@@ -81,7 +81,8 @@ void LearnerNode::publishProgress() {
   progressDirty_ = false;
 }
 
-void LearnerNode::run() {
+bool LearnerNode::run() {
+  for (const std::string& note : loop_->startNotes()) ROS_WARN("learner_node: %s", note.c_str());
   lastStats_ = lastLog_ = lastHousekeeping_ = ros::WallTime::now();
   loop_->startClock(lastStats_.toSec());
   logUpdates_ = statsUpdates_ = loop_->learner().updates();
@@ -98,7 +99,7 @@ void LearnerNode::run() {
     if (loop_->pushDue() && loop_->learner().updates() > 0) pushWeights();
     const ros::WallTime now = ros::WallTime::now();
     loop_->tick(now.toSec());
-    if (loop_->checkpointDue(now.toSec()) && saveCheckpoint()) publishStats();
+    pollCheckpoint(now);
     if (progressDirty_) publishProgress();
     if ((now - lastStats_).toSec() >= settings_.learnerNode.statsPeriod) publishStats();
     if ((now - lastHousekeeping_).toSec() >= 1.0) housekeeping(now);
@@ -106,8 +107,9 @@ void LearnerNode::run() {
         (now - lastLog_).toSec() >= settings_.learnerNode.logPeriod)
       logProgress();
   }
-  if (!settings_.loop.checkpoint.empty()) saveCheckpoint();
+  const bool saved = settings_.loop.checkpoint.empty() || finalCheckpoint();
   pusher_.reset();
+  return saved;
 }
 
 void LearnerNode::housekeeping(const ros::WallTime& now) {

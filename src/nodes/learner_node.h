@@ -5,7 +5,8 @@
 //   ~progress (out):    e2dc/Progress, the allowance the agents throttle themselves by.
 //   ~stats (out):       e2dc/LearnerStats, every stats_period seconds and after each checkpoint.
 // One training thread: callbacks run between updates, so the replay buffer needs no lock; weight
-// pushes run on WeightPusher's threads, one per agent, so no agent can stall training.
+// pushes run on WeightPusher's threads, one per agent, so no agent can stall training, and
+// checkpoints on LearnerLoop's writer thread (from a frozen replay buffer, see learner_loop.h).
 #pragma once
 
 #include <ros/ros.h>
@@ -26,8 +27,8 @@ class LearnerNode {
  public:
   // Throws std::runtime_error naming the bad parameter or the checkpoint that failed to load.
   LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
-  // Trains until ROS shuts down, then writes the final checkpoint.
-  void run();
+  // Trains until ROS shuts down, then writes the final checkpoint; false if that failed (logged).
+  bool run();
 
  private:
   void onTransition(const Transition::ConstPtr& msg);
@@ -38,7 +39,10 @@ class LearnerNode {
   void pushWeights();
   // Forgets silent agents and reports late pushes, once a second.
   void housekeeping(const ros::WallTime& now);
-  bool saveCheckpoint();
+  // Starts a background checkpoint when one is due and reports one that has finished.
+  void pollCheckpoint(const ros::WallTime& now);
+  // At shutdown: the checkpoint in progress finished, then the final one written (blocking).
+  bool finalCheckpoint();
 
   ros::NodeHandle nh_, pnh_;
   train::Settings settings_;

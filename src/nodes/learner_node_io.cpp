@@ -1,5 +1,12 @@
 // What leaves the learner node: statistics, weight pushes and checkpoints (and resuming from one).
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdarg>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -81,15 +88,117 @@ void LearnerNode::pushWeights() {
   for (const auto& kv : loop_->agents()) pusher_->push(kv.first, request);
 }
 
-bool LearnerNode::saveCheckpoint() {
+void LearnerNode::pollCheckpoint(const ros::WallTime& now) {
   std::string error;
+  if (loop_->checkpointPending()) {
+    if (loop_->checkpointBusy()) return;
+    if (!loop_->finishCheckpoint(&error)) {
+      ROS_ERROR("learner_node: checkpoint not written: %s", error.c_str());
+      return;
+    }
+    const train::LoopStats st = loop_->stats();
+    ROS_INFO("learner_node: checkpoint %s at %ld updates, written in %.2f s beside training",
+             settings_.loop.checkpoint.c_str(), static_cast<long>(st.checkpointUpdates),
+             st.checkpointSeconds);
+    publishStats();
+    return;
+  }
+  if (loop_->checkpointDue(now.toSec()) && !loop_->startCheckpoint({}, now.toSec(), &error))
+    ROS_ERROR("learner_node: checkpoint not started: %s", error.c_str());
+}
+
+namespace {
+
+// roslaunch stops a node with SIGINT, then SIGTERM after 15 s, then SIGKILL 2 s later. While the
+// shutdown checkpoints are written, SIGTERM prints why the node is slow and what survives instead
+// of killing it (the save goes on until SIGKILL); nothing can report SIGKILL itself. A signal
+// handler may only write(2), so the message is formatted beforehand into the buffer not in use
+// and then published by an atomic index (the handler may run on any thread).
+char gTermNote[2][1024];
+size_t gTermNoteLength[2] = {0, 0};
+std::atomic<int> gTermNoteIndex{0};
+
+extern "C" void noteTermDuringSave(int) {
+  const int i = gTermNoteIndex.load();
+  const ssize_t written = ::write(2, gTermNote[i], gTermNoteLength[i]);
+  (void)written;
+}
+
+class TermNote {
+ public:
+  TermNote() {
+    struct sigaction sa;
+    std::memset(&sa, 0, sizeof sa);
+    sa.sa_handler = noteTermDuringSave;
+    sa.sa_flags = SA_RESTART;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGTERM, &sa, &previous_);
+  }
+  ~TermNote() { sigaction(SIGTERM, &previous_, nullptr); }
+  void say(const std::string& text) {
+    const int next = 1 - gTermNoteIndex.load();
+    gTermNoteLength[next] = std::min(text.size(), sizeof(gTermNote[next]));
+    std::memcpy(gTermNote[next], text.data(), gTermNoteLength[next]);
+    gTermNoteIndex.store(next);
+  }
+
+ private:
+  struct sigaction previous_;
+};
+
+// After SIGINT roscpp has shut down and rosconsole prints nothing more (a failed final save used
+// to leave no trace), so the shutdown checkpoint reports on stderr itself, in rosconsole's form;
+// roslaunch keeps it in the node's log or shows it.
+void shutdownLog(const char* level, const char* format, ...) __attribute__((format(printf, 2, 3)));
+void shutdownLog(const char* level, const char* format, ...) {
+  char text[2048];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(text, sizeof text, format, args);
+  va_end(args);
+  std::fprintf(stderr, "[%s] [%.9f]: %s\n", level, ros::WallTime::now().toSec(), text);
+}
+
+}  // namespace
+
+bool LearnerNode::finalCheckpoint() {
+  const std::string& path = settings_.loop.checkpoint;
+  std::string error;
+  TermNote note;
+  if (loop_->checkpointPending()) {
+    note.say("learner_node: SIGTERM while finishing the checkpoint " + path +
+             " begun beside training; still writing. If it is killed, the one before it stays "
+             "whole\n");
+    shutdownLog(" INFO", "learner_node: waiting for the checkpoint being written beside training");
+    if (!loop_->finishCheckpoint(&error))
+      shutdownLog("ERROR", "learner_node: checkpoint not written: %s", error.c_str());
+  }
+  const train::LoopStats st = loop_->stats();
+  shutdownLog(
+      " INFO",
+      "learner_node: writing the final checkpoint %s (%ld updates, %ld transitions in replay)",
+      path.c_str(), static_cast<long>(st.updates), static_cast<long>(st.replaySize));
+  constexpr double kRoslaunchGrace = 15;  // s from SIGINT to SIGTERM
+  if (st.checkpointSeconds > 0.5 * kRoslaunchGrace)
+    shutdownLog(
+        " WARN",
+        "learner_node: the last checkpoint took %.1f s; roslaunch kills a node %g s after SIGINT, "
+        "so this one may be cut off (the one of %ld updates then stays whole)",
+        st.checkpointSeconds, kRoslaunchGrace, static_cast<long>(st.checkpointUpdates));
+  const std::string kept =
+      st.checkpointUpdates > 0
+          ? "the previous checkpoint (" + std::to_string(st.checkpointUpdates) +
+                " updates) stays whole and the " +
+                std::to_string(st.updates - st.checkpointUpdates) + " updates since are lost"
+          : "no checkpoint of this run is on disk";
+  note.say("learner_node: SIGTERM while writing the final checkpoint " + path +
+           "; still writing. If it is killed, " + kept + "\n");
   if (!loop_->saveCheckpoint({}, ros::WallTime::now().toSec(), &error)) {
-    ROS_ERROR("learner_node: checkpoint not written: %s", error.c_str());
+    shutdownLog("ERROR", "learner_node: final checkpoint not written: %s", error.c_str());
     return false;
   }
-  ROS_INFO("learner_node: checkpoint %s at %ld updates, %ld transitions in replay",
-           settings_.loop.checkpoint.c_str(), static_cast<long>(loop_->learner().updates()),
-           static_cast<long>(loop_->replay().size()));
+  shutdownLog(" INFO", "learner_node: final checkpoint %s at %ld updates, written in %.2f s",
+              path.c_str(), static_cast<long>(st.updates), loop_->stats().checkpointSeconds);
   return true;
 }
 

@@ -1,8 +1,9 @@
-# rostests of what crosses ROS: the whole stack, a swapped-in simulator, two actors, bad input and
-# a learner relaunched from its checkpoint. Headless; each has a time limit in its .test file.
+# rostests of what crosses ROS: the whole stack, a swapped-in simulator, two actors, bad input, a
+# learner relaunched from its checkpoint and its exit status when a checkpoint cannot be kept.
+# Headless; each has a time limit in its .test file.
 find_package(rostest REQUIRED)
 set(E2DC_ROSTEST_DEPS sim_node agent_node learner_node ${PROJECT_NAME}_generate_messages_py)
-foreach(t stack stack_python two_actors bad_input resume quantile_image plot_curves)
+foreach(t stack stack_python two_actors bad_input resume checkpoint_failure quantile_image plot_curves)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.test)
     add_rostest(${t}.test DEPENDENCIES ${E2DC_ROSTEST_DEPS})
   endif()
