@@ -136,7 +136,8 @@ void LearnerNode::publishProgress() {
   progressDirty_ = false;
 }
 
-void LearnerNode::run() {
+bool LearnerNode::run() {
+  for (const std::string& note : loop_->startNotes()) ROS_WARN("learner_node: %s", note.c_str());
   lastStats_ = lastLog_ = lastHousekeeping_ = ros::WallTime::now();
   loop_->startClock(lastStats_.toSec());
   logUpdates_ = statsUpdates_ = loop_->learner().updates();
@@ -155,7 +156,7 @@ void LearnerNode::run() {
     const ros::WallTime now = ros::WallTime::now();
     loop_->tick(now.toSec());
     diagnostics_->observe(*loop_, now);
-    if (loop_->checkpointDue(now.toSec()) && saveCheckpoint()) publishStats();
+    pollCheckpoint(now);
     if (progressDirty_) publishProgress();
     if ((now - lastStats_).toSec() >= settings_.learnerNode.statsPeriod) publishStats();
     if ((now - lastHousekeeping_).toSec() >= 0.25) housekeeping(now);
@@ -165,8 +166,9 @@ void LearnerNode::run() {
   }
   intakeSpinner_->stop();
   for (Transition::ConstPtr m; inbox_->pop(&m);) onTransition(m);
-  if (!settings_.loop.checkpoint.empty()) saveCheckpoint();
+  const bool saved = settings_.loop.checkpoint.empty() || finalCheckpoint();
   pusher_.reset();
+  return saved;
 }
 
 void LearnerNode::housekeeping(const ros::WallTime& now) {

@@ -95,7 +95,7 @@ class CrashTest(unittest.TestCase):
                       before, resumed)
         self.assertLess(resumed, before, "nothing was lost: the test proves nothing")
         # The agent takes the resumed learner's weights at once, though their version is lower.
-        self.assertTrue(wait_for(lambda: self.sums.last.policy_version < before, 10),
+        self.assertTrue(wait_for(lambda: self.sums.last.policy_version < before, 30),
                         "the agent refused the resumed learner's weights (not newer)")
         v = self.sums.last.policy_version
         self.assertTrue(wait_for(lambda: self.sums.last.policy_version > v, 30))

@@ -5,8 +5,8 @@ updates are due goes WARN, then ERROR, then OK once the write goes through.
 
 Private parameters: stall_checkpoint (the blocked learner's checkpoint path), timeout (s).
 """
+import glob
 import os
-import shutil
 import sys
 import threading
 import time
@@ -75,7 +75,13 @@ class DiagnosticsTest(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        shutil.rmtree(os.path.dirname(cls.checkpoint), ignore_errors=True)
+        # The checkpoint lies in /tmp itself (a learner refuses a missing directory at start):
+        # remove its files only.
+        for path in glob.glob(cls.checkpoint + "*"):
+            try:
+                os.remove(path)
+            except FileNotFoundError:  # the learner's own retry moved it meanwhile
+                pass
 
     def test_1_every_node_reports_its_keys(self):
         # Until the stack trains with pushed weights, so every value has moved.
@@ -115,14 +121,15 @@ class DiagnosticsTest(unittest.TestCase):
         self.assertEqual(sim["divergences"], "0")
 
     def test_2_a_blocked_learner_goes_warn_then_error(self):
-        os.makedirs(os.path.dirname(self.checkpoint), exist_ok=True)
         fifo = self.checkpoint + ".weights.tmp"
         os.mkfifo(fifo)  # opening it for writing blocks until someone reads
         pub = rospy.Publisher("/stall_learner/transitions", Transition, queue_size=100)
         self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0, 30), "no stall_learner")
         self.assertIsNotNone(wait_for(lambda: self.log.last(STALLED), 10), "no stall_learner status")
         t0 = time.time()
-        for seq in range(1, 41):  # learning_starts: 200 updates are due after these
+        for seq in range(1, 201):  # 40 (learning_starts), then enough to fill the side list
+            if seq == 41:
+                time.sleep(1.0)  # the checkpoint at the 50th update has started by now
             m = Transition()
             m.header.stamp = rospy.Time.now()
             m.agent, m.seq, m.episode, m.step = "/diagnostics_test", seq, 0, seq
@@ -133,8 +140,10 @@ class DiagnosticsTest(unittest.TestCase):
             pub.publish(m)
 
         def first(level):
+            # The blocked learner also falls behind its update-to-data ratio (another WARN): look
+            # for the stall.
             for t, s in self.log.since(STALLED, t0):
-                if s.level == level:
+                if s.level == level and "stalled" in s.message:
                     return t, s
             return None
         warn = wait_for(lambda: first(DiagnosticStatus.WARN), 20)
@@ -147,10 +156,11 @@ class DiagnosticsTest(unittest.TestCase):
             self.assertEqual(values(s)["update_due"], "true")
         self.assertGreaterEqual(float(values(warn[1])["stalled_for"]), 1.0)
         self.assertGreaterEqual(float(values(error[1])["stalled_for"]), 4.0)
-        self.assertEqual(values(error[1])["updates"], "50", "blocked at the 50th update's checkpoint")
+        self.assertEqual(values(warn[1])["updates"], values(error[1])["updates"],
+                         "the training thread was not blocked")
 
-        # Read the FIFO: the write goes through (and fails at fsync, as a pipe cannot sync; the
-        # learner logs it and writes a real file next), the loop resumes and catches up.
+        # Read the FIFO: the background write goes through (and fails at fsync, as a pipe cannot
+        # sync; the learner logs it and writes a real file next), the loop resumes and catches up.
         def drain():
             with open(fifo, "rb") as f:
                 f.read()
