@@ -16,6 +16,7 @@
   <arg name="learner" default="true"/>         <!-- start the learner here -->
   <arg name="checkpoint" default=""/>          <!-- learner checkpoint path ('' = none) -->
   <arg name="resume" default="false"/>         <!-- start the learner from checkpoint -->
+  <arg name="overwrite" default="false"/>      <!-- replace an existing checkpoint (resume:=false) -->
   <arg name="overrides" default=""/>           <!-- a flat YAML loaded last into every node -->
   <arg name="output" default="screen"/>        <!-- node output: screen or log -->
   <!-- The stack's shared secret: weight pushes and transitions are signed with it (created, mode
@@ -36,6 +37,7 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="checkpoint" value="$(arg checkpoint)"/>
     <param name="resume" value="$(arg resume)"/>
+    <param name="overwrite" value="$(arg overwrite)"/>
     <param name="key_file" value="$(arg key_file)"/>
   </node>
 
