@@ -46,7 +46,7 @@ void requireMessage(bool ok, const std::string& error, const char* what) {
 }
 
 void setWeights(const uint8_t* data, size_t size) {
-  if (!e2dc::fuzz::lengthsFit(data, size, "qSIIQI")) return;
+  if (!e2dc::fuzz::lengthsFit(data, size, "qqSIIQIs")) return;
   e2dc::SetWeights::Request req;
   if (!deserialize(data, size, &req)) return;
   e2dc::rl::WeightSnapshot snap;
@@ -62,6 +62,8 @@ void setWeights(const uint8_t* data, size_t size) {
   // What the agent accepts converts back to the same request.
   e2dc::SetWeights::Request back;
   e2dc::nodes::snapshotToRequest(snap, &back);
+  back.run_id = req.run_id;  // the run id and the MAC travel beside the snapshot, not in it
+  back.mac = req.mac;
   if (!(back == req)) {
     std::fprintf(stderr, "an accepted SetWeights request does not convert back to itself\n");
     std::abort();
@@ -70,8 +72,8 @@ void setWeights(const uint8_t* data, size_t size) {
 
 void transition(const uint8_t* data, size_t size) {
   // header (seq, stamp sec, nsec, frame_id), agent, seq, episode, step, observation, action,
-  // reward, next_observation, terminal, truncated, policy_version
-  if (!e2dc::fuzz::lengthsFit(data, size, "iiissqqiIIiIbbq")) return;
+  // reward, next_observation, terminal, truncated, policy_version, mac
+  if (!e2dc::fuzz::lengthsFit(data, size, "iiissqqiIIiIbbqs")) return;
   e2dc::Transition t;
   if (!deserialize(data, size, &t)) return;
   const int obsDim = e2dc::fuzz::learnerConfig().obsDim,
@@ -79,7 +81,7 @@ void transition(const uint8_t* data, size_t size) {
   std::string why = e2dc::nodes::checkVector("observation", t.observation, obsDim);
   why += e2dc::nodes::checkVector("action", t.action, actDim);
   why += e2dc::nodes::checkVector("next_observation", t.next_observation, obsDim);
-  why += e2dc::nodes::checkFinite("reward", t.reward);
+  why += e2dc::checkFinite("reward", t.reward);
   e2dc::rl::TransitionFields f;
   f.agent = t.agent.data();
   f.agentSize = t.agent.size();

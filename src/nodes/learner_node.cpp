@@ -60,9 +60,11 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
 void LearnerNode::onTransitionIntake(const Transition::ConstPtr& m) {
   const size_t O = static_cast<size_t>(settings_.learner.obsDim);
   const size_t A = static_cast<size_t>(settings_.learner.actDim);
-  if (m->observation.size() > O || m->next_observation.size() > O || m->action.size() > A ||
-      m->agent.size() > 4096 || m->mac.size() > 64) {
-    // Far too large to be one of this task's transitions: dropped here, before it can queue.
+  // Far too large to be one of this task's transitions: dropped here, before it can queue (a
+  // slightly wrong size goes on to be refused, with its reason, by the loop).
+  auto tooLarge = [](size_t n, size_t expected) { return n > 2 * expected + 64; };
+  if (tooLarge(m->observation.size(), O) || tooLarge(m->next_observation.size(), O) ||
+      tooLarge(m->action.size(), A) || m->agent.size() > 4096 || m->mac.size() > 64) {
     ++oversize_;
     ROS_WARN_THROTTLE(5,
                       "learner_node: dropping oversized transitions (%lu so far; obs %zu, "
