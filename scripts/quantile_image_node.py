@@ -3,7 +3,8 @@
 
     rosrun e2dc quantile_image_node.py quantiles:=/actor_0/quantiles [_rate:=2] [_width:=640]
         [_height:=480]
-    rqt_image_view /quantile_image/image
+
+View ~image with any sensor_msgs/Image viewer (RViz, rqt_image_view, Debian's ros-image-view).
 
 Subscribes to `quantiles` and publishes sensor_msgs/Image (rgb8, width x height pixels) on `~image`
 at most `rate` times a second: each picture shows the newest summary that arrived since the last
