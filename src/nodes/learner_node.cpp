@@ -132,8 +132,8 @@ void LearnerNode::publishProgress() {
   for (const auto& kv : loop_->agents()) {
     p.agents.push_back(kv.first);
     p.last_seq.push_back(kv.second.lastSeq);
-    p.allowed.push_back(loop_->agentAllowed(kv.first));
   }
+  loop_->agentAllowances(&p.allowed);
   progressPub_.publish(p);
   progressDirty_ = false;
 }

@@ -11,21 +11,22 @@ WeightPusher::~WeightPusher() {
     std::lock_guard<std::mutex> lock(mutex_);
     workers.swap(workers_);
   }
-  for (auto& kv : workers) {
-    std::shared_ptr<Worker> w = kv.second;
-    bool busy;
-    {
-      std::lock_guard<std::mutex> lock(w->mutex);
-      w->stop = true;
-      busy = w->busy;
-    }
-    w->wake.notify_all();
-    // A worker stuck in a call to a hanging agent holds only its own Worker: let it go.
-    if (busy)
-      w->thread.detach();
-    else
-      w->thread.join();
+  for (auto& kv : workers) stop(kv.second);
+}
+
+void WeightPusher::stop(const std::shared_ptr<Worker>& w) {
+  bool busy;
+  {
+    std::lock_guard<std::mutex> lock(w->mutex);
+    w->stop = true;
+    busy = w->busy;
   }
+  w->wake.notify_all();
+  // A worker stuck in a call to a hanging agent holds only its own Worker: let it go.
+  if (busy)
+    w->thread.detach();
+  else
+    w->thread.join();
 }
 
 void WeightPusher::push(const std::string& agent,
@@ -62,17 +63,7 @@ void WeightPusher::forget(const std::string& agent) {
     w = it->second;
     workers_.erase(it);
   }
-  bool busy;
-  {
-    std::lock_guard<std::mutex> lock(w->mutex);
-    w->stop = true;
-    busy = w->busy;
-  }
-  w->wake.notify_all();
-  if (busy)
-    w->thread.detach();
-  else
-    w->thread.join();
+  stop(w);
 }
 
 void WeightPusher::checkTimeouts() {

@@ -54,6 +54,8 @@ class WeightPusher {
     std::thread thread;
   };
   void work(std::string agent, std::shared_ptr<Worker> w);
+  // Ends a worker taken out of workers_: joined when idle, left to its call when busy.
+  static void stop(const std::shared_ptr<Worker>& w);
 
   ros::NodeHandle nh_;
   double timeout_;

@@ -54,25 +54,7 @@ bool AgentLoop::acceptWeights(const rl::WeightSnapshot& snap, uint64_t runId, co
 
 Tag AgentLoop::signTransition(const std::string& agent, uint64_t stampNs) {
   if (!mac_) return Tag{};
-  const TransitionRecord& t = transition_;
-  rl::TransitionFields f;
-  f.agent = agent.data();
-  f.agentSize = agent.size();
-  f.seq = t.seq;
-  f.episode = t.episode;
-  f.step = t.step;
-  f.observation = t.obs.data();
-  f.observationSize = t.obs.size();
-  f.action = t.action.data();
-  f.actionSize = t.action.size();
-  f.reward = t.reward;
-  f.nextObservation = t.nextObs.data();
-  f.nextObservationSize = t.nextObs.size();
-  f.terminal = t.terminal;
-  f.truncated = t.truncated;
-  f.policyVersion = t.policyVersion;
-  f.stampNs = stampNs;
-  return rl::signTransition(mac_.get(), f);
+  return rl::signTransition(mac_.get(), signedFields(viewOf(transition_, agent, stampNs)));
 }
 
 void AgentLoop::setMode(AgentMode mode) {

@@ -93,24 +93,7 @@ bool LearnerLoop::add(const TransitionView& t, std::string* error) {
   }
   const LoopSettings& ls = settings_.loop;
   if (mac_) {
-    rl::TransitionFields f;
-    f.agent = t.agent ? t.agent->data() : "";
-    f.agentSize = t.agent ? t.agent->size() : 0;
-    f.seq = t.seq;
-    f.episode = t.episode;
-    f.step = t.step;
-    f.observation = t.obs;
-    f.observationSize = t.obsSize;
-    f.action = t.action;
-    f.actionSize = t.actionSize;
-    f.reward = static_cast<float>(t.reward);
-    f.nextObservation = t.nextObs;
-    f.nextObservationSize = t.nextObsSize;
-    f.terminal = t.terminal;
-    f.truncated = t.truncated;
-    f.policyVersion = t.policyVersion;
-    f.stampNs = t.stampNs;
-    if (!tagMatches(rl::signTransition(mac_.get(), f), t.mac, t.macSize)) {
+    if (!tagMatches(rl::signTransition(mac_.get(), signedFields(t)), t.mac, t.macSize)) {
       ++refused_;
       ++unauthenticated_;
       if (error) *error = "not signed with this stack's key (unauthenticated transition)";
@@ -172,13 +155,39 @@ int64_t LearnerLoop::leastActiveCount(const std::string* except) const {
   return least;
 }
 
+uint64_t LearnerLoop::allowedGiven(const AgentRecord& a, int64_t leastOfOthers) const {
+  if (!settings_.loop.fairShare || leastOfOthers < 0)  // off, or no other live agent
+    return std::numeric_limits<uint64_t>::max();
+  const int64_t room = std::max<int64_t>(0, leastOfOthers + settings_.loop.shareSlack - a.count);
+  return a.lastSeq + static_cast<uint64_t>(room);
+}
+
 uint64_t LearnerLoop::agentAllowed(const std::string& id) const {
   auto it = agents_.find(id);
-  if (!settings_.loop.fairShare || it == agents_.end()) return std::numeric_limits<uint64_t>::max();
-  const int64_t least = leastActiveCount(&id);
-  if (least < 0) return std::numeric_limits<uint64_t>::max();  // no other live agent
-  const int64_t room = std::max<int64_t>(0, least + settings_.loop.shareSlack - it->second.count);
-  return it->second.lastSeq + static_cast<uint64_t>(room);
+  if (it == agents_.end()) return std::numeric_limits<uint64_t>::max();
+  return allowedGiven(it->second, leastActiveCount(&id));
+}
+
+void LearnerLoop::agentAllowances(std::vector<uint64_t>* out) const {
+  // One pass for the least live count and the least but the holder's; each agent's "least of
+  // the others" is one of the two. (agentAllowed per agent would be quadratic, and this runs
+  // after every update.)
+  int64_t least = -1, second = -1;
+  const std::string* holder = nullptr;
+  for (const auto& kv : agents_) {
+    if (clock_ - kv.second.lastHeard > kIdleSeconds) continue;
+    const int64_t c = kv.second.count;
+    if (least < 0 || c < least) {
+      second = least;
+      least = c;
+      holder = &kv.first;
+    } else if (second < 0 || c < second) {
+      second = c;
+    }
+  }
+  out->clear();
+  for (const auto& kv : agents_)
+    out->push_back(allowedGiven(kv.second, &kv.first == holder ? second : least));
 }
 
 void LearnerLoop::addKnownAgent(const std::string& id, double now) {

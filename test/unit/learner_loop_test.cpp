@@ -263,6 +263,27 @@ TEST(FairShare, AFloodCannotDiluteTheBufferOrStarveTheRealAgent) {
   EXPECT_LE(fakeAccepted - realAccepted, s.loop.shareSlack);
 }
 
+TEST(FairShare, AllowancesInOnePassEqualEachAgentsOwn) {
+  auto loop = make(small(1.0));
+  Feed a, b, c;
+  a.agent = "/a";
+  b.agent = "/b";
+  c.agent = "/c";
+  for (int i = 0; i < 60; ++i) {
+    offer(loop.get(), &a, false, 0.001 * i);
+    if (i % 2 == 0) offer(loop.get(), &b, false, 0.001 * i);
+    if (i % 3 == 0) offer(loop.get(), &c, false, 0.001 * i);
+  }
+  loop->addKnownAgent("/silent", -10.0);  // not live: counts for nobody's limit
+  std::vector<uint64_t> all;
+  loop->agentAllowances(&all);
+  ASSERT_EQ(all.size(), loop->agents().size());
+  size_t i = 0;
+  for (const auto& kv : loop->agents())
+    EXPECT_EQ(all[i++], loop->agentAllowed(kv.first)) << kv.first;
+  EXPECT_LT(loop->agentAllowed("/a"), loop->agentAllowed("/c"));  // /a is furthest ahead
+}
+
 TEST(FairShare, AnIdleAgentsShareGoesToTheOthers) {
   Settings s = small(1.0);
   s.learnerNode.agents = "";

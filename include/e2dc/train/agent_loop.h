@@ -17,6 +17,7 @@
 
 #include "e2dc/rl/actor.h"
 #include "e2dc/train/settings.h"
+#include "e2dc/train/transition.h"
 #include "e2dc/util/hmac.h"
 #include "e2dc/util/rng.h"
 
@@ -31,14 +32,6 @@ struct ObservationView {
   const float* applied = nullptr;  // the action the simulator applied (may be empty)
   size_t appliedSize = 0;
   double reward = 0;
-  bool terminal = false, truncated = false;
-};
-
-struct TransitionRecord {
-  uint64_t seq = 0, episode = 0, policyVersion = 0;
-  uint32_t step = 0;
-  std::vector<float> obs, action, nextObs;
-  float reward = 0;
   bool terminal = false, truncated = false;
 };
 

@@ -42,30 +42,11 @@
 #include "e2dc/rl/replay_buffer.h"
 #include "e2dc/train/checkpoint_set.h"
 #include "e2dc/train/settings.h"
+#include "e2dc/train/transition.h"
 #include "e2dc/util/hmac.h"
 
 namespace e2dc {
 namespace train {
-
-// One transition as it arrives (views into the caller's arrays).
-struct TransitionView {
-  const std::string* agent = nullptr;
-  uint64_t seq = 0;
-  const float* obs = nullptr;
-  size_t obsSize = 0;
-  const float* action = nullptr;
-  size_t actionSize = 0;
-  double reward = 0;
-  const float* nextObs = nullptr;
-  size_t nextObsSize = 0;
-  bool terminal = false, truncated = false;
-  double now = 0;  // arrival time, seconds on the loop's clock
-  // What the MAC covers besides the above (authenticated mode), and the MAC.
-  uint64_t episode = 0, policyVersion = 0, stampNs = 0;
-  uint32_t step = 0;
-  const uint8_t* mac = nullptr;
-  size_t macSize = 0;
-};
 
 struct AgentRecord {
   uint64_t lastSeq = 0;      // the highest seq accepted from it
@@ -127,6 +108,8 @@ class LearnerLoop {
   // The seq an agent may publish up to under fair_share (the largest uint64 when it is alone or
   // fair_share is off: then the global allowance alone applies).
   uint64_t agentAllowed(const std::string& id) const;
+  // agentAllowed() of every agent, in agents() order, in one pass.
+  void agentAllowances(std::vector<uint64_t>* out) const;
 
   // An agent to push weights to before it is heard from (the `agents` setting).
   void addKnownAgent(const std::string& id, double now);
@@ -172,6 +155,7 @@ class LearnerLoop {
   LearnerLoop() = default;
   // The least count among the live agents other than *except (-1: none).
   int64_t leastActiveCount(const std::string* except) const;
+  uint64_t allowedGiven(const AgentRecord& a, int64_t leastOfOthers) const;
   // The state to write: the learner and the loop's block, and the summary's numbers.
   void captureCheckpoint(const std::vector<char>& extra, double now);
   // Joins the writer (if any runs), thaws the buffer and books the outcome.
