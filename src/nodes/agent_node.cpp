@@ -108,8 +108,9 @@ void AgentNode::onObservation(const Observation::ConstPtr& msg) {
     return;
   }
   if (r.resent) {
-    // Answer again if we already did (the action may have been lost).
-    if (const train::ActionRecord* a = loop_->lastAction()) publishAction(*a);
+    // Answer again if we already did (the action may have been lost): the same Action message,
+    // decision stamp included; its summary went out with the decision.
+    if (loop_->lastAction()) actionPub_.publish(lastAction_);
   }
   if (r.transition) {
     const train::TransitionRecord& t = loop_->transition();
@@ -164,7 +165,7 @@ void AgentNode::tryAct() {
 }
 
 void AgentNode::publishAction(const train::ActionRecord& a) {
-  Action m;
+  Action& m = lastAction_;
   m.header.stamp = ros::Time::now();
   m.episode = a.episode;
   m.step = a.step;

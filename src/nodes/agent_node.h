@@ -18,6 +18,7 @@
 
 #include "agent_diagnostics.h"
 #include "agent_reconfigure.h"
+#include "e2dc/Action.h"
 #include "e2dc/GetWeights.h"
 #include "e2dc/Observation.h"
 #include "e2dc/Progress.h"
@@ -43,6 +44,7 @@ class AgentNode {
   // The transition topic and the learner's progress, when this agent's mode needs them (at
   // start, and after a switch to train mode).
   void connectLearner();
+  // Publishes a new decision's Action (kept in lastAction_ for resends) and its summary.
   void publishAction(const train::ActionRecord& a);
   // Asks the learner for its current weights off the spinner thread (a restarted agent should not
   // act on stale or initial weights until the next push); the answer is taken on the spinner.
@@ -50,6 +52,7 @@ class AgentNode {
   void takePulled();
 
   ros::NodeHandle nh_, pnh_;
+  Action lastAction_;
   train::Settings settings_;
   std::unique_ptr<train::AgentLoop> loop_;
   std::string agentId_;
