@@ -154,7 +154,10 @@ bool LearnerNode::run() {
       loop_->update();
       progressDirty_ = true;
     }
-    if (loop_->pushDue() && loop_->learner().updates() > 0) pushWeights();
+    if (loop_->pushDue() && loop_->learner().updates() > 0)
+      pushWeights();
+    else
+      pushToJoined();
     const ros::WallTime now = ros::WallTime::now();
     loop_->tick(now.toSec());
     diagnostics_->observe(*loop_, now);

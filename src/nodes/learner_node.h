@@ -20,6 +20,7 @@
 #include <string>
 
 #include "e2dc/GetWeights.h"
+#include "e2dc/SetWeights.h"
 #include "e2dc/Transition.h"
 #include "e2dc/train/learner_loop.h"
 #include "e2dc/util/byte_bounded_queue.h"
@@ -48,6 +49,9 @@ class LearnerNode {
   void publishStats();
   void logProgress();
   void pushWeights();
+  // The current weights to the agents that just became known (see LearnerLoop::takeJoined).
+  void pushToJoined();
+  std::shared_ptr<const SetWeights::Request> weightsRequest();
   // Forgets silent agents, reports late pushes and republishes the progress, 4 times a second.
   void housekeeping(const ros::WallTime& now);
   // Starts a background checkpoint when one is due and reports one that has finished.

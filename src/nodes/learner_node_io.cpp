@@ -87,7 +87,20 @@ void LearnerNode::logProgress() {
 
 void LearnerNode::pushWeights() {
   loop_->markPushed();
+  loop_->takeJoined();  // every agent gets this push
   if (loop_->agents().empty()) return;
+  const auto request = weightsRequest();
+  for (const auto& kv : loop_->agents()) pusher_->push(kv.first, request);
+}
+
+void LearnerNode::pushToJoined() {
+  const std::vector<std::string> joined = loop_->takeJoined();
+  if (joined.empty() || loop_->learner().updates() == 0) return;
+  const auto request = weightsRequest();
+  for (const std::string& agent : joined) pusher_->push(agent, request);
+}
+
+std::shared_ptr<const SetWeights::Request> LearnerNode::weightsRequest() {
   auto request = std::make_shared<SetWeights::Request>();
   const rl::WeightSnapshot snap = loop_->learner().snapshot();
   snapshotToRequest(snap, request.get());
@@ -95,7 +108,7 @@ void LearnerNode::pushWeights() {
   const Tag tag = loop_->signWeights(snap);
   if (loop_->authenticated()) request->mac.assign(tag.begin(), tag.end());
   pushedVersion_ = request->version;
-  for (const auto& kv : loop_->agents()) pusher_->push(kv.first, request);
+  return request;
 }
 
 void LearnerNode::pollCheckpoint(const ros::WallTime& now) {

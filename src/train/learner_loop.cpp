@@ -124,6 +124,7 @@ bool LearnerLoop::add(const TransitionView& t, std::string* error) {
                                   static_cast<int>(t.actionSize), static_cast<float>(t.reward),
                                   t.nextObs, static_cast<int>(t.nextObsSize), t.terminal, &why)) {
     if (!t.agent) return true;
+    if (!known) joined_.push_back(*t.agent);
     AgentRecord& a = known ? it->second : agents_[*t.agent];
     a.count = count + 1;
     a.lastSeq = std::max(a.lastSeq, t.seq);

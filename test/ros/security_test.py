@@ -115,7 +115,7 @@ class SecurityTest(unittest.TestCase):
                       sent, s.unauthenticated - before.unauthenticated)
 
     def test_4_a_hanging_agent_costs_no_updates(self):
-        baseline = self.update_rate(8.0)
+        baseline = self.update_rate(10.0)
         hung = threading.Event()
 
         def hang(req):
@@ -132,7 +132,7 @@ class SecurityTest(unittest.TestCase):
         # fair_share holds the real agent back until the new one has been silent half a second.
         time.sleep(2.0)
         v = self.version()
-        during = self.update_rate(8.0)
+        during = self.update_rate(10.0)
         rospy.loginfo("security_test: %.0f updates/s before, %.0f while a push hangs", baseline,
                       during)
         self.assertGreaterEqual(during, 0.9 * baseline)

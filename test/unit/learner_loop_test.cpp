@@ -203,6 +203,20 @@ TEST(LearnerLoop, ResumesCountersAndPushesAtOnce) {
   EXPECT_FALSE(again->updateDue());
 }
 
+TEST(LearnerLoop, AgentsThatJoinAreNamedOnce) {
+  auto loop = make(small());
+  Feed a, b;
+  b.agent = "/actor_1";
+  loop->add(a.view(), nullptr);
+  loop->add(a.view(), nullptr);
+  TransitionView refused = b.view(std::nan(""));
+  loop->add(refused, nullptr);  // refused: not an agent, not joined
+  EXPECT_EQ(loop->takeJoined(), std::vector<std::string>({"/actor_0"}));
+  EXPECT_TRUE(loop->takeJoined().empty());
+  loop->add(b.view(), nullptr);
+  EXPECT_EQ(loop->takeJoined(), std::vector<std::string>({"/actor_1"}));
+}
+
 TEST(LearnerLoop, PushEveryUpdates) {
   auto loop = make(small(2.0));
   Feed f;

@@ -121,6 +121,10 @@ class LearnerLoop {
   // A weight push is due every push_every updates (and at once after a resume).
   bool pushDue() const;
   void markPushed() { pushedUpdates_ = learner_->updates(); }
+  // The agents that became known by a transition since the last call: they should get the
+  // current weights now rather than at the next periodic push (a resumed learner's agents, a
+  // new agent joining a long run).
+  std::vector<std::string> takeJoined() { return std::move(joined_); }
   // The update count of the last markPushed() (-1 after a resume, before the first push): it
   // changes with every push, which is how the node's diagnostics see one.
   int64_t lastPushUpdates() const { return pushedUpdates_; }
@@ -179,6 +183,7 @@ class LearnerLoop {
   uint64_t runId_ = 0;
   int64_t unauthenticated_ = 0;
   int64_t pushedUpdates_ = 0;
+  std::vector<std::string> joined_;
   int64_t checkpointUpdates_ = 0;  // of the last checkpoint written
   int64_t attemptUpdates_ = 0;     // of the last one tried
   double checkpointTime_ = -1;     // when the last attempt (or the start) happened; -1: not yet
