@@ -132,6 +132,27 @@ if(E2DC_WITH_ROS AND CATKIN_ENABLE_TESTING)
     target_link_libraries(${name} e2dc_core GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE E2DC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()
+  # Task libraries, loaded as the programs load a `task_library`: the downstream example's task
+  # (test/downstream) and two that the registry must refuse (one registers nothing, one a taken
+  # name). Built with the tests only.
+  add_library(e2dc_test_downstream_tasks MODULE EXCLUDE_FROM_ALL
+              test/downstream/e2dc_downstream_test/src/double_integrator_task.cpp)
+  add_library(e2dc_test_empty_task_library MODULE EXCLUDE_FROM_ALL
+              test/unit/task_library/bad_task_library.cpp)
+  add_library(e2dc_test_taken_task_library MODULE EXCLUDE_FROM_ALL
+              test/unit/task_library/bad_task_library.cpp)
+  target_compile_definitions(e2dc_test_taken_task_library PRIVATE E2DC_BAD_LIBRARY_TAKEN)
+  foreach(lib e2dc_test_downstream_tasks e2dc_test_empty_task_library e2dc_test_taken_task_library)
+    target_link_libraries(${lib} e2dc_core)
+  endforeach()
+  foreach(t task_registry_test trainer_test)
+    add_dependencies(${t} e2dc_test_downstream_tasks e2dc_test_empty_task_library
+                     e2dc_test_taken_task_library)
+    target_compile_definitions(${t} PRIVATE
+      E2DC_DOWNSTREAM_TASKS="$<TARGET_FILE:e2dc_test_downstream_tasks>"
+      E2DC_EMPTY_TASK_LIBRARY="$<TARGET_FILE:e2dc_test_empty_task_library>"
+      E2DC_TAKEN_TASK_LIBRARY="$<TARGET_FILE:e2dc_test_taken_task_library>")
+  endforeach()
   option(E2DC_ROS_TESTS "Build the rostest integration checks" ON)
   if(E2DC_ROS_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/CMakeLists.txt)
     add_subdirectory(test/ros)

@@ -77,7 +77,7 @@ struct Bench {
       const double lo = m->actuator_ctrlrange[2 * i], hi = m->actuator_ctrlrange[2 * i + 1];
       d->ctrl[i] = lo + 0.5 * (a[i] + 1.0) * (hi - lo);
     }
-    for (int k = 0; k < task->spec().frameSkip; ++k) mj_step(m, d);
+    for (int k = 0; k < task->mujocoSpec().frameSkip; ++k) mj_step(m, d);
   }
 
   void resetRaw() {
@@ -105,7 +105,7 @@ void rawMjStep(benchmark::State& state, const std::string& name) {
   const double n = static_cast<double>(state.iterations());
   state.counters["raw_steps_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
   state.counters["mj_steps_per_s"] =
-      benchmark::Counter(n * b.task->spec().frameSkip, benchmark::Counter::kIsRate);
+      benchmark::Counter(n * b.task->mujocoSpec().frameSkip, benchmark::Counter::kIsRate);
 }
 
 void envStep(benchmark::State& state, const std::string& name) {

@@ -9,8 +9,8 @@ float32[] applied_action  # the action (act_dim values in [-1, 1]) whose step le
 float32 reward            # reward of that step (task units, per step); 0 at step 0
 bool terminal             # the episode ended in a true termination: the learner does not bootstrap
 bool truncated            # the time limit cut the episode: the learner still bootstraps
-# The reward split into terms (task units, per step); they sum to reward, 0 where a task lacks one.
-float32 reward_forward    # forward-progress term (or the standup term)
-float32 reward_control    # minus the control cost (<= 0)
-float32 reward_healthy    # healthy / alive bonus
-float32 reward_contact    # minus the contact cost (<= 0)
+# The reward split into the task's own terms (task units, per step), which sum to reward: the
+# names (e.g. forward, control, healthy, contact for the MuJoCo locomotion tasks; e2dc_task_info
+# lists a task's) and the values, in the same order. Both may be empty: a task need not split it.
+string[] reward_term_names
+float32[] reward_terms    # one per name; all 0 at step 0

@@ -19,6 +19,11 @@
 #   downstream   test/downstream/e2dc_downstream_test, copied into a fresh catkin workspace and
 #                built against the install space, runs: it links e2dc_core through
 #                find_package(catkin COMPONENTS e2dc), makes the hopper and fills a replay buffer
+#   downstream_task  the same package's task library (double_integrator) loaded by the installed
+#                e2dc_task_info and e2dc_train (--task_library): the task is the library's, a
+#                6000-step training run (seed 0, one thread) lifts the final evaluation return to
+#                110 or more (uniformly random actions average about 50), and the run resumes
+#                from its checkpoint
 # It writes one JUnit testcase per check, a failure carrying the tail of its log, to
 # DIR/install_space.xml (scripts/test_summary.py counts them), the whole logs to DIR/install_space/,
 # and exits 1 when any check failed.
@@ -120,8 +125,9 @@ if [[ $INSTALLED == 1 ]]; then
            "$ROOT"/launch/*/*.launch; do
     want+=("share/e2dc/${f#"$ROOT"/}")
   done
+  want+=(lib/e2dc/sim_contract.py)
   programs=(e2dc_train e2dc_task_info e2dc_dist_match sim_node agent_node learner_node
-            cartpole_sim.py plot_quantiles.py plot_dist_match.py)
+            cartpole_sim.py point_mass_sim.py plot_quantiles.py plot_dist_match.py)
   shopt -u nullglob
   missing=0
   for f in "${want[@]}"; do
@@ -305,6 +311,32 @@ if [[ $INSTALLED == 1 ]]; then
   record downstream "$msg" "$log" $t
 else
   not_run downstream
+fi
+
+# ---------------------------------------------------------------------------------------------
+t=$SECONDS
+log="$TMP/downstream_task.log"
+LIB="$TMP/dws/devel/lib/libe2dc_downstream_tasks.so"
+DOWNSTREAM_RETURN=110
+DOWNSTREAM_ARGS="--task_library '$LIB' --task double_integrator --hidden 16 --embed_dim 8 \
+  --num_quantiles 8 --batch_size 16 --threads 1 --warmup_steps 500 --eval_every 1000 \
+  --eval_episodes 10 --log_every 1000 --checkpoint '$TMP/run/double_integrator.ckpt'"
+if [[ $INSTALLED == 1 && -f "$LIB" ]]; then
+  msg=""
+  in_install "'$INSTALL/lib/e2dc/e2dc_task_info' --task_library '$LIB' --task double_integrator \
+      && timeout 300 '$INSTALL/lib/e2dc/e2dc_train' $DOWNSTREAM_ARGS --steps 6000 \
+      && timeout 300 '$INSTALL/lib/e2dc/e2dc_train' $DOWNSTREAM_ARGS --steps 6500 --resume true" \
+    > "$log" 2>&1 || msg="e2dc_task_info or e2dc_train on the library's task failed (exit status $?)"
+  [[ -n "$msg" ]] || grep -qx "origin  *$(realpath "$LIB")" "$log" ||
+    msg="e2dc_task_info does not name $LIB as the task's origin"
+  final="$(sed -n 's/^final evaluation at [0-9]* steps: \([-0-9.]*\) .*/\1/p' "$log" | head -n 1)"
+  [[ -n "$msg" || -n "$final" ]] || msg="e2dc_train printed no final evaluation"
+  [[ -n "$msg" ]] || awk -v f="$final" -v w="$DOWNSTREAM_RETURN" 'BEGIN { exit !(f >= w) }' ||
+    msg="the final evaluation return $final is below $DOWNSTREAM_RETURN: it did not learn"
+  record downstream_task "$msg" "$log" $t
+else
+  record downstream_task "not run: no install space or no task library from the downstream check" \
+    /dev/null $t
 fi
 
 # ---------------------------------------------------------------------------------------------

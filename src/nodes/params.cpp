@@ -53,7 +53,7 @@ bool loadSettings(const ros::NodeHandle& pnh, unsigned program, train::Settings*
   if (s.learner.obsDim <= 0 || s.learner.actDim <= 0) {
     // A user model (or an unknown task): its sizes are the model's.
     std::string why;
-    auto task = sim::makeTask(s.task.task, s.task.model, &why);
+    auto task = train::makeTask(s.task, &why);
     if (!task) {
       *error = pnh.resolveName("task") + " = '" + s.task.task + "': " + why +
                " (set obs_dim and act_dim for a simulator outside the core)";

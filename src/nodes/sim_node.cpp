@@ -13,7 +13,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   std::string error;
   train::Settings settings;
   require(loadSettings(pnh_, train::kSimNode, &settings, &error), error);
-  task_ = sim::makeTask(settings.task.task, settings.task.model, &error);
+  task_ = train::makeTask(settings.task, &error);
   require(task_ != nullptr, pnh_.resolveName("task") + " = '" + settings.task.task + "': " + error);
   const train::SimSettings& sim = settings.sim;
   lockstep_ = sim.mode == train::SimMode::kLockstep;
@@ -134,10 +134,11 @@ void SimNode::publish(const sim::StepResult* r) {
   m.reward = r ? static_cast<float>(r->reward) : 0.f;
   m.terminal = r && r->terminated;
   m.truncated = r && r->truncated && !r->terminated;
-  m.reward_forward = r ? static_cast<float>(r->terms.forward) : 0.f;
-  m.reward_control = r ? static_cast<float>(r->terms.control) : 0.f;
-  m.reward_healthy = r ? static_cast<float>(r->terms.healthy) : 0.f;
-  m.reward_contact = r ? static_cast<float>(r->terms.contact) : 0.f;
+  const std::vector<std::string>& names = task_->spec().rewardTerms;
+  m.reward_term_names = names;
+  m.reward_terms.resize(names.size());
+  for (size_t i = 0; i < names.size(); ++i)
+    m.reward_terms[i] = r ? static_cast<float>(r->terms[i]) : 0.f;
   obsPub_.publish(m);
   lastPublish_ = ros::WallTime::now();
 }

@@ -6,13 +6,13 @@
 namespace e2dc {
 namespace sim {
 
-AntTask::AntTask(TaskSpec spec, LocomotionConfig config, MjModelPtr model, bool contactForces,
+AntTask::AntTask(MujocoSpec spec, LocomotionConfig config, MjModelPtr model, bool contactForces,
                  std::string* error)
     : LocomotionTask(std::move(spec), config, std::move(model), error),
       contactForces_(contactForces) {}
 
 std::unique_ptr<AntTask> AntTask::create(MjModelPtr model, bool contactForces, std::string* error) {
-  TaskSpec spec;
+  MujocoSpec spec;
   spec.name = contactForces ? "ant_contact" : "ant";
   spec.nq = 15;
   spec.nv = 14;
@@ -24,6 +24,7 @@ std::unique_ptr<AntTask> AntTask::create(MjModelPtr model, bool contactForces, s
   c.controlWeight = kControlWeight;
   c.healthyReward = kHealthyReward;
   c.terminateWhenUnhealthy = true;
+  c.contactCost = contactForces;
   c.qposSkip = 2;
   c.qposUniform = kQposNoise;
   c.qvelNormal = kQvelNoise;

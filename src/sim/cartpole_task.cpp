@@ -6,7 +6,7 @@ namespace e2dc {
 namespace sim {
 
 std::unique_ptr<CartPoleTask> CartPoleTask::create(MjModelPtr model, std::string* error) {
-  TaskSpec spec;
+  MujocoSpec spec;
   spec.name = "cartpole";
   spec.nq = 2;
   spec.nv = 2;
@@ -14,6 +14,7 @@ std::unique_ptr<CartPoleTask> CartPoleTask::create(MjModelPtr model, std::string
   spec.obsDim = 4;
   spec.frameSkip = 2;
   spec.maxSteps = 1000;
+  spec.rewardTerms = {"healthy"};
   std::string why;
   std::unique_ptr<CartPoleTask> task(new CartPoleTask(spec, std::move(model), &why));
   return acceptTask(std::move(task), why, mjJNT_SLIDE, 0, error);
@@ -36,7 +37,7 @@ void CartPoleTask::applyResetNoise(Rng& rng) {
 
 void CartPoleTask::evaluate(const double* /*ctrl*/, StepResult* result) {
   const mjData* d = data();
-  result->terms.healthy = 1.0;
+  result->terms[0] = 1.0;  // healthy
   result->terminated = std::fabs(d->qpos[1]) > kMaxAngle;
 }
 

@@ -4,7 +4,7 @@ namespace e2dc {
 namespace sim {
 
 std::unique_ptr<HalfCheetahTask> HalfCheetahTask::create(MjModelPtr model, std::string* error) {
-  TaskSpec spec;
+  MujocoSpec spec;
   spec.name = "halfcheetah";
   spec.nq = 9;
   spec.nv = 9;

@@ -4,7 +4,7 @@ namespace e2dc {
 namespace sim {
 
 std::unique_ptr<HopperTask> HopperTask::create(MjModelPtr model, std::string* error) {
-  TaskSpec spec;
+  MujocoSpec spec;
   spec.name = "hopper";
   spec.nq = 6;
   spec.nv = 6;

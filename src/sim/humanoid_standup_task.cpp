@@ -7,13 +7,14 @@ namespace sim {
 
 std::unique_ptr<HumanoidStandupTask> HumanoidStandupTask::create(MjModelPtr model,
                                                                  std::string* error) {
-  TaskSpec spec;
+  MujocoSpec spec;
   spec.name = "humanoidstandup";
   spec.nq = 24;
   spec.nv = 23;
   spec.nu = 17;
   spec.obsDim = HumanoidObsLayout::kSize;
   spec.frameSkip = 5;
+  spec.rewardTerms = {"standup", "control", "healthy", "contact"};
   std::string why;
   std::unique_ptr<HumanoidStandupTask> task(new HumanoidStandupTask(spec, std::move(model), &why));
   return acceptTask(std::move(task), why, mjJNT_FREE, HumanoidObsLayout::kBodies, error);
@@ -34,10 +35,10 @@ void HumanoidStandupTask::evaluate(const double* ctrl, StepResult* result) {
   double impact = 0.0;
   for (int i = 0; i < 6 * m->nbody; ++i) impact += d->cfrc_ext[i] * d->cfrc_ext[i];
   // The public task divides the height by the MuJoCo timestep, not by dt.
-  result->terms.forward = d->qpos[2] / m->opt.timestep;
-  result->terms.control = -kControlWeight * ctrlSquared;
-  result->terms.contact = -std::min(kImpactWeight * impact, kImpactMax);
-  result->terms.healthy = kAliveBonus;
+  result->terms[0] = d->qpos[2] / m->opt.timestep;                   // standup
+  result->terms[1] = -kControlWeight * ctrlSquared;                  // control
+  result->terms[2] = kAliveBonus;                                    // healthy
+  result->terms[3] = -std::min(kImpactWeight * impact, kImpactMax);  // contact
   result->terminated = false;
 }
 

@@ -16,7 +16,7 @@ void writeHumanoidObservation(const mjModel* m, const mjData* d, double* obs) {
 }
 
 std::unique_ptr<HumanoidTask> HumanoidTask::create(MjModelPtr model, std::string* error) {
-  TaskSpec spec;
+  MujocoSpec spec;
   spec.name = "humanoid";
   spec.nq = 24;
   spec.nv = 23;

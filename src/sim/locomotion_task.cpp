@@ -5,9 +5,24 @@
 namespace e2dc {
 namespace sim {
 
-LocomotionTask::LocomotionTask(TaskSpec spec, LocomotionConfig config, MjModelPtr model,
+namespace {
+
+MujocoSpec withRewardTerms(MujocoSpec spec, const LocomotionConfig& c) {
+  spec.rewardTerms = {"forward", "control"};
+  if (c.healthyReward != 0.0) spec.rewardTerms.push_back("healthy");
+  if (c.contactCost) spec.rewardTerms.push_back("contact");
+  return spec;
+}
+
+}  // namespace
+
+LocomotionTask::LocomotionTask(MujocoSpec spec, LocomotionConfig config, MjModelPtr model,
                                std::string* error)
-    : MujocoTask(std::move(spec), std::move(model), error), config_(config) {}
+    : MujocoTask(withRewardTerms(std::move(spec), config), std::move(model), error),
+      config_(config) {
+  healthyTerm_ = rewardTermIndex(this->spec(), "healthy");
+  contactTerm_ = rewardTermIndex(this->spec(), "contact");
+}
 
 double* LocomotionTask::observeJoints(double* obs) const {
   const mjModel* m = model();
@@ -47,13 +62,15 @@ void LocomotionTask::applyResetNoise(Rng& rng) {
 void LocomotionTask::evaluate(const double* ctrl, StepResult* result) {
   const double velocity = (forwardPosition() - xBefore_) / spec().dt;
   double ctrlSquared = 0.0;
-  for (int i = 0; i < spec().nu; ++i) ctrlSquared += ctrl[i] * ctrl[i];
+  for (int i = 0; i < mujocoSpec().nu; ++i) ctrlSquared += ctrl[i] * ctrl[i];
   const bool healthy = isHealthy();
-  result->terms.forward = config_.forwardWeight * velocity;
-  result->terms.control = -config_.controlWeight * ctrlSquared;
+  result->terms[0] = config_.forwardWeight * velocity;
+  result->terms[1] = -config_.controlWeight * ctrlSquared;
   // With termination on, the bonus is paid on every step, the terminal one included.
-  result->terms.healthy = (healthy || config_.terminateWhenUnhealthy) ? config_.healthyReward : 0.0;
-  result->terms.contact = -contactCost();
+  if (healthyTerm_ >= 0)
+    result->terms[healthyTerm_] =
+        (healthy || config_.terminateWhenUnhealthy) ? config_.healthyReward : 0.0;
+  if (contactTerm_ >= 0) result->terms[contactTerm_] = -contactCost();
   result->terminated = config_.terminateWhenUnhealthy && !healthy;
 }
 

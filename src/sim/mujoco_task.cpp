@@ -17,7 +17,16 @@ MjModelPtr loadModel(const std::string& path, std::string* error) {
   return MjModelPtr(m);
 }
 
-MujocoTask::MujocoTask(TaskSpec spec, MjModelPtr model, std::string* error)
+TaskFactory mujocoFactory(
+    std::function<std::unique_ptr<Task>(MjModelPtr model, std::string* error)> create) {
+  return [create](const std::string& path, std::string* error) -> std::unique_ptr<Task> {
+    MjModelPtr model = loadModel(path, error);
+    if (!model) return nullptr;
+    return create(std::move(model), error);
+  };
+}
+
+MujocoTask::MujocoTask(MujocoSpec spec, MjModelPtr model, std::string* error)
     : spec_(std::move(spec)), model_(std::move(model)) {
   if (!model_) {
     if (error && error->empty()) *error = "no model";
@@ -38,6 +47,17 @@ MujocoTask::MujocoTask(TaskSpec spec, MjModelPtr model, std::string* error)
   ctrl_.assign(spec_.nu, 0.0);
   ok_ = data_ != nullptr;
   if (!ok_ && error) *error = "mj_makeData failed for task '" + spec_.name + "'";
+}
+
+std::vector<std::pair<std::string, std::string>> MujocoTask::details() const {
+  std::ostringstream timestep;
+  timestep << spec_.timestep;
+  return {{"engine", "mujoco"},
+          {"nq", std::to_string(spec_.nq)},
+          {"nv", std::to_string(spec_.nv)},
+          {"nu", std::to_string(spec_.nu)},
+          {"timestep", timestep.str()},
+          {"frame_skip", std::to_string(spec_.frameSkip)}};
 }
 
 bool MujocoTask::fits(int rootJointType, int nbody, std::string* error) const {
@@ -72,23 +92,7 @@ static int warningCount(const mjData* d) {
 
 bool MujocoTask::step(const double* action, int actDim, double* obs, StepResult* result,
                       std::string* error) {
-  if (actDim != spec_.actDim) {
-    if (error) {
-      *error = "action has " + std::to_string(actDim) + " values, task '" + spec_.name +
-               "' takes " + std::to_string(spec_.actDim);
-    }
-    return false;
-  }
-  for (int i = 0; i < actDim; ++i) {
-    if (!std::isfinite(action[i])) {
-      if (error) {
-        std::ostringstream s;
-        s << "action[" << i << "] is " << action[i] << " (not finite)";
-        *error = s.str();
-      }
-      return false;
-    }
-  }
+  if (!checkAction(spec_, action, actDim, error)) return false;
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   for (int i = 0; i < spec_.nu; ++i) {
@@ -130,8 +134,8 @@ bool MujocoTask::step(const double* action, int actDim, double* obs, StepResult*
     observe(obs);
     return true;
   }
-  result->reward =
-      result->terms.forward + result->terms.control + result->terms.healthy + result->terms.contact;
+  result->reward = 0.0;
+  for (size_t i = 0; i < spec_.rewardTerms.size(); ++i) result->reward += result->terms[i];
   if (!result->terminated && episodeStep_ >= spec_.maxSteps) result->truncated = true;
   return true;
 }

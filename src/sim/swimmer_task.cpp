@@ -4,7 +4,7 @@ namespace e2dc {
 namespace sim {
 
 std::unique_ptr<SwimmerTask> SwimmerTask::create(MjModelPtr model, std::string* error) {
-  TaskSpec spec;
+  MujocoSpec spec;
   spec.name = "swimmer";
   spec.nq = 5;
   spec.nv = 5;

@@ -4,7 +4,7 @@ namespace e2dc {
 namespace sim {
 
 std::unique_ptr<Walker2dTask> Walker2dTask::create(MjModelPtr model, std::string* error) {
-  TaskSpec spec;
+  MujocoSpec spec;
   spec.name = "walker2d";
   spec.nq = 9;
   spec.nv = 9;

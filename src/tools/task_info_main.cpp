@@ -1,7 +1,8 @@
-// e2dc_task_info: prints a task's dimensions and timing, and optionally runs random actions to
-// show its returns and speed.
-//   e2dc_task_info --list
-//   e2dc_task_info --task NAME [--model PATH] [--rollout N] [--seed S]
+// e2dc_task_info: prints a task's dimensions, timing, reward terms and engine facts, and
+// optionally runs random actions to show its returns and speed. Works on every registered task:
+// the core's and those of the libraries given with --task_library.
+//   e2dc_task_info [--task_library PATHS] --list
+//   e2dc_task_info [--task_library PATHS] --task NAME [--model PATH] [--rollout N] [--seed S]
 // Exit status: 0 on success, 1 when the task cannot be made, 2 on a bad command line.
 #include <algorithm>
 #include <cerrno>
@@ -12,17 +13,22 @@
 #include <string>
 #include <vector>
 
-#include "e2dc/sim/task.h"
+#include "e2dc/sim/task_registry.h"
 #include "e2dc/util/rng.h"
 
 namespace {
 
 const char* kUsage =
-    "usage: e2dc_task_info --list\n"
-    "       e2dc_task_info --task NAME [--model PATH] [--rollout N] [--seed S]\n"
-    "  --list         list the task names\n"
-    "  --task NAME    print nq, nv, nu, observation and action sizes, timestep, frame skip, dt\n"
+    "usage: e2dc_task_info [--task_library PATHS] --list\n"
+    "       e2dc_task_info [--task_library PATHS] --task NAME [--model PATH] [--rollout N]\n"
+    "                      [--seed S]\n"
+    "  --list         list the registered tasks: name, sizes, summary (and library)\n"
+    "  --task NAME    print the observation and action sizes, control period dt, time limit,\n"
+    "                 reward terms and the engine's facts (MuJoCo: nq, nv, nu, timestep, frame\n"
+    "                 skip)\n"
     "  --model PATH   use this MJCF file (same joints and actuators) instead of the task's own\n"
+    "  --task_library PATHS  load these shared libraries (':'-separated) first: each registers\n"
+    "                 tasks (the task_library setting)\n"
     "  --rollout N    run N env steps of uniformly random actions in [-1, 1], resetting when an\n"
     "                 episode ends; print the returns, the episode count and env steps/s\n"
     "  --seed S       seed for the reset noise and the actions (default 0)\n";
@@ -31,6 +37,7 @@ struct Options {
   bool list = false;
   std::string task;
   std::string model;
+  std::string library;
   long long rollout = 0;
   unsigned long long seed = 0;
 };
@@ -61,7 +68,8 @@ int parseArgs(int argc, char** argv, Options* opts, bool* help) {
       opts->list = true;
       continue;
     }
-    if (flag != "--task" && flag != "--model" && flag != "--rollout" && flag != "--seed") {
+    if (flag != "--task" && flag != "--model" && flag != "--task_library" && flag != "--rollout" &&
+        flag != "--seed") {
       return usageError("unknown flag '" + flag + "'");
     }
     if (i + 1 >= argc) return usageError("flag '" + flag + "' needs a value");
@@ -72,6 +80,9 @@ int parseArgs(int argc, char** argv, Options* opts, bool* help) {
     } else if (flag == "--model") {
       if (value.empty()) return usageError("--model needs a file path");
       opts->model = value;
+    } else if (flag == "--task_library") {
+      if (value.empty()) return usageError("--task_library needs a library path");
+      opts->library = value;
     } else if (flag == "--rollout") {
       if (!parseCount(value, &n) || n == 0 || n > 1000000000ULL) {
         return usageError("bad value '" + value + "' for --rollout (a step count, 1 to 1e9)");
@@ -88,18 +99,21 @@ int parseArgs(int argc, char** argv, Options* opts, bool* help) {
   return 0;
 }
 
-void printSpec(const e2dc::sim::TaskSpec& s, const std::string& model) {
+void printTask(const e2dc::sim::Task& task, const std::string& origin, const std::string& model) {
+  const e2dc::sim::TaskSpec& s = task.spec();
+  std::string terms;
+  for (const std::string& t : s.rewardTerms) terms += (terms.empty() ? "" : " ") + t;
   std::printf("task        %s\n", s.name.c_str());
-  std::printf("model       %s\n", model.c_str());
-  std::printf("nq          %d\n", s.nq);
-  std::printf("nv          %d\n", s.nv);
-  std::printf("nu          %d\n", s.nu);
+  std::printf("origin      %s\n", origin.c_str());
+  std::printf("model       %s\n",
+              model.empty() ? "(none: the task reads no model file)" : model.c_str());
   std::printf("obs_dim     %d\n", s.obsDim);
   std::printf("act_dim     %d\n", s.actDim);
-  std::printf("timestep    %g\n", s.timestep);
-  std::printf("frame_skip  %d\n", s.frameSkip);
   std::printf("dt          %g\n", s.dt);
   std::printf("max_steps   %d\n", s.maxSteps);
+  std::printf("reward      %s\n", terms.empty() ? "(no terms named)" : terms.c_str());
+  for (const auto& kv : task.details())
+    std::printf("%-11s %s\n", kv.first.c_str(), kv.second.c_str());
 }
 
 // Runs random actions; returns false (after printing why) if the task refuses a step.
@@ -165,20 +179,29 @@ int main(int argc, char** argv) {
     std::printf("%s", kUsage);
     return 0;
   }
+  std::string error;
+  if (!e2dc::sim::loadTaskLibraries(opts.library, &error)) {
+    std::fprintf(stderr, "e2dc_task_info: %s\n", error.c_str());
+    return 1;
+  }
   if (opts.list) {
-    for (const auto& name : e2dc::sim::taskNames()) std::printf("%s\n", name.c_str());
+    for (const auto& t : e2dc::sim::registeredTasks()) {
+      const std::string origin = e2dc::sim::taskOrigin(t.name);
+      const std::string from = origin == "built in" ? "" : " (" + origin + ")";
+      std::printf("%-18s obs %4d  act %3d  %s%s\n", t.name.c_str(), t.obsDim, t.actDim,
+                  t.summary.c_str(), from.c_str());
+    }
     if (opts.task.empty()) return 0;
   }
-  std::string error;
   std::unique_ptr<e2dc::sim::Task> task = e2dc::sim::makeTask(opts.task, opts.model, &error);
   if (!task) {
     std::fprintf(stderr, "e2dc_task_info: %s\n", error.c_str());
     return 1;
   }
-  // The registry picks the default file (ant_contact shares ant.xml), so only its folder is known.
+  // The registry picks the default file (ant_contact shares ant.xml).
   const std::string model =
       opts.model.empty() ? e2dc::sim::defaultModelPath(opts.task) : opts.model;
-  printSpec(task->spec(), model);
+  printTask(*task, e2dc::sim::taskOrigin(opts.task), model);
   if (opts.rollout > 0 && !rollout(task.get(), opts.rollout, opts.seed)) return 1;
   return 0;
 }

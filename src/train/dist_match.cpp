@@ -63,7 +63,7 @@ std::unique_ptr<Trainer> loadTrainedCheckpoint(TrainerConfig config, const std::
   // can hold (each is 2 obs + act + reward + terminal floats), not by replay_capacity, so that a
   // large task's checkpoint does not allocate a buffer of a million transitions.
   std::string why;
-  auto task = sim::makeTask(config.task.task, config.task.model, &why);
+  auto task = makeTask(config.task, &why);
   std::ifstream file(path, std::ios::binary | std::ios::ate);
   if (task && file) {
     const sim::TaskSpec& spec = task->spec();
@@ -99,7 +99,7 @@ bool matchDistribution(const TrainerConfig& config, const rl::Learner<float>& le
   std::vector<Worker> workers(nThreads);
   std::string why;
   for (auto& w : workers) {
-    w.task = sim::makeTask(config.task.task, config.task.model, &why);
+    w.task = makeTask(config.task, &why);
     if (!w.task) return fail(why);
     const sim::TaskSpec& spec = w.task->spec();
     if (spec.obsDim != lc.obsDim || spec.actDim != lc.actDim) {

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "e2dc/sim/task.h"
+#include "e2dc/sim/task_registry.h"
 #include "e2dc/util/flat_yaml.h"
 
 namespace e2dc {
@@ -92,11 +92,14 @@ const std::vector<Entry>& table() {
   static const std::vector<Entry> t = {
       // --- the task
       textE("task", T | L | A | S,
-            "core task: cartpole, halfcheetah, hopper, walker2d, ant, "
-            "ant_contact, humanoid, humanoidstandup, swimmer",
+            "registered task: the core's (e2dc_task_info --list) or one of task_library's",
             E2DC_STR(task.task)),
       textE("model", T | L | A | S,
             "MJCF file replacing the task's own (same joints and actuators)", E2DC_STR(task.model)),
+      textE("task_library", T | L | A | S,
+            "shared libraries (':'-separated paths) loaded first; each registers tasks "
+            "(docs/simulators.md)",
+            E2DC_STR(task.library)),
       intE("obs_dim", "values", 0, 1 << 20, L | A,
            "observation size of a simulator outside the core (0: the task's)",
            E2DC_INT(task.obsDim)),
@@ -628,6 +631,11 @@ Settings SettingsBuilder::build() const {
     s.learner.actDim = s.task.actDim;
   }
   return s;
+}
+
+std::unique_ptr<sim::Task> makeTask(const TaskSettings& task, std::string* error) {
+  if (!sim::loadTaskLibraries(task.library, error)) return nullptr;
+  return sim::makeTask(task.task, task.model, error);
 }
 
 bool settingsFrom(const std::vector<std::pair<std::string, std::string>>& keyValues,

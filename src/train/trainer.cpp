@@ -31,9 +31,9 @@ std::unique_ptr<Trainer> Trainer::create(const TrainerConfig& config, std::strin
   std::unique_ptr<Trainer> t(new Trainer());
   t->config_ = config;
   std::string why;
-  t->task_ = sim::makeTask(config.task.task, config.task.model, &why);
+  t->task_ = makeTask(config.task, &why);
   if (!t->task_) return fail(why);
-  t->evalTask_ = sim::makeTask(config.task.task, config.task.model, &why);
+  t->evalTask_ = makeTask(config.task, &why);
   const sim::TaskSpec& spec = t->task_->spec();
   rl::LearnerConfig& lc = t->config_.learner;
   lc.obsDim = spec.obsDim;

@@ -13,8 +13,10 @@ namespace sim {
 namespace {
 
 using testing::FailOnMujocoWarning;
+using testing::hasTerm;
 using testing::makeAs;
 using testing::setJointState;
+using testing::term;
 
 constexpr double kEps = 1e-9;
 
@@ -68,7 +70,7 @@ TEST(AntTask, ContactVariantAppendsClippedContactForcesAndCostsThem) {
   }
   EXPECT_TRUE(clipped) << "expected contact forces beyond the clip range";
   EXPECT_GT(sum, 0.0);
-  EXPECT_DOUBLE_EQ(r.terms.contact, -5e-4 * sum);
+  EXPECT_DOUBLE_EQ(term(*task, r, "contact"), -5e-4 * sum);
   for (int i = 0; i < 13; ++i) EXPECT_EQ(obs[i], d->qpos[i + 2]) << i;
   for (int i = 0; i < 14; ++i) EXPECT_EQ(obs[13 + i], d->qvel[i]) << i;
 }
@@ -82,9 +84,12 @@ TEST(AntTask, NoContactCostWithoutContactForces) {
   task->reset(rng, obs.data());
   StepResult r;
   std::string error;
+  EXPECT_FALSE(hasTerm(*task, "contact"));
   for (int k = 0; k < 20; ++k) {
     ASSERT_TRUE(task->step(a.data(), 8, obs.data(), &r, &error));
-    EXPECT_EQ(r.terms.contact, 0.0);
+    // Nothing besides the three named terms (the feet touch the floor from the first steps).
+    EXPECT_EQ(r.reward,
+              term(*task, r, "forward") + term(*task, r, "control") + term(*task, r, "healthy"));
   }
 }
 
@@ -105,9 +110,9 @@ TEST(AntTask, ForwardVelocityIsTheTorsosAndControlCostIsHalfTheSquares) {
   ASSERT_TRUE(task->step(a.data(), 8, obs.data(), &r, &error)) << error;
   const double xAfter = task->data()->xpos[3 * torso];
   EXPECT_GT(xAfter - xBefore, 0.03);
-  EXPECT_DOUBLE_EQ(r.terms.forward, (xAfter - xBefore) / 0.05);
-  EXPECT_DOUBLE_EQ(r.terms.control, -0.5 * (1 + 1 + 0.25 + 0.25 + 0.01 + 0.04));
-  EXPECT_EQ(r.terms.healthy, 1.0);
+  EXPECT_DOUBLE_EQ(term(*task, r, "forward"), (xAfter - xBefore) / 0.05);
+  EXPECT_DOUBLE_EQ(term(*task, r, "control"), -0.5 * (1 + 1 + 0.25 + 0.25 + 0.01 + 0.04));
+  EXPECT_EQ(term(*task, r, "healthy"), 1.0);
   EXPECT_FALSE(r.terminated);
 }
 
@@ -147,7 +152,7 @@ TEST(AntTask, TerminatesWhenTooHighAndPaysTheBonus) {
   std::string error;
   ASSERT_TRUE(task->step(a.data(), 8, obs.data(), &r, &error)) << error;
   EXPECT_TRUE(r.terminated);
-  EXPECT_EQ(r.terms.healthy, 1.0);
+  EXPECT_EQ(term(*task, r, "healthy"), 1.0);
   EXPECT_EQ(task->config().qposUniform, 0.1);
   EXPECT_EQ(task->config().qvelNormal, 0.1);
 }

@@ -19,7 +19,10 @@ std::unique_ptr<Task> makeCartPole() {
 TEST(CartPoleTask, DimensionsAndTimestep) {
   auto task = makeCartPole();
   ASSERT_TRUE(task);
-  const TaskSpec& s = task->spec();
+  const auto* mujoco = dynamic_cast<const MujocoTask*>(task.get());
+  ASSERT_TRUE(mujoco);
+  const MujocoSpec& s = mujoco->mujocoSpec();
+  EXPECT_EQ(s.rewardTerms, std::vector<std::string>{"healthy"});
   EXPECT_EQ(s.nq, 2);
   EXPECT_EQ(s.nv, 2);
   EXPECT_EQ(s.nu, 1);

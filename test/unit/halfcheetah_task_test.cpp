@@ -12,8 +12,10 @@ namespace sim {
 namespace {
 
 using testing::FailOnMujocoWarning;
+using testing::hasTerm;
 using testing::makeAs;
 using testing::setJointState;
+using testing::term;
 
 TEST(HalfCheetahTask, ObservationIsQposFromOneThenQvel) {
   auto task = makeAs<HalfCheetahTask>("halfcheetah");
@@ -46,16 +48,16 @@ TEST(HalfCheetahTask, RewardIsForwardVelocityMinusControlCost) {
   ASSERT_TRUE(task->step(a.data(), 6, obs.data(), &r, &error)) << error;
   const double xAfter = task->data()->qpos[0];
   EXPECT_GT(xAfter - xBefore, 0.05);  // it did move forward
-  EXPECT_DOUBLE_EQ(r.terms.forward, (xAfter - xBefore) / 0.05);
-  EXPECT_DOUBLE_EQ(r.terms.control, -0.1 * (0.25 + 1.0 + 0.0625 + 0.0 + 1.0 + 0.25));
-  EXPECT_EQ(r.terms.healthy, 0.0);
-  EXPECT_EQ(r.terms.contact, 0.0);
-  EXPECT_DOUBLE_EQ(r.reward, r.terms.forward + r.terms.control);
+  EXPECT_DOUBLE_EQ(term(*task, r, "forward"), (xAfter - xBefore) / 0.05);
+  EXPECT_DOUBLE_EQ(term(*task, r, "control"), -0.1 * (0.25 + 1.0 + 0.0625 + 0.0 + 1.0 + 0.25));
+  EXPECT_FALSE(hasTerm(*task, "healthy"));
+  EXPECT_FALSE(hasTerm(*task, "contact"));
+  EXPECT_DOUBLE_EQ(r.reward, term(*task, r, "forward") + term(*task, r, "control"));
   EXPECT_FALSE(r.terminated);
   // Actions outside [-1, 1] are clipped before they become ctrl and enter the cost.
   const std::vector<double> big = {3, 3, 3, 3, 3, 3};
   ASSERT_TRUE(task->step(big.data(), 6, obs.data(), &r, &error)) << error;
-  EXPECT_DOUBLE_EQ(r.terms.control, -0.1 * 6);
+  EXPECT_DOUBLE_EQ(term(*task, r, "control"), -0.1 * 6);
 }
 
 TEST(HalfCheetahTask, NeverTerminatesEvenUpsideDown) {

@@ -12,8 +12,10 @@ namespace sim {
 namespace {
 
 using testing::FailOnMujocoWarning;
+using testing::hasTerm;
 using testing::makeAs;
 using testing::setJointState;
+using testing::term;
 
 constexpr double kEps = 1e-9;
 
@@ -85,11 +87,11 @@ TEST(HopperTask, RewardTermsAndTerminationOnAStep) {
   ASSERT_TRUE(task->step(a.data(), 3, obs.data(), &r, &error)) << error;
   double xAfter = task->data()->qpos[0];
   EXPECT_NEAR((xAfter - xBefore) / 0.008, 1.0, 0.05);
-  EXPECT_DOUBLE_EQ(r.terms.forward, (xAfter - xBefore) / 0.008);
-  EXPECT_DOUBLE_EQ(r.terms.control, -1e-3 * 1.5);
-  EXPECT_EQ(r.terms.healthy, 1.0);
-  EXPECT_EQ(r.terms.contact, 0.0);
-  EXPECT_DOUBLE_EQ(r.reward, r.terms.forward + 1.0 + r.terms.control);
+  EXPECT_DOUBLE_EQ(term(*task, r, "forward"), (xAfter - xBefore) / 0.008);
+  EXPECT_DOUBLE_EQ(term(*task, r, "control"), -1e-3 * 1.5);
+  EXPECT_EQ(term(*task, r, "healthy"), 1.0);
+  EXPECT_FALSE(hasTerm(*task, "contact"));
+  EXPECT_DOUBLE_EQ(r.reward, term(*task, r, "forward") + 1.0 + term(*task, r, "control"));
   EXPECT_FALSE(r.terminated);
   EXPECT_EQ(r.terminated, !task->isHealthy());
   // Tilted past 0.2 rad: the step terminates, and its healthy bonus is still paid.
@@ -99,8 +101,8 @@ TEST(HopperTask, RewardTermsAndTerminationOnAStep) {
   EXPECT_TRUE(r.terminated);
   EXPECT_FALSE(r.truncated);
   EXPECT_FALSE(r.diverged);
-  EXPECT_EQ(r.terms.healthy, 1.0);
-  EXPECT_DOUBLE_EQ(r.reward, r.terms.forward + 1.0 + r.terms.control);
+  EXPECT_EQ(term(*task, r, "healthy"), 1.0);
+  EXPECT_DOUBLE_EQ(r.reward, term(*task, r, "forward") + 1.0 + term(*task, r, "control"));
   // Too low: terminates as well.
   setJointState(task.get(), {0.0, 0.6, 0.0, 0, 0, 0}, {});
   ASSERT_TRUE(task->step(a.data(), 3, obs.data(), &r, &error)) << error;

@@ -15,6 +15,7 @@ namespace {
 using testing::FailOnMujocoWarning;
 using testing::makeAs;
 using testing::setJointState;
+using testing::term;
 
 using L = HumanoidObsLayout;
 
@@ -49,10 +50,10 @@ TEST(HumanoidStandupTask, RewardIsHeightOverTimestepMinusCostsPlusOne) {
     const mjData* d = task->data();
     double impact = 0.0;
     for (int i = 0; i < 84; ++i) impact += d->cfrc_ext[i] * d->cfrc_ext[i];
-    EXPECT_DOUBLE_EQ(r.terms.forward, d->qpos[2] / 0.003);
-    EXPECT_NEAR(r.terms.control, -0.1 * 17 * 0.16, 1e-12);
-    EXPECT_DOUBLE_EQ(r.terms.contact, -std::min(5e-7 * impact, 10.0));
-    EXPECT_EQ(r.terms.healthy, 1.0);
+    EXPECT_DOUBLE_EQ(term(*task, r, "standup"), d->qpos[2] / 0.003);
+    EXPECT_NEAR(term(*task, r, "control"), -0.1 * 17 * 0.16, 1e-12);
+    EXPECT_DOUBLE_EQ(term(*task, r, "contact"), -std::min(5e-7 * impact, 10.0));
+    EXPECT_EQ(term(*task, r, "healthy"), 1.0);
     EXPECT_FALSE(r.terminated);
   }
 }
@@ -76,8 +77,8 @@ TEST(HumanoidStandupTask, ContactCostIsCappedAtTen) {
     double impact = 0.0;
     for (int i = 0; i < 84; ++i) impact += d->cfrc_ext[i] * d->cfrc_ext[i];
     worst = std::max(worst, 5e-7 * impact);
-    EXPECT_GE(r.terms.contact, -10.0);
-    EXPECT_DOUBLE_EQ(r.terms.contact, -std::min(5e-7 * impact, 10.0));
+    EXPECT_GE(term(*task, r, "contact"), -10.0);
+    EXPECT_DOUBLE_EQ(term(*task, r, "contact"), -std::min(5e-7 * impact, 10.0));
   }
   EXPECT_GT(worst, 10.0) << "the scripted impact did not reach the cap";
 }

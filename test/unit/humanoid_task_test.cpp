@@ -12,8 +12,10 @@ namespace sim {
 namespace {
 
 using testing::FailOnMujocoWarning;
+using testing::hasTerm;
 using testing::makeAs;
 using testing::setJointState;
+using testing::term;
 
 using L = HumanoidObsLayout;
 
@@ -112,11 +114,11 @@ TEST(HumanoidTask, ForwardRewardUsesTheCentreOfMassAndControlTheScaledCtrl) {
   ASSERT_TRUE(task->step(a.data(), 17, obs.data(), &r, &error)) << error;
   const double after = com();
   EXPECT_GT(after - before, 0.005);
-  EXPECT_NEAR(r.terms.forward, 1.25 * (after - before) / 0.015, 1e-12);
+  EXPECT_NEAR(term(*task, r, "forward"), 1.25 * (after - before) / 0.015, 1e-12);
   // ctrl = 0.4 * action: 16 at 0.4 and one at -0.2.
-  EXPECT_NEAR(r.terms.control, -0.1 * (16 * 0.16 + 0.04), 1e-15);
-  EXPECT_EQ(r.terms.healthy, 5.0);
-  EXPECT_EQ(r.terms.contact, 0.0);
+  EXPECT_NEAR(term(*task, r, "control"), -0.1 * (16 * 0.16 + 0.04), 1e-15);
+  EXPECT_EQ(term(*task, r, "healthy"), 5.0);
+  EXPECT_FALSE(hasTerm(*task, "contact"));
   EXPECT_FALSE(r.terminated);
   for (int i = 0; i < 17; ++i) EXPECT_DOUBLE_EQ(task->data()->ctrl[i], 0.4 * a[i]);
 }
@@ -166,7 +168,7 @@ TEST(HumanoidTask, ZeroActionFallsTerminatesAndPaysTheBonus) {
   while (!r.terminated && steps < 1000) {
     ASSERT_TRUE(task->step(a.data(), 17, obs.data(), &r, &error)) << error;
     ++steps;
-    EXPECT_EQ(r.terms.healthy, 5.0);
+    EXPECT_EQ(term(*task, r, "healthy"), 5.0);
     EXPECT_EQ(r.terminated, !task->isHealthy());
   }
   EXPECT_TRUE(r.terminated) << "an unactuated humanoid must fall";

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "task_test_helpers.h"
@@ -76,7 +78,8 @@ TEST(LocomotionTasks, DimensionsAndTimestepsMatchTheTable) {
     SCOPED_TRACE(f.name);
     auto task = makeAs<MujocoTask>(f.name);
     ASSERT_TRUE(task);
-    const TaskSpec& s = task->spec();
+    const MujocoSpec& s = task->mujocoSpec();
+    EXPECT_EQ(&s, &task->spec());
     EXPECT_EQ(s.name, f.name);
     EXPECT_EQ(s.nq, f.nq);
     EXPECT_EQ(s.nv, f.nv);
@@ -87,6 +90,26 @@ TEST(LocomotionTasks, DimensionsAndTimestepsMatchTheTable) {
     EXPECT_EQ(s.frameSkip, f.frameSkip);
     EXPECT_DOUBLE_EQ(s.dt, f.dt);
     EXPECT_EQ(s.maxSteps, 1000);
+  }
+}
+
+TEST(LocomotionTasks, RewardTermsAreTheTasksOwn) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> want = {
+      {"halfcheetah", {"forward", "control"}},
+      {"hopper", {"forward", "control", "healthy"}},
+      {"walker2d", {"forward", "control", "healthy"}},
+      {"ant", {"forward", "control", "healthy"}},
+      {"ant_contact", {"forward", "control", "healthy", "contact"}},
+      {"humanoid", {"forward", "control", "healthy"}},
+      {"humanoidstandup", {"standup", "control", "healthy", "contact"}},
+      {"swimmer", {"forward", "control"}},
+  };
+  ASSERT_EQ(want.size(), facts().size());
+  for (const auto& w : want) {
+    SCOPED_TRACE(w.first);
+    auto task = makeAs<MujocoTask>(w.first);
+    ASSERT_TRUE(task);
+    EXPECT_EQ(task->spec().rewardTerms, w.second);
   }
 }
 
@@ -136,8 +159,7 @@ Trace runRandom(Task* task, uint64_t seed, int steps) {
     EXPECT_TRUE(task->step(a.data(), s.actDim, obs.data(), &r, &error)) << error;
     t.obs.insert(t.obs.end(), obs.begin(), obs.end());
     t.rewards.push_back(r.reward);
-    t.terms.insert(t.terms.end(),
-                   {r.terms.forward, r.terms.control, r.terms.healthy, r.terms.contact});
+    t.terms.insert(t.terms.end(), r.terms.begin(), r.terms.end());
     t.flags.push_back(r.terminated + 2 * r.truncated + 4 * r.diverged);
     EXPECT_FALSE(r.diverged) << s.name << " step " << k << ": " << r.warning;
     if (r.terminated || r.truncated) task->reset(rng, obs.data());
@@ -159,12 +181,22 @@ TEST(LocomotionTasks, SameSeedAndActionsGiveBitIdenticalRuns) {
     EXPECT_TRUE(ta.rewards == tb.rewards);
     EXPECT_TRUE(ta.terms == tb.terms);
     EXPECT_TRUE(ta.flags == tb.flags);
-    // The reward is the sum of its terms, each with its sign.
+    // The reward is the sum of the task's terms, each with its sign; the unnamed slots stay 0.
+    const TaskSpec& spec = a->spec();
+    const size_t n = spec.rewardTerms.size();
+    const int control = rewardTermIndex(spec, "control"),
+              contact = rewardTermIndex(spec, "contact");
+    ASSERT_GE(control, 0);
     for (size_t k = 0; k < ta.rewards.size(); ++k) {
-      const double* t = &ta.terms[4 * k];
-      EXPECT_DOUBLE_EQ(ta.rewards[k], t[0] + t[1] + t[2] + t[3]);
-      EXPECT_LE(t[1], 0.0);
-      EXPECT_LE(t[3], 0.0);
+      const double* t = &ta.terms[kMaxRewardTerms * k];
+      double sum = 0.0;
+      for (size_t i = 0; i < n; ++i) sum += t[i];
+      for (size_t i = n; i < static_cast<size_t>(kMaxRewardTerms); ++i) EXPECT_EQ(t[i], 0.0);
+      EXPECT_DOUBLE_EQ(ta.rewards[k], sum);
+      EXPECT_LE(t[control], 0.0);
+      if (contact >= 0) {
+        EXPECT_LE(t[contact], 0.0);
+      }
     }
     const Trace tc = runRandom(a.get(), 8, 20);
     EXPECT_FALSE(std::equal(tc.obs.begin(), tc.obs.end(), ta.obs.begin())) << "seed is ignored";
@@ -331,13 +363,12 @@ TEST(LocomotionTasks, StateRoundTripResumesTheEpisode) {
     // mj_step recomputes everything from the saved state (qpos restored bit for bit, the warm
     // start too), so the next observation is bit-identical, the humanoids' PGS included.
     EXPECT_TRUE(obsA == obsB);
-    EXPECT_EQ(ra.terms.control, rb.terms.control);
-    EXPECT_EQ(ra.terms.healthy, rb.terms.healthy);
-    EXPECT_EQ(ra.terms.contact, rb.terms.contact);
+    // Every term, the forward one included: the ant's and the humanoid's read xpos/xipos as
+    // MuJoCo leaves them from inside the last step (as the public tasks do), and the state carries
+    // that x_before.
+    EXPECT_TRUE(ra.terms == rb.terms);
+    EXPECT_EQ(ra.reward, rb.reward);
     EXPECT_EQ(ra.terminated, rb.terminated);
-    // The forward term of the ant and the humanoid reads xpos/xipos as MuJoCo leaves them from
-    // inside the last step (as the public tasks do); the state carries that x_before.
-    EXPECT_EQ(ra.terms.forward, rb.terms.forward);
     EXPECT_FALSE(task->setState(std::vector<double>(3, 0.0), &error));
   }
 }

@@ -11,8 +11,10 @@ namespace sim {
 namespace {
 
 using testing::FailOnMujocoWarning;
+using testing::hasTerm;
 using testing::makeAs;
 using testing::setJointState;
+using testing::term;
 
 TEST(SwimmerTask, ObservationIsQposFromTwoThenQvel) {
   auto task = makeAs<SwimmerTask>("swimmer");
@@ -41,9 +43,9 @@ TEST(SwimmerTask, RewardIsVelocityOfSlider1MinusTinyControlCost) {
   ASSERT_TRUE(task->step(a.data(), 2, obs.data(), &r, &error)) << error;
   const double xAfter = task->data()->qpos[0];
   EXPECT_GT(xAfter, xBefore);
-  EXPECT_DOUBLE_EQ(r.terms.forward, (xAfter - xBefore) / 0.04);
-  EXPECT_DOUBLE_EQ(r.terms.control, -1e-4 * 1.25);
-  EXPECT_EQ(r.terms.healthy, 0.0);
+  EXPECT_DOUBLE_EQ(term(*task, r, "forward"), (xAfter - xBefore) / 0.04);
+  EXPECT_DOUBLE_EQ(term(*task, r, "control"), -1e-4 * 1.25);
+  EXPECT_FALSE(hasTerm(*task, "healthy"));
   EXPECT_FALSE(r.terminated);
 }
 

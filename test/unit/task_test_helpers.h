@@ -1,10 +1,11 @@
 // Helpers shared by the MuJoCo task tests: make a registry task as its concrete type, set a
-// known state by hand, and fail the test on any MuJoCo warning.
+// known state by hand, read a reward term by name, and fail the test on any MuJoCo warning.
 #pragma once
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,19 @@ inline void setJointState(MujocoTask* task, const std::vector<double>& qpos,
   for (size_t i = 0; i < qvel.size() && static_cast<int>(i) < m->nv; ++i) d->qvel[i] = qvel[i];
   mj_forward(m, d);
   mj_rnePostConstraint(m, d);
+}
+
+// The reward term called name of a step of task; fails the test (and returns NaN) when the task
+// has no term of that name.
+inline double term(const Task& task, const StepResult& r, const std::string& name) {
+  const int i = rewardTermIndex(task.spec(), name);
+  EXPECT_GE(i, 0) << "task '" << task.spec().name << "' has no reward term '" << name << "'";
+  return i >= 0 ? r.terms[i] : std::nan("");
+}
+
+// Whether task names a reward term name.
+inline bool hasTerm(const Task& task, const std::string& name) {
+  return rewardTermIndex(task.spec(), name) >= 0;
 }
 
 // The sum of MuJoCo's warning counters in d.

@@ -43,12 +43,15 @@ std::string tempPath(const std::string& name) {
 using VariantTask = std::tuple<std::string, std::string>;
 class TrainerResume : public ::testing::TestWithParam<VariantTask> {};
 
-// Save at step 120, resume in a new trainer, run to 200: bit-identical to an uninterrupted run.
+// Save at step 120, resume in a new trainer, run to 200: bit-identical to an uninterrupted run. The
+// double integrator (a task library's, 200-step episodes) is saved in the middle of an episode.
 TEST_P(TrainerResume, ContinuesBitIdentically) {
   const std::string variant = std::get<0>(GetParam()), task = std::get<1>(GetParam());
   auto config = [&]() {
     TrainerConfig c = smallConfig(variant);
     c.task.task = task;
+    // The downstream example's task comes from its library, as with --task_library.
+    if (task == "double_integrator") c.task.library = E2DC_DOWNSTREAM_TASKS;
     return c;
   };
   std::string error;
@@ -104,7 +107,8 @@ INSTANTIATE_TEST_SUITE_P(Variants, TrainerResume,
                          ::testing::Values(VariantTask{"e2dc", "cartpole"},
                                            VariantTask{"sac", "cartpole"},
                                            VariantTask{"e2dc", "hopper"}, VariantTask{"iqn", "ant"},
-                                           VariantTask{"e2dc", "humanoid"}),
+                                           VariantTask{"e2dc", "humanoid"},
+                                           VariantTask{"e2dc", "double_integrator"}),
                          [](const ::testing::TestParamInfo<VariantTask>& i) {
                            return std::get<0>(i.param) + "_" + std::get<1>(i.param);
                          });

@@ -14,6 +14,7 @@ namespace {
 using testing::FailOnMujocoWarning;
 using testing::makeAs;
 using testing::setJointState;
+using testing::term;
 
 constexpr double kEps = 1e-9;
 
@@ -76,14 +77,14 @@ TEST(Walker2dTask, RewardTermsAndTerminationOnAStep) {
   ASSERT_TRUE(task->step(a.data(), 6, obs.data(), &r, &error)) << error;
   const double xAfter = task->data()->qpos[0];
   EXPECT_LT(xAfter, xBefore);  // moving backwards gives a negative forward term
-  EXPECT_DOUBLE_EQ(r.terms.forward, (xAfter - xBefore) / 0.008);
-  EXPECT_DOUBLE_EQ(r.terms.control, -1e-3 * 5);
-  EXPECT_EQ(r.terms.healthy, 1.0);
+  EXPECT_DOUBLE_EQ(term(*task, r, "forward"), (xAfter - xBefore) / 0.008);
+  EXPECT_DOUBLE_EQ(term(*task, r, "control"), -1e-3 * 5);
+  EXPECT_EQ(term(*task, r, "healthy"), 1.0);
   EXPECT_FALSE(r.terminated);
   setJointState(task.get(), {0.0, 1.25, 1.2}, {});
   ASSERT_TRUE(task->step(a.data(), 6, obs.data(), &r, &error)) << error;
   EXPECT_TRUE(r.terminated);
-  EXPECT_EQ(r.terms.healthy, 1.0);
+  EXPECT_EQ(term(*task, r, "healthy"), 1.0);
 }
 
 TEST(Walker2dTask, FeetHaveTheirOwnFriction) {

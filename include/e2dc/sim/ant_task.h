@@ -33,7 +33,7 @@ class AntTask : public LocomotionTask {
   void observe(double* obs) const override;
 
  protected:
-  AntTask(TaskSpec spec, LocomotionConfig config, MjModelPtr model, bool contactForces,
+  AntTask(MujocoSpec spec, LocomotionConfig config, MjModelPtr model, bool contactForces,
           std::string* error);
   double contactCost() const override;
 

@@ -1,6 +1,7 @@
 // The cart-pole of Gym's InvertedPendulum-v4: a pole hinged on a cart on a rail. Observation
 // [cart position, pole angle, cart velocity, pole angular velocity]; one action pushing the cart;
-// reward 1 per step; terminates when the state is not finite or |angle| > 0.2.
+// reward 1 per step (the one reward term, healthy); terminates when the state is not finite or
+// |angle| > 0.2.
 #pragma once
 
 #include "e2dc/sim/mujoco_task.h"

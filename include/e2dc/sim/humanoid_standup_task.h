@@ -1,7 +1,7 @@
 // Gym's HumanoidStandup-v4 on models/humanoidstandup.xml (the humanoid lying down, torso at z
 // 0.105). Same 376-value observation as HumanoidTask. Reward
 //   qpos[2] / timestep - 0.1 * sum(ctrl^2) - min(5e-7 * sum(cfrc_ext^2), 10) + 1
-// reported as forward (the stand-up term), control, contact and healthy (the constant 1). Never
+// reported as the reward terms standup, control, healthy (the constant 1) and contact. Never
 // terminates. Reset: qpos0 and qvel each + U(-0.01, 0.01).
 #pragma once
 

@@ -1,5 +1,7 @@
 // The shared logic of the Gym-style locomotion tasks: reward = forward velocity (weighted) +
-// healthy bonus - control cost - contact cost, termination when unhealthy (where enabled), and
+// healthy bonus - control cost - contact cost, reported as the reward terms forward, control,
+// healthy (where the task pays a bonus) and contact (where it has a contact cost), in that order;
+// termination when unhealthy (where enabled), and
 // reset noise on qpos/qvel. The default observation is qpos[qposSkip:] followed by qvel (clipped
 // to +-qvelClip when set); the default forward coordinate is qpos[0]. Concrete tasks supply the
 // health rule and, where they differ, the observation and the forward coordinate.
@@ -15,6 +17,7 @@ struct LocomotionConfig {
   double controlWeight = 0.0;  // cost per unit of sum(ctrl^2)
   double healthyReward = 0.0;  // bonus per step (every step when terminateWhenUnhealthy)
   bool terminateWhenUnhealthy = false;
+  bool contactCost = false;  // the task has a contact cost (contactCost()) and its reward term
   int qposSkip = 1;          // leading qpos entries left out of the observation
   double qvelClip = 0.0;     // > 0: observed qvel is clipped to [-qvelClip, qvelClip]
   double qposUniform = 0.0;  // reset: qpos0 + U(-qposUniform, qposUniform)
@@ -36,7 +39,8 @@ class LocomotionTask : public MujocoTask {
   void observe(double* obs) const override;
 
  protected:
-  LocomotionTask(TaskSpec spec, LocomotionConfig config, MjModelPtr model, std::string* error);
+  // Adds the reward-term names the config implies to spec.
+  LocomotionTask(MujocoSpec spec, LocomotionConfig config, MjModelPtr model, std::string* error);
 
   // The contact cost (>= 0) of the current state; tasks without one return 0.
   virtual double contactCost() const { return 0.0; }
@@ -58,6 +62,7 @@ class LocomotionTask : public MujocoTask {
 
  private:
   LocomotionConfig config_;
+  int healthyTerm_ = -1, contactTerm_ = -1;  // their indices in the reward terms (-1: none)
   double xBefore_ = 0.0;
   double anchor_ = 0.0;  // forwardPosition() as it was when the restored state was saved
   bool haveAnchor_ = false;

@@ -5,14 +5,26 @@
 
 #include <mujoco/mujoco.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "e2dc/sim/task.h"
+#include "e2dc/sim/task_registry.h"
 
 namespace e2dc {
 namespace sim {
+
+// A MuJoCo task's spec: the engine-neutral part, plus the model's sizes, which the model must
+// have, and the stepping. actDim is nu, and dt is timestep * frameSkip (both set from the model).
+struct MujocoSpec : TaskSpec {
+  int nq = 0;           // MuJoCo position coordinates
+  int nv = 0;           // MuJoCo velocity coordinates
+  int nu = 0;           // actuators
+  double timestep = 0;  // MuJoCo timestep (s), the model's
+  int frameSkip = 1;    // mj_step calls per env step
+};
 
 struct MjModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
@@ -27,6 +39,11 @@ using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 MjModelPtr loadModel(const std::string& path, std::string* error);
 
 class MujocoTask;
+
+// A registry factory for a MuJoCo task: loads the MJCF at the path the registry gives, then
+// create(model, error) builds the task on it.
+TaskFactory mujocoFactory(
+    std::function<std::unique_ptr<Task>(MjModelPtr model, std::string* error)> create);
 
 // For a task's create(): the task when its model fits (see MujocoTask::fits), else null with
 // *error. constructionError is what the constructor reported; taken by reference, so it is read
@@ -43,6 +60,9 @@ std::unique_ptr<T> acceptTask(std::unique_ptr<T> task, const std::string& constr
 class MujocoTask : public Task {
  public:
   const TaskSpec& spec() const override { return spec_; }
+  const MujocoSpec& mujocoSpec() const { return spec_; }
+  // engine mujoco, nq, nv, nu, timestep, frame_skip.
+  std::vector<std::pair<std::string, std::string>> details() const override;
   void reset(Rng& rng, double* obs) override;
   bool step(const double* action, int actDim, double* obs, StepResult* result,
             std::string* error) override;
@@ -64,8 +84,8 @@ class MujocoTask : public Task {
 
  protected:
   // Takes the model; checks nq/nv/nu against spec (fills *error and leaves ok() false if they
-  // differ) and derives timestep and dt from the model.
-  MujocoTask(TaskSpec spec, MjModelPtr model, std::string* error);
+  // differ) and derives actDim, timestep and dt from the model.
+  MujocoTask(MujocoSpec spec, MjModelPtr model, std::string* error);
 
   bool ok() const { return ok_; }
 
@@ -81,14 +101,15 @@ class MujocoTask : public Task {
   virtual double stepAnchor() const { return 0.0; }
   virtual void restoreStepAnchor(double /*value*/) {}
 
-  // Fills reward, terms and terminated after the steps; ctrl holds the scaled action.
+  // Fills the reward terms (in the order of spec().rewardTerms) and terminated after the steps;
+  // ctrl holds the scaled action. The reward is the terms' sum.
   virtual void evaluate(const double* ctrl, StepResult* result) = 0;
 
   // Index of the body whose pose rootPose reports (default: body 1, the first non-world body).
   int rootBody_ = 1;
 
  private:
-  TaskSpec spec_;
+  MujocoSpec spec_;
   MjModelPtr model_;
   MjDataPtr data_;
   bool ok_ = false;

@@ -1,10 +1,13 @@
 // The task interface: what the trainer, the simulator node and the tools need from a simulated
-// environment. Observations and actions are plain double arrays of the sizes in TaskSpec; actions
-// are in [-1, 1] and each task scales them to its actuator range.
+// environment, whatever engine steps it. Observations and actions are plain double arrays of the
+// sizes in TaskSpec; actions are in [-1, 1] and each task scales them to its actuators. Tasks are
+// made by name through the registry (sim/task_registry.h); docs/simulators.md shows how to add one.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "e2dc/util/rng.h"
@@ -12,33 +15,30 @@
 namespace e2dc {
 namespace sim {
 
+// The most reward terms a task may report (StepResult::terms is a fixed array, so a step
+// allocates nothing).
+constexpr int kMaxRewardTerms = 8;
+
+// What every task has, whatever its engine. Engine-specific facts (a MuJoCo task's nq, nv, nu,
+// timestep and frame skip) belong to the task's own class and reach tools through details().
 struct TaskSpec {
   std::string name;     // registry name, e.g. "cartpole", "halfcheetah"
-  int nq = 0;           // MuJoCo position coordinates
-  int nv = 0;           // MuJoCo velocity coordinates
-  int nu = 0;           // actuators
   int obsDim = 0;       // observation length
-  int actDim = 0;       // action length (== nu)
-  double timestep = 0;  // MuJoCo timestep (s)
-  int frameSkip = 1;    // mj_step calls per env step
-  double dt = 0;        // timestep * frameSkip (s)
-  int maxSteps = 1000;  // time limit: a truncation, not a termination
-};
-
-// The reward split into the terms users want to see; `reward` in StepResult is their sum.
-struct RewardTerms {
-  double forward = 0;  // forward-progress term (or the standup term)
-  double control = 0;  // minus the control cost (<= 0)
-  double healthy = 0;  // healthy / alive bonus
-  double contact = 0;  // minus the contact cost (<= 0)
+  int actDim = 0;       // action length
+  double dt = 0;        // control period: simulated seconds per step (> 0)
+  int maxSteps = 1000;  // time limit in steps: reaching it is a truncation, not a termination
+  // The names of the reward's terms, in the order of StepResult::terms (at most kMaxRewardTerms),
+  // chosen by the task: e.g. forward, control, healthy, contact for the MuJoCo locomotion tasks.
+  std::vector<std::string> rewardTerms;
 };
 
 struct StepResult {
-  double reward = 0;
-  RewardTerms terms;
+  double reward = 0;  // the sum of the terms
+  // The reward split into the task's terms: terms[i] is spec().rewardTerms[i]; the rest are 0.
+  std::array<double, kMaxRewardTerms> terms{};
   bool terminated = false;  // a true termination (unhealthy, fallen, diverged): no bootstrap
   bool truncated = false;   // the time limit cut the episode: still bootstraps
-  bool diverged = false;    // the simulation went non-finite or MuJoCo warned; also terminated
+  bool diverged = false;    // the simulation went non-finite or the engine warned; also terminated
   std::string warning;      // why it diverged, when it did
 };
 
@@ -52,9 +52,10 @@ class Task {
   // writes the first observation into obs (spec().obsDim values).
   virtual void reset(Rng& rng, double* obs) = 0;
 
-  // Applies one action (actDim values in [-1, 1]; values outside are clipped) for frameSkip
-  // MuJoCo steps and writes the next observation into obs. Returns false and fills *error, without
-  // touching the simulation, when the action has the wrong size or a non-finite value.
+  // Applies one action (actDim values in [-1, 1]; values outside are clipped) for one control
+  // period and writes the next observation into obs. Returns false and fills *error, without
+  // touching the simulation, when the action has the wrong size or a non-finite value
+  // (checkAction below). Sets truncated when the step reaches spec().maxSteps without terminating.
   virtual bool step(const double* action, int actDim, double* obs, StepResult* result,
                     std::string* error) = 0;
 
@@ -64,36 +65,32 @@ class Task {
   // Steps taken in the current episode.
   virtual int episodeStep() const = 0;
 
-  // The root body's pose in the world (position xyz, quaternion wxyz), for tf.
-  virtual void rootPose(double pos[3], double quat[4]) const = 0;
+  // The root body's pose in the world (position xyz, quaternion wxyz), for tf. A task without a
+  // body to show reports the origin and the identity.
+  virtual void rootPose(double pos[3], double quat[4]) const {
+    pos[0] = pos[1] = pos[2] = 0.0;
+    quat[0] = 1.0;
+    quat[1] = quat[2] = quat[3] = 0.0;
+  }
 
-  // The full simulation state (time, qpos, qvel, act, warm start, episode step) as a flat vector,
-  // so a checkpoint can resume an episode bit for bit. setState refuses a vector of the wrong size.
+  // The full simulation state (engine state, episode step, anything the next step reads) as a
+  // flat vector, so that a checkpoint resumes an episode bit for bit. setState refuses a vector of
+  // the wrong size or with a non-finite value, naming the task, and then changes nothing.
   virtual std::vector<double> getState() const = 0;
   virtual bool setState(const std::vector<double>& state, std::string* error) = 0;
+
+  // Engine-specific facts as (key, value) lines for e2dc_task_info, e.g. ("engine", "mujoco"),
+  // ("nq", "6"). Empty by default.
+  virtual std::vector<std::pair<std::string, std::string>> details() const { return {}; }
 };
 
-// Creates a task by name (see taskNames()). modelPath overrides the task's own MJCF file with
-// another one that has the same joints and actuators; empty uses models/<name>.xml. Returns null
-// and fills *error when the name is unknown or the model cannot be loaded or does not fit.
-std::unique_ptr<Task> makeTask(const std::string& name, const std::string& modelPath,
-                               std::string* error);
+// The check every task makes before it steps: actDim is spec.actDim and every value is finite.
+// Returns false and fills *error ("action has 3 values, task 'hopper' takes 2", "action[1] is nan
+// (not finite)") otherwise.
+bool checkAction(const TaskSpec& spec, const double* action, int actDim, std::string* error);
 
-// The MJCF file a task uses when no model is given (empty for an unknown name).
-std::string defaultModelPath(const std::string& name);
-
-// Observation and action sizes of a known task with its own model, without loading it. False
-// for an unknown name.
-bool taskDims(const std::string& name, int* obsDim, int* actDim);
-
-// The names makeTask knows, in a stable order.
-std::vector<std::string> taskNames();
-
-// The directory the MJCF models are read from: $E2DC_MODEL_DIR if set; else share/e2dc/models
-// beside the lib/ folder the core was loaded from (found at run time: the install space's models,
-// or the devel space's link to the source tree's); else the source tree's models/ (a build
-// without catkin).
-std::string modelDirectory();
+// The index of the reward term called name in spec.rewardTerms, or -1.
+int rewardTermIndex(const TaskSpec& spec, const std::string& name);
 
 }  // namespace sim
 }  // namespace e2dc

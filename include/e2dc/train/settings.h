@@ -8,10 +8,12 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "e2dc/rl/config.h"
+#include "e2dc/sim/task.h"
 
 namespace e2dc {
 namespace train {
@@ -25,8 +27,9 @@ enum Program : unsigned {
 };
 
 struct TaskSettings {
-  std::string task = "cartpole";  // core task (sim::taskNames())
+  std::string task = "cartpole";  // a registered task (sim::taskNames())
   std::string model;              // MJCF override; empty: the task's own
+  std::string library;            // ':'-separated shared libraries that register more tasks
   int obsDim = 0, actDim = 0;     // 0: the task's; both set: a simulator outside the core
 };
 
@@ -182,6 +185,10 @@ class SettingsBuilder {
   unsigned programs_;
   std::vector<Pending> pending_;
 };
+
+// The task the settings name: loads task.library (sim::loadTaskLibraries), then
+// sim::makeTask(task.task, task.model). Null with *error saying which step failed.
+std::unique_ptr<sim::Task> makeTask(const TaskSettings& task, std::string* error);
 
 // Settings from key/value text pairs, as if given as flags in that order (tests and tools).
 bool settingsFrom(const std::vector<std::pair<std::string, std::string>>& keyValues,

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "e2dc/rl/replay_buffer.h"
-#include "e2dc/sim/task.h"
+#include "e2dc/sim/task_registry.h"
 #include "e2dc/util/rng.h"
 
 namespace {
