@@ -2,7 +2,8 @@
      learner; or, with selection:=cvar|mean|ucb, the best of L policy samples by that rule (a
      risk-averse deployment: selection:=cvar risk_level:=0.1). Each agent logs every episode's return.
      roslaunch e2dc eval.launch checkpoint:=/path/learner.ckpt [task:=cartpole] [variant:=e2dc]
-         [seed:=0] [actors:=1] [sim:=mujoco|python] [mode:=lockstep|realtime]
+         [seed:=0] [actors:=1] [sim:=mujoco|python|external] [obs_dim:=N act_dim:=M]
+         [task_config:=/path/task.yaml] [mode:=lockstep|realtime]
          [selection:=cvar] [risk_level:=0.25]
      The agent reads <checkpoint>.weights (written beside every learner checkpoint), or the whole
      checkpoint when there is none. -->
@@ -13,7 +14,11 @@
   <arg name="seed" default="0"/>
   <arg name="actors" default="1"/>
   <arg name="first_actor" default="0"/>
-  <arg name="sim" default="mujoco"/>
+  <arg name="sim" default="mujoco"/>           <!-- mujoco, python or external (train.launch) -->
+  <arg name="obs_dim" default=""/>             <!-- an external simulator's sizes -->
+  <arg name="act_dim" default=""/>
+  <arg name="task_config" default="$(eval '' if sim == 'external' else
+      find('e2dc') + '/config/tasks/' + task + '.yaml')"/>  <!-- as train.launch's -->
   <arg name="mode" default="lockstep"/>
   <arg name="overrides" default=""/>
   <arg name="output" default="screen"/>
@@ -30,9 +35,12 @@
     <arg name="index" value="$(arg first_actor)"/>
     <arg name="count" value="$(arg actors)"/>
     <arg name="task" value="$(arg task)"/>
+    <arg name="task_config" value="$(arg task_config)"/>
     <arg name="variant" value="$(arg variant)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="sim" value="$(arg sim)"/>
+    <arg name="obs_dim" value="$(arg obs_dim)"/>
+    <arg name="act_dim" value="$(arg act_dim)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="agent_mode" value="eval"/>
     <arg name="checkpoint" value="$(arg checkpoint)"/>

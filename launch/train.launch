@@ -1,6 +1,7 @@
 <!-- Train E2DC with ROS: `actors` simulator + agent pairs (namespaces actor_<i>) feeding one learner.
      roslaunch e2dc train.launch [task:=cartpole] [variant:=e2dc] [seed:=0] [actors:=1]
-         [sim:=mujoco|python] [mode:=lockstep|realtime] [checkpoint:=/path/learner.ckpt]
+         [sim:=mujoco|python|external] [obs_dim:=N act_dim:=M] [task_config:=/path/task.yaml]
+         [mode:=lockstep|realtime] [checkpoint:=/path/learner.ckpt]
          [resume:=false] [learner:=true] [first_actor:=0] [overrides:=/path/extra.yaml]
      Actors on another machine (same ROS_MASTER_URI): there run
          roslaunch e2dc train.launch learner:=false first_actor:=4 actors:=4 ...
@@ -11,7 +12,16 @@
   <arg name="seed" default="0"/>               <!-- networks (shared); simulators use seed*1000+i -->
   <arg name="actors" default="1"/>             <!-- simulator + agent pairs started here -->
   <arg name="first_actor" default="0"/>        <!-- index of the first of them (namespaces) -->
-  <arg name="sim" default="mujoco"/>           <!-- mujoco: sim_node; python: cartpole_sim.py -->
+  <!-- mujoco: sim_node (any registered task); python: cartpole_sim.py; external: none, your own
+       simulator publishes on actor_<i>/observation (docs/simulators.md): give obs_dim and
+       act_dim, and your task's settings with task_config (none by default) -->
+  <arg name="sim" default="mujoco"/>
+  <arg name="obs_dim" default=""/>             <!-- an external simulator's observation size -->
+  <arg name="act_dim" default=""/>             <!-- and action size -->
+  <!-- The task's settings file, loaded after the variant's: config/tasks/<task>.yaml, none for an
+       external simulator; another file for a task of another package (docs/simulators.md). -->
+  <arg name="task_config" default="$(eval '' if sim == 'external' else
+      find('e2dc') + '/config/tasks/' + task + '.yaml')"/>
   <arg name="mode" default="lockstep"/>        <!-- simulator mode: lockstep or realtime -->
   <arg name="learner" default="true"/>         <!-- start the learner here -->
   <arg name="checkpoint" default=""/>          <!-- learner checkpoint path ('' = none) -->
@@ -31,9 +41,11 @@
   <node if="$(arg learner)" name="learner" pkg="e2dc" type="learner_node" output="$(arg output)"
         required="true" launch-prefix="nice -n 10">
     <rosparam command="load" file="$(find e2dc)/config/variants/$(arg variant).yaml"/>
-    <rosparam command="load" file="$(find e2dc)/config/tasks/$(arg task).yaml"/>
+    <rosparam if="$(eval task_config != '')" command="load" file="$(arg task_config)"/>
     <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
     <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
+    <param if="$(eval obs_dim != '')" name="obs_dim" value="$(arg obs_dim)"/>
+    <param if="$(eval act_dim != '')" name="act_dim" value="$(arg act_dim)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="checkpoint" value="$(arg checkpoint)"/>
     <param name="resume" value="$(arg resume)"/>
@@ -45,9 +57,12 @@
     <arg name="index" value="$(arg first_actor)"/>
     <arg name="count" value="$(arg actors)"/>
     <arg name="task" value="$(arg task)"/>
+    <arg name="task_config" value="$(arg task_config)"/>
     <arg name="variant" value="$(arg variant)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="sim" value="$(arg sim)"/>
+    <arg name="obs_dim" value="$(arg obs_dim)"/>
+    <arg name="act_dim" value="$(arg act_dim)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="agent_mode" value="train"/>
     <arg name="checkpoint" value=""/>

@@ -3,6 +3,7 @@
   <arg name="index"/>
   <arg name="count" default="1"/>
   <arg name="task"/>
+  <arg name="task_config" default=""/>  <!-- the task's settings file ('' = none) -->
   <arg name="variant"/>
   <arg name="seed"/>
   <arg name="sim"/>
@@ -14,11 +15,13 @@
   <arg name="key_file"/>
   <arg name="selection" default=""/>   <!-- eval: pick among L samples by ucb | mean | cvar -->
   <arg name="risk_level" default=""/>
+  <arg name="obs_dim" default=""/>     <!-- a simulator outside the core: its sizes -->
+  <arg name="act_dim" default=""/>
 
   <group ns="actor_$(arg index)">
     <node if="$(eval sim == 'mujoco')" name="sim" pkg="e2dc" type="sim_node"
           output="$(arg output)" respawn="true" respawn_delay="1">
-      <rosparam command="load" file="$(find e2dc)/config/tasks/$(arg task).yaml"/>
+      <rosparam if="$(eval task_config != '')" command="load" file="$(arg task_config)"/>
       <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
       <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
       <param name="sim_mode" value="$(arg mode)"/>
@@ -33,9 +36,11 @@
     </node>
     <node name="agent" pkg="e2dc" type="agent_node" output="$(arg output)" respawn="true" respawn_delay="1">
       <rosparam command="load" file="$(find e2dc)/config/variants/$(arg variant).yaml"/>
-      <rosparam command="load" file="$(find e2dc)/config/tasks/$(arg task).yaml"/>
+      <rosparam if="$(eval task_config != '')" command="load" file="$(arg task_config)"/>
       <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
       <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
+      <param if="$(eval obs_dim != '')" name="obs_dim" value="$(arg obs_dim)"/>
+      <param if="$(eval act_dim != '')" name="act_dim" value="$(arg act_dim)"/>
       <param name="seed" value="$(arg seed)"/>
       <param name="actor_index" value="$(arg index)"/>
       <param name="agent_mode" value="$(arg agent_mode)"/>

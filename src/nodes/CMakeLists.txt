@@ -30,9 +30,13 @@ endforeach()
 # The Python tools run from the source tree with rosrun (they are executable); installed too.
 install(PROGRAMS
   ${PROJECT_SOURCE_DIR}/scripts/cartpole_sim.py
+  ${PROJECT_SOURCE_DIR}/scripts/point_mass_sim.py
   ${PROJECT_SOURCE_DIR}/scripts/plot_quantiles.py
   ${PROJECT_SOURCE_DIR}/scripts/quantile_image_node.py
   ${PROJECT_SOURCE_DIR}/scripts/plot_curves.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The module the Python simulators import, beside them.
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/sim_contract.py
+        DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/launch ${PROJECT_SOURCE_DIR}/config
         DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
