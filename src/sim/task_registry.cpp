@@ -3,6 +3,7 @@
 #include "e2dc/sim/task_registry.h"
 
 #include <dlfcn.h>
+#include <link.h>
 
 #include <cmath>
 #include <cstdio>
@@ -150,28 +151,33 @@ bool loadTaskLibraries(const std::string& paths, std::string* error) {
       if (error) *error = "task library '" + path + "': " + why;
       return false;
     };
-    std::error_code ec;
-    const fs::path canonical = fs::canonical(path, ec);
-    if (ec) return fail(ec.message());
+    // A path is taken by its canonical name; a bare file name is found as dlopen finds one
+    // (LD_LIBRARY_PATH, which a sourced catkin workspace sets, then the system's folders).
+    std::string target = path;
+    if (path.find('/') != std::string::npos) {
+      std::error_code ec;
+      target = fs::canonical(path, ec).string();
+      if (ec) return fail(ec.message());
+    }
     std::lock_guard<std::mutex> loading(loadMutex());
     Registry& r = registry();
     {
       std::lock_guard<std::mutex> lock(r.mutex);
-      if (r.libraries.count(canonical.string())) continue;
+      if (r.libraries.count(target)) continue;
     }
     // A library the program already holds (linked in, or opened by someone else) has run its
     // registrars: opening it again registers nothing and is no error.
-    if (void* held = dlopen(canonical.c_str(), RTLD_NOW | RTLD_NOLOAD)) {
+    if (void* held = dlopen(target.c_str(), RTLD_NOW | RTLD_NOLOAD)) {
       dlclose(held);
       std::lock_guard<std::mutex> lock(r.mutex);
-      r.libraries.insert(canonical.string());
+      r.libraries.insert(target);
       continue;
     }
     LibraryLoad load;
-    load.path = canonical.string();
+    load.path = target;
     currentLoad = &load;
     // Never closed: the registered factories and the tasks they make live in it.
-    void* handle = dlopen(canonical.c_str(), RTLD_NOW | RTLD_LOCAL);
+    void* handle = dlopen(target.c_str(), RTLD_NOW | RTLD_LOCAL);
     currentLoad = nullptr;
     if (!handle) {
       const char* why = dlerror();
@@ -179,7 +185,14 @@ bool loadTaskLibraries(const std::string& paths, std::string* error) {
     }
     {
       std::lock_guard<std::mutex> lock(r.mutex);
-      r.libraries.insert(canonical.string());
+      r.libraries.insert(target);
+      // The tasks of a library found by its bare name name the file it was found as.
+      struct link_map* map = nullptr;
+      if (target.find('/') == std::string::npos && dlinfo(handle, RTLD_DI_LINKMAP, &map) == 0 &&
+          map && map->l_name && *map->l_name) {
+        for (Registered& e : r.tasks)
+          if (e.origin == target) e.origin = map->l_name;
+      }
     }
     if (!load.refusals.empty()) return fail(load.refusals.front());
     if (load.registered == 0)

@@ -1,5 +1,6 @@
 # rostests of what crosses ROS: the whole stack, a swapped-in simulator, an external simulator of
-# sizes the core does not know (sim:=external), two actors, bad input, a
+# sizes the core does not know (sim:=external), a task of another package's library, two actors,
+# bad input, a
 # learner relaunched from its checkpoint and its exit status when a checkpoint cannot be kept,
 # /diagnostics and the agent's dynamic_reconfigure knobs, and the security and crash checks.
 # Headless; each has a time limit in its .test file.
@@ -11,3 +12,5 @@ foreach(t stack stack_python two_actors bad_input resume checkpoint_failure quan
     add_rostest(${t}.test DEPENDENCIES ${E2DC_ROSTEST_DEPS})
   endif()
 endforeach()
+# The nodes on a task library's task: the downstream example's, built with the unit tests.
+add_rostest(library_task.test DEPENDENCIES ${E2DC_ROSTEST_DEPS} e2dc_test_downstream_tasks)

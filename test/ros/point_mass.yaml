@@ -11,7 +11,4 @@ target_actions: 4
 ucb_candidates: 4
 ucb_lambda: 1           # the variant's 50 suits returns of O(1000s)
 warmup_steps: 300       # about three random episodes before the policy acts
-push_every: 50
-stats_period: 0.25
-resend_period: 0.5
 threads: 1              # tiny products gain nothing from a second thread; the agents need the other core

@@ -216,6 +216,11 @@ TEST(TaskRegistry, RefusesLibrariesThatCannotRegisterNamingThem) {
   std::string error;
   EXPECT_FALSE(loadTaskLibraries("/nonexistent/libtasks.so", &error));
   EXPECT_TRUE(contains(error, "task library '/nonexistent/libtasks.so'")) << error;
+  // A bare file name is looked for as dlopen looks (LD_LIBRARY_PATH, the system's folders).
+  EXPECT_FALSE(loadTaskLibraries("libe2dc_no_such_tasks.so", &error));
+  EXPECT_TRUE(contains(error, "task library 'libe2dc_no_such_tasks.so'") &&
+              contains(error, "cannot open shared object file"))
+      << error;
 
   const std::string text = ::testing::TempDir() + "/e2dc_registry_test_not_a_library.so";
   std::ofstream(text) << "not an ELF file\n";

@@ -51,9 +51,11 @@ class TaskRegistrar {
   TaskRegistrar(TaskInfo info, TaskFactory make);
 };
 
-// Loads shared libraries that register tasks, given as a ':'-separated list of paths (empty: none).
-// A library already loaded is not loaded again. Fails, naming the library, when it cannot be
-// loaded (dlopen's message), registers no task, or one of its registrations was refused.
+// Loads shared libraries that register tasks, given as a ':'-separated list (empty: none) of paths
+// or of bare file names, which are found as dlopen finds them (LD_LIBRARY_PATH: a sourced catkin
+// workspace's lib/ folders, then the system's). A library already loaded is not loaded again.
+// Fails, naming the library, when it cannot be loaded (dlopen's message), registers no task, or
+// one of its registrations was refused.
 bool loadTaskLibraries(const std::string& paths, std::string* error);
 
 // Every registered task, the core's first, then each library's in the order they were loaded.
