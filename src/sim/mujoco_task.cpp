@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "e2dc/sim/action_check.h"
+
 namespace e2dc {
 namespace sim {
 
@@ -72,23 +74,7 @@ static int warningCount(const mjData* d) {
 
 bool MujocoTask::step(const double* action, int actDim, double* obs, StepResult* result,
                       std::string* error) {
-  if (actDim != spec_.actDim) {
-    if (error) {
-      *error = "action has " + std::to_string(actDim) + " values, task '" + spec_.name +
-               "' takes " + std::to_string(spec_.actDim);
-    }
-    return false;
-  }
-  for (int i = 0; i < actDim; ++i) {
-    if (!std::isfinite(action[i])) {
-      if (error) {
-        std::ostringstream s;
-        s << "action[" << i << "] is " << action[i] << " (not finite)";
-        *error = s.str();
-      }
-      return false;
-    }
-  }
+  if (!checkAction(spec_, action, actDim, error)) return false;
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   for (int i = 0; i < spec_.nu; ++i) {
