@@ -24,6 +24,9 @@ find_package(mujoco REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)  # libcrypto: HMAC-SHA256 and random bytes (util/hmac.h)
+# Box2D 2.4 (Debian's libbox2d-dev ships its CMake config): the bipedal walker tasks. Private to
+# the core: no public header includes it.
+find_package(box2d 2.4 REQUIRED)
 # oneDNN (Debian's libdnnl-dev, OpenMP runtime): the float learner's matrix products. Found by
 # header and library: Debian's dnnl CMake config insists on OpenCL headers the CPU build never uses.
 find_path(E2DC_DNNL_INCLUDE oneapi/dnnl/dnnl.hpp REQUIRED)
@@ -63,14 +66,14 @@ else()
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# The ROS-free core: Eigen, MuJoCo and oneDNN only. No catkin include directory reaches it.
+# The ROS-free core: Eigen, MuJoCo, Box2D and oneDNN only. No catkin include directory reaches it.
 file(GLOB E2DC_CORE_SOURCES CONFIGURE_DEPENDS
      src/util/*.cpp src/nn/*.cpp src/rl/*.cpp src/sim/*.cpp src/train/*.cpp)
 add_library(e2dc_core ${E2DC_CORE_SOURCES})
 target_include_directories(e2dc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(e2dc_core SYSTEM PRIVATE ${E2DC_DNNL_INCLUDE})
 target_link_libraries(e2dc_core PUBLIC Eigen3::Eigen mujoco::mujoco OpenMP::OpenMP_CXX Threads::Threads
-                      PRIVATE ${E2DC_DNNL_LIBRARY} ${CMAKE_DL_LIBS} OpenSSL::Crypto)
+                      PRIVATE ${E2DC_DNNL_LIBRARY} ${CMAKE_DL_LIBS} OpenSSL::Crypto box2d::box2d)
 target_compile_options(e2dc_core PUBLIC ${E2DC_OPT_FLAGS} -Wall -Wextra -Wno-maybe-uninitialized)
 # E2DC_MODEL_DIR: the source tree's models, where no share/e2dc/models is found beside the library.
 target_compile_definitions(e2dc_core PUBLIC

@@ -23,6 +23,7 @@
   <depend>eigen</depend>
   <depend>mujoco</depend>
   <depend>libdnnl-dev</depend>  <!-- oneDNN, the Debian package (scripts/install_deps.sh) -->
+  <depend>libbox2d-dev</depend>  <!-- Box2D 2.4, the Debian package: the bipedal walker tasks -->
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>

@@ -7,7 +7,7 @@ pkgs=(
   ros-core-dev catkin rosbash python3-rostest librostest-dev
   libtf2-dev libtf2-ros-dev python3-tf2-ros libtf2-geometry-msgs-dev
   ros-message-generation ros-message-runtime ros-std-msgs ros-geometry-msgs
-  libmujoco-dev libqhull-dev libgl-dev libeigen3-dev libdnnl-dev
+  libmujoco-dev libqhull-dev libgl-dev libeigen3-dev libdnnl-dev libbox2d-dev
   libgtest-dev libbenchmark-dev
   python3-rospy python3-rosnode python3-numpy python3-matplotlib python3-yaml
   libssl-dev clang libfuzzer-14-dev libclang-rt-14-dev

@@ -1,5 +1,5 @@
-// The registry of tasks by name. Each entry loads its MJCF (the task's own, or a user's) and
-// builds the task's logic on it.
+// The registry of tasks by name. A MuJoCo entry loads its MJCF (the task's own, or a user's) and
+// builds the task's logic on it; an entry of another engine builds its task without a model file.
 #include <dlfcn.h>
 
 #include <cstdlib>
@@ -8,6 +8,7 @@
 #include <map>
 
 #include "e2dc/sim/ant_task.h"
+#include "e2dc/sim/bipedal_walker_task.h"
 #include "e2dc/sim/cartpole_task.h"
 #include "e2dc/sim/halfcheetah_task.h"
 #include "e2dc/sim/hopper_task.h"
@@ -22,12 +23,15 @@ namespace sim {
 namespace {
 
 using Factory = std::function<std::unique_ptr<Task>(MjModelPtr, std::string*)>;
+// A task that reads no model file (another engine's).
+using ModelFreeFactory = std::function<std::unique_ptr<Task>()>;
 
 struct Entry {
   const char* name;
-  const char* modelFile;
-  int obsDim, actDim;  // of the task's own model (task_registry_test checks them against it)
+  const char* modelFile;  // null for a task without a model file (then makeFree builds it)
+  int obsDim, actDim;     // of the task's own model (task_registry_test checks them against it)
   Factory make;
+  ModelFreeFactory makeFree = nullptr;
 };
 
 template <class T>
@@ -43,6 +47,12 @@ Factory antFactory(bool contactForces) {
   };
 }
 
+ModelFreeFactory bipedalFactory(bool hardcore) {
+  return [hardcore]() -> std::unique_ptr<Task> {
+    return std::make_unique<BipedalWalkerTask>(hardcore);
+  };
+}
+
 const std::vector<Entry>& registry() {
   static const std::vector<Entry> entries = {
       {"cartpole", "cartpole.xml", 4, 1, factory<CartPoleTask>()},
@@ -55,6 +65,9 @@ const std::vector<Entry>& registry() {
       {"humanoid", "humanoid.xml", 376, 17, factory<HumanoidTask>()},
       {"humanoidstandup", "humanoidstandup.xml", 376, 17, factory<HumanoidStandupTask>()},
       {"swimmer", "swimmer.xml", 8, 2, factory<SwimmerTask>()},
+      // Box2D (Gymnasium's BipedalWalker-v3 and its hardcore terrain).
+      {"bipedal_walker", nullptr, 24, 4, nullptr, bipedalFactory(false)},
+      {"bipedal_walker_hardcore", nullptr, 24, 4, nullptr, bipedalFactory(true)},
   };
   return entries;
 }
@@ -91,7 +104,7 @@ std::string modelDirectory() {
 
 std::string defaultModelPath(const std::string& name) {
   for (const auto& e : registry())
-    if (name == e.name) return modelDirectory() + "/" + e.modelFile;
+    if (name == e.name) return e.modelFile ? modelDirectory() + "/" + e.modelFile : "";
   return "";
 }
 
@@ -105,6 +118,13 @@ std::unique_ptr<Task> makeTask(const std::string& name, const std::string& model
                                std::string* error) {
   for (const auto& e : registry()) {
     if (name != e.name) continue;
+    if (!e.modelFile) {
+      if (!modelPath.empty()) {
+        if (error) *error = "task '" + name + "' reads no model file (got '" + modelPath + "')";
+        return nullptr;
+      }
+      return e.makeFree();
+    }
     const std::string path = modelPath.empty() ? defaultModelPath(name) : modelPath;
     MjModelPtr model = loadModel(path, error);
     if (!model) return nullptr;

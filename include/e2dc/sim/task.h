@@ -75,11 +75,13 @@ class Task {
 
 // Creates a task by name (see taskNames()). modelPath overrides the task's own MJCF file with
 // another one that has the same joints and actuators; empty uses models/<name>.xml. Returns null
-// and fills *error when the name is unknown or the model cannot be loaded or does not fit.
+// and fills *error when the name is unknown or the model cannot be loaded or does not fit, or
+// when a modelPath is given to a task that reads no model file (the Box2D tasks).
 std::unique_ptr<Task> makeTask(const std::string& name, const std::string& modelPath,
                                std::string* error);
 
-// The MJCF file a task uses when no model is given (empty for an unknown name).
+// The MJCF file a task uses when no model is given (empty for an unknown name or a task that
+// reads no model file).
 std::string defaultModelPath(const std::string& name);
 
 // Observation and action sizes of a known task with its own model, without loading it. False

@@ -1,0 +1,376 @@
+#include "e2dc/sim/bipedal_walker_task.h"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "e2dc/sim/action_check.h"
+
+namespace e2dc {
+namespace sim {
+
+namespace {
+
+using namespace bipedal;
+
+// Gymnasium's body geometry (pixels / SCALE) and collision filter: the walker's fixtures are
+// category 0x20 and collide only with category 1, the ground.
+constexpr double kHullPoly[5][2] = {{-30, +9}, {+6, +9}, {+34, +1}, {+34, -8}, {-30, -8}};
+constexpr double kLegDown = -8 / kScale;
+constexpr double kLegW = 8 / kScale, kLegH = 34 / kScale;
+constexpr uint16 kGroundCategory = 0x0001, kWalkerCategory = 0x0020;
+constexpr double kViewportW = 600, kViewportH = 400;
+constexpr double kHipLimits[2] = {-0.8, 1.1}, kKneeLimits[2] = {-1.6, -0.1};
+constexpr double kStateTag = 1651076197;  // "bipe": getState's first value
+constexpr size_t kStateHeader = 5;        // tag, hardcore, seed high, seed low, steps
+
+b2Vec2 vec(double x, double y) {
+  return b2Vec2(static_cast<float>(x), static_cast<float>(y));
+}
+
+b2FixtureDef walkerFixture(const b2Shape* shape, float density, float friction) {
+  b2FixtureDef fd;
+  fd.shape = shape;
+  fd.density = density;
+  fd.friction = friction;
+  fd.restitution = 0.0f;
+  fd.filter.categoryBits = kWalkerCategory;
+  fd.filter.maskBits = kGroundCategory;
+  return fd;
+}
+
+b2FixtureDef groundFixture(const b2Shape* shape) {
+  b2FixtureDef fd;
+  fd.shape = shape;
+  fd.friction = static_cast<float>(kFriction);
+  fd.filter.categoryBits = kGroundCategory;
+  return fd;
+}
+
+// The closest hit on a ground fixture (Gymnasium's LidarCallback): walker fixtures are skipped.
+class ClosestGroundHit : public b2RayCastCallback {
+ public:
+  float fraction = 1.0f;
+  float ReportFixture(b2Fixture* fixture, const b2Vec2& /*point*/, const b2Vec2& /*normal*/,
+                      float f) override {
+    if ((fixture->GetFilterData().categoryBits & kGroundCategory) == 0) return -1.0f;
+    fraction = f;
+    return f;
+  }
+};
+
+double motorSpeed(int joint) {
+  return joint % 2 == 0 ? BipedalWalkerTask::kSpeedHip : BipedalWalkerTask::kSpeedKnee;
+}
+
+double sign(double v) {
+  return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0);
+}
+
+}  // namespace
+
+// One episode's world. Its contact listener is Gymnasium's ContactDetector: the hull touching
+// anything (only the ground can touch it) ends the episode; a lower leg's contact flag is set when
+// one of its contacts begins and cleared when one ends.
+struct BipedalWalkerTask::Episode : public b2ContactListener {
+  BipedalTerrain terrain;
+  std::unique_ptr<b2World> world;
+  b2Body* hull = nullptr;
+  b2Body* legs[4] = {};             // upper 1, lower 1, upper 2, lower 2
+  b2RevoluteJoint* joints[4] = {};  // hip 1, knee 1, hip 2, knee 2
+  bool gameOver = false;
+  bool groundContact[2] = {false, false};  // lower legs 1 and 2
+  double prevShaping = 0.0;
+
+  void BeginContact(b2Contact* c) override { touch(c, true); }
+  void EndContact(b2Contact* c) override { touch(c, false); }
+
+  void touch(b2Contact* c, bool begins) {
+    const b2Body* a = c->GetFixtureA()->GetBody();
+    const b2Body* b = c->GetFixtureB()->GetBody();
+    if (begins && (a == hull || b == hull)) gameOver = true;
+    for (int leg = 0; leg < 2; ++leg) {
+      const b2Body* lower = legs[2 * leg + 1];
+      if (a == lower || b == lower) groundContact[leg] = begins;
+    }
+  }
+};
+
+BipedalWalkerTask::BipedalWalkerTask(bool hardcore) : hardcore_(hardcore) {
+  spec_.name = hardcore ? "bipedal_walker_hardcore" : "bipedal_walker";
+  spec_.obsDim = 24;
+  spec_.actDim = kActDim;
+  spec_.timestep = 1.0 / kFps;  // one Box2D step per env step
+  spec_.frameSkip = 1;
+  spec_.dt = 1.0 / kFps;
+  spec_.maxSteps = hardcore ? 2000 : 1600;
+  buildEpisode(0);
+}
+
+BipedalWalkerTask::~BipedalWalkerTask() = default;
+
+const BipedalTerrain& BipedalWalkerTask::terrain() const {
+  return episode_->terrain;
+}
+
+void BipedalWalkerTask::buildEpisode(uint64_t seed) {
+  seed_ = seed;
+  actions_.clear();
+  // A fresh world every episode: Box2D's broad phase keeps history (proxy ids, tree shape) that
+  // orders its contacts, so only a world built the same way from scratch replays the same bits.
+  auto ep = std::make_unique<Episode>();
+  Rng rng(seed);
+  ep->terrain = generateBipedalTerrain(hardcore_, rng);
+  ep->world = std::make_unique<b2World>(b2Vec2(0.0f, -10.0f));
+  b2World* w = ep->world.get();
+  w->SetContactListener(ep.get());
+
+  // The ground, in Gymnasium's order: obstacle polygons as the generator made them, then one
+  // static body per edge of the ground line.
+  b2BodyDef staticDef;
+  for (const TerrainPolygon& p : ep->terrain.polygons) {
+    b2Vec2 v[4];
+    for (int k = 0; k < 4; ++k) v[k] = vec(p.vertices[k][0], p.vertices[k][1]);
+    b2PolygonShape shape;
+    shape.Set(v, 4);
+    const b2FixtureDef fd = groundFixture(&shape);
+    w->CreateBody(&staticDef)->CreateFixture(&fd);
+  }
+  const auto& tx = ep->terrain.x;
+  const auto& ty = ep->terrain.y;
+  for (int i = 0; i + 1 < kTerrainLength; ++i) {
+    b2EdgeShape edge;
+    edge.SetTwoSided(vec(tx[i], ty[i]), vec(tx[i + 1], ty[i + 1]));
+    const b2FixtureDef fd = groundFixture(&edge);
+    w->CreateBody(&staticDef)->CreateFixture(&fd);
+  }
+
+  // The walker, standing above the start pad, and the reset push on its hull.
+  const double initX = kTerrainStep * kTerrainStartpad / 2;
+  const double initY = kTerrainHeight + 2 * kLegH;
+  b2Vec2 hullPoints[5];
+  for (int k = 0; k < 5; ++k)
+    hullPoints[k] = vec(kHullPoly[k][0] / kScale, kHullPoly[k][1] / kScale);
+  b2PolygonShape hullShape;
+  hullShape.Set(hullPoints, 5);
+  b2BodyDef hullDef;
+  hullDef.type = b2_dynamicBody;
+  hullDef.position = vec(initX, initY);
+  ep->hull = w->CreateBody(&hullDef);
+  const b2FixtureDef hullFd = walkerFixture(&hullShape, 5.0f, 0.1f);
+  ep->hull->CreateFixture(&hullFd);
+  ep->hull->ApplyForceToCenter(vec(rng.uniform(-kInitialRandom, kInitialRandom), 0.0), true);
+
+  b2PolygonShape upperShape, lowerShape;
+  upperShape.SetAsBox(static_cast<float>(kLegW / 2), static_cast<float>(kLegH / 2));
+  lowerShape.SetAsBox(static_cast<float>(0.8 * kLegW / 2), static_cast<float>(kLegH / 2));
+  const b2FixtureDef upperFd = walkerFixture(&upperShape, 1.0f, 0.2f);
+  const b2FixtureDef lowerFd = walkerFixture(&lowerShape, 1.0f, 0.2f);
+  for (int leg = 0; leg < 2; ++leg) {
+    const int side = leg == 0 ? -1 : +1;
+    b2BodyDef def;
+    def.type = b2_dynamicBody;
+    def.angle = static_cast<float>(side * 0.05);
+    def.position = vec(initX, initY - kLegH / 2 - kLegDown);
+    b2Body* upper = w->CreateBody(&def);
+    upper->CreateFixture(&upperFd);
+    // Joints as Gymnasium defines them: anchors given, reference angle 0 (so the knee starts
+    // outside its limit, which pulls it in during the reset step).
+    b2RevoluteJointDef hip;
+    hip.bodyA = ep->hull;
+    hip.bodyB = upper;
+    hip.localAnchorA = vec(0, kLegDown);
+    hip.localAnchorB = vec(0, kLegH / 2);
+    hip.enableMotor = true;
+    hip.enableLimit = true;
+    hip.maxMotorTorque = static_cast<float>(kMotorsTorque);
+    hip.motorSpeed = static_cast<float>(side);
+    hip.lowerAngle = static_cast<float>(kHipLimits[0]);
+    hip.upperAngle = static_cast<float>(kHipLimits[1]);
+    ep->legs[2 * leg] = upper;
+    ep->joints[2 * leg] = static_cast<b2RevoluteJoint*>(w->CreateJoint(&hip));
+
+    def.position = vec(initX, initY - kLegH * 3 / 2 - kLegDown);
+    b2Body* lower = w->CreateBody(&def);
+    lower->CreateFixture(&lowerFd);
+    b2RevoluteJointDef knee;
+    knee.bodyA = upper;
+    knee.bodyB = lower;
+    knee.localAnchorA = vec(0, -kLegH / 2);
+    knee.localAnchorB = vec(0, kLegH / 2);
+    knee.enableMotor = true;
+    knee.enableLimit = true;
+    knee.maxMotorTorque = static_cast<float>(kMotorsTorque);
+    knee.motorSpeed = 1.0f;
+    knee.lowerAngle = static_cast<float>(kKneeLimits[0]);
+    knee.upperAngle = static_cast<float>(kKneeLimits[1]);
+    ep->legs[2 * leg + 1] = lower;
+    ep->joints[2 * leg + 1] = static_cast<b2RevoluteJoint*>(w->CreateJoint(&knee));
+  }
+  episode_ = std::move(ep);
+
+  // Gymnasium's reset ends with a step of zero action: it settles the joints and sets the
+  // shaping the first reward is measured from.
+  const double zero[kActDim] = {0, 0, 0, 0};
+  RewardTerms terms;
+  bool fell = false, finished = false;
+  advance(zero, &terms, &fell, &finished);
+}
+
+void BipedalWalkerTask::advance(const double* action, RewardTerms* terms, bool* fell,
+                                bool* finished) {
+  Episode& ep = *episode_;
+  double control = 0.0;
+  for (int j = 0; j < kActDim; ++j) {
+    const double magnitude = std::clamp(std::fabs(action[j]), 0.0, 1.0);
+    ep.joints[j]->SetMotorSpeed(static_cast<float>(motorSpeed(j) * sign(action[j])));
+    ep.joints[j]->SetMaxMotorTorque(static_cast<float>(kMotorsTorque * magnitude));
+    control -= 0.00035 * kMotorsTorque * magnitude;
+  }
+  ep.world->Step(static_cast<float>(1.0 / kFps), kVelocityIterations, kPositionIterations);
+
+  const b2Vec2 pos = ep.hull->GetPosition();
+  const double shaping = 130 * static_cast<double>(pos.x) / kScale -
+                         5.0 * std::fabs(static_cast<double>(ep.hull->GetAngle()));
+  terms->forward = shaping - ep.prevShaping;
+  terms->control = control;
+  ep.prevShaping = shaping;
+  *fell = ep.gameOver || pos.x < 0;
+  *finished = pos.x > (kTerrainLength - kTerrainGrass) * kTerrainStep;
+}
+
+void BipedalWalkerTask::reset(Rng& rng, double* obs) {
+  buildEpisode(rng.nextU64());
+  observe(obs);
+}
+
+bool BipedalWalkerTask::step(const double* action, int actDim, double* obs, StepResult* result,
+                             std::string* error) {
+  if (!checkAction(spec_, action, actDim, error)) return false;
+  *result = StepResult();
+  bool fell = false, finished = false;
+  advance(action, &result->terms, &fell, &finished);
+  actions_.insert(actions_.end(), action, action + kActDim);
+  observe(obs);
+
+  bool finite = std::isfinite(result->terms.forward);
+  for (int i = 0; i < spec_.obsDim && finite; ++i) finite = std::isfinite(obs[i]);
+  if (!finite) {
+    // Nothing non-finite leaves the task: the episode ends as a failure and starts over.
+    *result = StepResult();
+    result->terminated = true;
+    result->diverged = true;
+    result->warning = "Box2D state became non-finite at step " + std::to_string(episodeStep());
+    buildEpisode(seed_);
+    observe(obs);
+    return true;
+  }
+  if (fell) {
+    result->terms = RewardTerms();
+    result->terms.healthy = kFallPenalty;
+  }
+  result->terminated = fell || finished;
+  result->reward =
+      result->terms.forward + result->terms.control + result->terms.healthy + result->terms.contact;
+  if (!result->terminated && episodeStep() >= spec_.maxSteps) result->truncated = true;
+  return true;
+}
+
+double BipedalWalkerTask::castRay(const double from[2], const double to[2]) const {
+  ClosestGroundHit hit;
+  episode_->world->RayCast(&hit, vec(from[0], from[1]), vec(to[0], to[1]));
+  return hit.fraction;
+}
+
+void BipedalWalkerTask::observe(double* obs) const {
+  const Episode& ep = *episode_;
+  const b2Vec2 pos = ep.hull->GetPosition();
+  const b2Vec2 vel = ep.hull->GetLinearVelocity();
+  obs[0] = ep.hull->GetAngle();
+  obs[1] = 2.0 * ep.hull->GetAngularVelocity() / kFps;
+  obs[2] = 0.3 * vel.x * (kViewportW / kScale) / kFps;
+  obs[3] = 0.3 * vel.y * (kViewportH / kScale) / kFps;
+  for (int leg = 0; leg < 2; ++leg) {
+    const b2RevoluteJoint* hip = ep.joints[2 * leg];
+    const b2RevoluteJoint* knee = ep.joints[2 * leg + 1];
+    double* o = obs + 4 + 5 * leg;
+    o[0] = hip->GetJointAngle();
+    o[1] = hip->GetJointSpeed() / kSpeedHip;
+    o[2] = knee->GetJointAngle() + 1.0;
+    o[3] = knee->GetJointSpeed() / kSpeedKnee;
+    o[4] = ep.groundContact[leg] ? 1.0 : 0.0;
+  }
+  for (int i = 0; i < kLidarRays; ++i) {
+    const double from[2] = {pos.x, pos.y};
+    const double to[2] = {pos.x + std::sin(1.5 * i / 10.0) * kLidarRange,
+                          pos.y - std::cos(1.5 * i / 10.0) * kLidarRange};
+    obs[14 + i] = castRay(from, to);
+  }
+}
+
+void BipedalWalkerTask::rootPose(double pos[3], double quat[4]) const {
+  const b2Vec2 p = episode_->hull->GetPosition();
+  const double angle = episode_->hull->GetAngle();
+  pos[0] = p.x;
+  pos[1] = 0.0;
+  pos[2] = p.y;
+  // Box2D's counter-clockwise angle in (x, y) is a rotation by -angle about the world's y axis
+  // once Box2D's y is the world's z.
+  quat[0] = std::cos(angle / 2);
+  quat[1] = 0.0;
+  quat[2] = -std::sin(angle / 2);
+  quat[3] = 0.0;
+}
+
+std::vector<double> BipedalWalkerTask::getState() const {
+  std::vector<double> s;
+  s.reserve(kStateHeader + actions_.size());
+  s.push_back(kStateTag);
+  s.push_back(hardcore_ ? 1.0 : 0.0);
+  s.push_back(static_cast<double>(seed_ >> 32));
+  s.push_back(static_cast<double>(seed_ & 0xffffffffULL));
+  s.push_back(static_cast<double>(episodeStep()));
+  s.insert(s.end(), actions_.begin(), actions_.end());
+  return s;
+}
+
+bool BipedalWalkerTask::setState(const std::vector<double>& s, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = "task state for '" + spec_.name + "': " + why;
+    return false;
+  };
+  auto isWord = [](double v) { return v >= 0 && v < 4294967296.0 && v == std::floor(v); };
+  if (s.size() < kStateHeader) {
+    return fail("has " + std::to_string(s.size()) + " values, needs at least " +
+                std::to_string(kStateHeader));
+  }
+  for (size_t i = 0; i < s.size(); ++i)
+    if (!std::isfinite(s[i])) return fail("value " + std::to_string(i) + " is not finite");
+  if (s[0] != kStateTag) return fail("is not a bipedal walker state (wrong first value)");
+  if (s[1] != 0.0 && s[1] != 1.0) return fail("value 1 (hardcore) is neither 0 nor 1");
+  if ((s[1] == 1.0) != hardcore_) {
+    return fail(std::string("is of ") +
+                (s[1] == 1.0 ? "bipedal_walker_hardcore" : "bipedal_walker"));
+  }
+  if (!isWord(s[2]) || !isWord(s[3])) return fail("the seed is not two 32-bit words");
+  if (!isWord(s[4])) return fail("the step count is not a non-negative integer");
+  const size_t steps = static_cast<size_t>(s[4]);
+  const size_t want = kStateHeader + kActDim * steps;
+  if (s.size() != want) {
+    return fail("has " + std::to_string(s.size()) + " values, its " + std::to_string(steps) +
+                " steps need " + std::to_string(want));
+  }
+  buildEpisode((static_cast<uint64_t>(s[2]) << 32) | static_cast<uint64_t>(s[3]));
+  RewardTerms terms;
+  bool fell = false, finished = false;
+  for (size_t k = 0; k < steps; ++k) {
+    const double* a = s.data() + kStateHeader + kActDim * k;
+    advance(a, &terms, &fell, &finished);
+    actions_.insert(actions_.end(), a, a + kActDim);
+  }
+  return true;
+}
+
+}  // namespace sim
+}  // namespace e2dc
