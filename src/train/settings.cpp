@@ -93,10 +93,12 @@ const std::vector<Entry>& table() {
       // --- the task
       textE("task", T | L | A | S,
             "core task: cartpole, halfcheetah, hopper, walker2d, ant, "
-            "ant_contact, humanoid, humanoidstandup, swimmer",
+            "ant_contact, humanoid, humanoidstandup, swimmer (MuJoCo); bipedal_walker, "
+            "bipedal_walker_hardcore (Box2D)",
             E2DC_STR(task.task)),
       textE("model", T | L | A | S,
-            "MJCF file replacing the task's own (same joints and actuators)", E2DC_STR(task.model)),
+            "MJCF file replacing a MuJoCo task's own (same joints and actuators)",
+            E2DC_STR(task.model)),
       intE("obs_dim", "values", 0, 1 << 20, L | A,
            "observation size of a simulator outside the core (0: the task's)",
            E2DC_INT(task.obsDim)),

@@ -306,7 +306,8 @@ TEST(Settings, StallErrorIsNotBelowStallWarn) {
 TEST(Settings, ShippedConfigsParse) {
   for (const char* f : {"config/ros.yaml", "config/variants/e2dc.yaml", "config/variants/sac.yaml",
                         "config/variants/iqn.yaml", "config/tasks/hopper.yaml",
-                        "config/tasks/humanoid.yaml", "test/ros/small.yaml"}) {
+                        "config/tasks/humanoid.yaml", "config/tasks/bipedal_walker.yaml",
+                        "config/tasks/bipedal_walker_hardcore.yaml", "test/ros/small.yaml"}) {
     SCOPED_TRACE(f);
     SettingsBuilder b(kTrainer | kLearnerNode | kAgentNode | kSimNode);
     std::string error;

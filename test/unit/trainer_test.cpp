@@ -104,7 +104,8 @@ INSTANTIATE_TEST_SUITE_P(Variants, TrainerResume,
                          ::testing::Values(VariantTask{"e2dc", "cartpole"},
                                            VariantTask{"sac", "cartpole"},
                                            VariantTask{"e2dc", "hopper"}, VariantTask{"iqn", "ant"},
-                                           VariantTask{"e2dc", "humanoid"}),
+                                           VariantTask{"e2dc", "humanoid"},
+                                           VariantTask{"e2dc", "bipedal_walker_hardcore"}),
                          [](const ::testing::TestParamInfo<VariantTask>& i) {
                            return std::get<0>(i.param) + "_" + std::get<1>(i.param);
                          });
