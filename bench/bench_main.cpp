@@ -110,6 +110,11 @@ int main(int argc, char** argv) {
     if (kv.first.rfind("BM_EnvStep/", 0) != 0) continue;
     std::string task = kv.first.substr(11);
     task = task.substr(0, task.find('/'));
+    if (!kv.second.counters.count("raw_steps_per_s")) {  // another engine's task: no raw twin
+      std::printf("env %-16s %9.0f env steps/s\n", task.c_str(),
+                  counter(&kv.second, "env_steps_per_s"));
+      continue;
+    }
     std::printf("env %-16s %9.0f env steps/s, raw mj_step x frame_skip %9.0f/s, overhead %+.1f%%\n",
                 task.c_str(), counter(&kv.second, "env_steps_per_s"),
                 counter(&kv.second, "raw_steps_per_s"), 100 * counter(&kv.second, "overhead"));

@@ -1,8 +1,9 @@
-// Env-step throughput of every registered task against raw MuJoCo on the same model.
+// Env-step throughput of every registered task; a MuJoCo task against raw MuJoCo on its model.
 //   BM_RawMjStep/<task>: frameSkip x mj_step per iteration (one env step's worth of physics).
 //   BM_EnvStep/<task>:   Task::step, timed in chunks that alternate with the same physics done
 //                        raw, so both see the same machine load; reports env_steps_per_s,
-//                        raw_steps_per_s and overhead = env time / raw time - 1.
+//                        raw_steps_per_s and overhead = env time / raw time - 1. A task of
+//                        another engine (Box2D) has no raw twin: env_steps_per_s only.
 // Both use the same cyclic stream of uniformly random actions and reset where the task's
 // episodes end (the raw side with mj_resetData + mj_forward). The goal: overhead < 10%.
 // No main() here: the bench executable's main lives in another file.
@@ -144,9 +145,57 @@ void envStep(benchmark::State& state, const std::string& name) {
   state.counters["episodes"] = static_cast<double>(episodes);
 }
 
-// One BM_RawMjStep/<task> and one BM_EnvStep/<task> per registered task, raw first.
+// Task::step alone, in the same chunks, for a task with no raw twin (another engine's).
+void plainEnvStep(benchmark::State& state, const std::string& name) {
+  using Clock = std::chrono::steady_clock;
+  std::string error;
+  std::unique_ptr<Task> task = makeTask(name, "", &error);
+  if (!task) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  const TaskSpec& s = task->spec();
+  Rng rng{1}, draw(7);
+  std::vector<double> actions(static_cast<size_t>(kActionCycle) * s.actDim), obs(s.obsDim);
+  for (auto& a : actions) a = draw.uniform(-1.0, 1.0);
+  task->reset(rng, obs.data());
+  double envSeconds = 0.0;
+  long long episodes = 0;
+  int cursor = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    for (int c = 0; c < kChunk; ++c) {
+      StepResult r;
+      task->step(actions.data() + static_cast<size_t>(cursor) * s.actDim, s.actDim, obs.data(), &r,
+                 &error);
+      cursor = (cursor + 1) % kActionCycle;
+      if (r.terminated || r.truncated) {
+        task->reset(rng, obs.data());
+        ++episodes;
+      }
+    }
+    const double env = std::chrono::duration<double>(Clock::now() - t0).count();
+    envSeconds += env;
+    state.SetIterationTime(env);
+  }
+  const double steps = static_cast<double>(state.iterations()) * kChunk;
+  state.SetItemsProcessed(static_cast<int64_t>(steps));
+  state.counters["env_steps_per_s"] = steps / envSeconds;
+  state.counters["episodes"] = static_cast<double>(episodes);
+}
+
+// One BM_RawMjStep/<task> and one BM_EnvStep/<task> per registered MuJoCo task, raw first; one
+// BM_EnvStep/<task> per task of another engine.
 const bool kRegistered = [] {
   for (const std::string& name : taskNames()) {
+    std::string error;
+    const std::unique_ptr<Task> probe = makeTask(name, "", &error);
+    if (probe && !dynamic_cast<const MujocoTask*>(probe.get())) {
+      benchmark::RegisterBenchmark(("BM_EnvStep/" + name).c_str(), plainEnvStep, name)
+          ->UseManualTime()
+          ->Unit(benchmark::kMicrosecond);
+      continue;
+    }
     benchmark::RegisterBenchmark(("BM_RawMjStep/" + name).c_str(), rawMjStep, name)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("BM_EnvStep/" + name).c_str(), envStep, name)

@@ -90,7 +90,8 @@ int parseArgs(int argc, char** argv, Options* opts, bool* help) {
 
 void printSpec(const e2dc::sim::TaskSpec& s, const std::string& model) {
   std::printf("task        %s\n", s.name.c_str());
-  std::printf("model       %s\n", model.c_str());
+  std::printf("model       %s\n",
+              model.empty() ? "(none: the task reads no model file)" : model.c_str());
   std::printf("nq          %d\n", s.nq);
   std::printf("nv          %d\n", s.nv);
   std::printf("nu          %d\n", s.nu);
