@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "e2dc/sim/action_check.h"
 
@@ -23,7 +24,9 @@ constexpr uint16 kGroundCategory = 0x0001, kWalkerCategory = 0x0020;
 constexpr double kViewportW = 600, kViewportH = 400;
 constexpr double kHipLimits[2] = {-0.8, 1.1}, kKneeLimits[2] = {-1.6, -0.1};
 constexpr double kStateTag = 1651076197;  // "bipe": getState's first value
-constexpr size_t kStateHeader = 5;        // tag, hardcore, seed high, seed low, steps
+constexpr size_t kFingerprint = 6;        // the hull's x, y, angle and velocities
+// tag, hardcore, seed high, seed low, steps, fingerprint
+constexpr size_t kStateHeader = 5 + kFingerprint;
 
 b2Vec2 vec(double x, double y) {
   return b2Vec2(static_cast<float>(x), static_cast<float>(y));
@@ -66,6 +69,14 @@ double motorSpeed(int joint) {
 
 double sign(double v) {
   return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0);
+}
+
+// The hull's state, which a replay must reproduce: a check that the actions replay on this build
+// of Box2D (and this core) to the state they were recorded in.
+void fingerprint(const b2Body* hull, double* out) {
+  const b2Vec2 p = hull->GetPosition(), v = hull->GetLinearVelocity();
+  const double f[kFingerprint] = {p.x, p.y, hull->GetAngle(), v.x, v.y, hull->GetAngularVelocity()};
+  std::copy(f, f + kFingerprint, out);
 }
 
 }  // namespace
@@ -324,13 +335,13 @@ void BipedalWalkerTask::rootPose(double pos[3], double quat[4]) const {
 }
 
 std::vector<double> BipedalWalkerTask::getState() const {
-  std::vector<double> s;
-  s.reserve(kStateHeader + actions_.size());
-  s.push_back(kStateTag);
-  s.push_back(hardcore_ ? 1.0 : 0.0);
-  s.push_back(static_cast<double>(seed_ >> 32));
-  s.push_back(static_cast<double>(seed_ & 0xffffffffULL));
-  s.push_back(static_cast<double>(episodeStep()));
+  std::vector<double> s(kStateHeader);
+  s[0] = kStateTag;
+  s[1] = hardcore_ ? 1.0 : 0.0;
+  s[2] = static_cast<double>(seed_ >> 32);
+  s[3] = static_cast<double>(seed_ & 0xffffffffULL);
+  s[4] = static_cast<double>(episodeStep());
+  fingerprint(episode_->hull, s.data() + 5);
   s.insert(s.end(), actions_.begin(), actions_.end());
   return s;
 }
@@ -361,6 +372,11 @@ bool BipedalWalkerTask::setState(const std::vector<double>& s, std::string* erro
     return fail("has " + std::to_string(s.size()) + " values, its " + std::to_string(steps) +
                 " steps need " + std::to_string(want));
   }
+  // Replay into a new episode; the current one stays if the replay does not arrive where the
+  // state says it should.
+  std::unique_ptr<Episode> current = std::move(episode_);
+  std::vector<double> currentActions = std::move(actions_);
+  const uint64_t currentSeed = seed_;
   buildEpisode((static_cast<uint64_t>(s[2]) << 32) | static_cast<uint64_t>(s[3]));
   RewardTerms terms;
   bool fell = false, finished = false;
@@ -368,6 +384,19 @@ bool BipedalWalkerTask::setState(const std::vector<double>& s, std::string* erro
     const double* a = s.data() + kStateHeader + kActDim * k;
     advance(a, &terms, &fell, &finished);
     actions_.insert(actions_.end(), a, a + kActDim);
+  }
+  double reached[kFingerprint];
+  fingerprint(episode_->hull, reached);
+  if (!std::equal(reached, reached + kFingerprint, s.data() + 5)) {
+    episode_ = std::move(current);
+    actions_ = std::move(currentActions);
+    seed_ = currentSeed;
+    std::ostringstream why;
+    why.precision(9);
+    why << "replaying its " << steps << " actions puts the hull at (" << reached[0] << ", "
+        << reached[1] << "), not at the recorded (" << s[5] << ", " << s[6]
+        << "): the state was changed, or written by another build of Box2D or e2dc";
+    return fail(why.str());
   }
   return true;
 }

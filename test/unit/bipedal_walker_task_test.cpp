@@ -516,7 +516,7 @@ TEST(BipedalWalkerTask, ResumesAnEpisodeBitForBit) {
     run(task.get(), actions, 120);
     ASSERT_EQ(task->episodeStep(), 120);
     const std::vector<double> state = task->getState();
-    EXPECT_EQ(state.size(), 5u + 4 * 120);
+    EXPECT_EQ(state.size(), 11u + 4 * 120);
     task->observe(saved.data());
     const Rng actionsAtSave = actions;
     const Trace uninterrupted = run(task.get(), actions, 80);
@@ -552,10 +552,10 @@ TEST(BipedalWalkerTask, RefusesABadStateWithoutTouchingTheEpisode) {
     EXPECT_NE(error.find("'bipedal_walker'"), std::string::npos) << error;
     EXPECT_TRUE(task->getState() == good);
   };
-  refused({1, 2}, "needs at least 5");
+  refused({1, 2}, "needs at least 11");
   std::vector<double> s = good;
   s.pop_back();
-  refused(s, "its 10 steps need 45");
+  refused(s, "its 10 steps need 51");
   s = good;
   s[0] = 3;
   refused(s, "not a bipedal walker state");
@@ -571,6 +571,18 @@ TEST(BipedalWalkerTask, RefusesABadStateWithoutTouchingTheEpisode) {
   s = good;
   s[7] = std::nan("");
   refused(s, "value 7 is not finite");
+  // A changed action, or a recorded hull the replay does not reach.
+  s = good;
+  s[11 + 4 * 3] = -s[11 + 4 * 3];
+  refused(s, "replaying its 10 actions puts the hull at");
+  s = good;
+  s[5] += 1e-6;
+  refused(s, "not at the recorded");
+  // The episode it kept still steps on as before.
+  auto twin = started(false, 14, 10);
+  ASSERT_TRUE(twin);
+  Rng ra(21), rb(21);
+  EXPECT_TRUE(run(task.get(), ra, 20) == run(twin.get(), rb, 20));
   // The hardcore task refuses the normal task's state by name.
   auto hard = make(true);
   ASSERT_TRUE(hard);

@@ -55,9 +55,11 @@ class BipedalWalkerTask : public Task {
   void rootPose(double pos[3], double quat[4]) const override;
 
   // An episode is a function of its seed and its actions: the state is [tag, hardcore, seed's
-  // high and low 32 bits, steps, then steps x 4 actions], and setState rebuilds the episode from
-  // the seed and replays the actions, which gives the same bits as the uninterrupted run (each
-  // episode has a fresh Box2D world). Its length grows with the episode (4 values a step).
+  // high and low 32 bits, steps, the hull's x, y, angle, v_x, v_y and angular velocity, then
+  // steps x 4 actions], and setState rebuilds the episode from the seed and replays the actions,
+  // which gives the same bits as the uninterrupted run (each episode has a fresh Box2D world). It
+  // refuses the state, keeping the current episode, when the replay ends elsewhere than the
+  // recorded hull (a changed state, or another build of Box2D). 11 + 4 x steps values.
   std::vector<double> getState() const override;
   bool setState(const std::vector<double>& state, std::string* error) override;
 
