@@ -1,6 +1,8 @@
 // The core's tasks, each registered by a TaskRegistrar as a task of another package registers
-// itself (sim/task_registry.h). The order here is the order of e2dc_task_info --list.
+// itself (sim/task_registry.h): the MuJoCo tasks, then the Box2D ones. The order here is the order
+// of e2dc_task_info --list.
 #include "e2dc/sim/ant_task.h"
+#include "e2dc/sim/bipedal_walker_task.h"
 #include "e2dc/sim/cartpole_task.h"
 #include "e2dc/sim/halfcheetah_task.h"
 #include "e2dc/sim/hopper_task.h"
@@ -29,6 +31,12 @@ TaskFactory antFactory(bool contactForces) {
       });
 }
 
+TaskFactory bipedalFactory(bool hardcore) {
+  return [hardcore](const std::string& /*modelPath*/, std::string*) -> std::unique_ptr<Task> {
+    return std::make_unique<BipedalWalkerTask>(hardcore);
+  };
+}
+
 // Sizes are those of the task with its own model (task_registry_test checks them against it).
 const TaskRegistrar kTasks[] = {
     {{"cartpole", 4, 1, "cartpole.xml", "MuJoCo: Gym's InvertedPendulum-v4"},
@@ -46,6 +54,11 @@ const TaskRegistrar kTasks[] = {
     {{"humanoidstandup", 376, 17, "humanoidstandup.xml", "MuJoCo: Gym's HumanoidStandup-v4"},
      factory<HumanoidStandupTask>()},
     {{"swimmer", 8, 2, "swimmer.xml", "MuJoCo: Gym's Swimmer-v4"}, factory<SwimmerTask>()},
+    // Box2D: no model file (the terrain is drawn from each episode's seed).
+    {{"bipedal_walker", 24, 4, "", "Box2D: Gymnasium's BipedalWalker-v3"}, bipedalFactory(false)},
+    {{"bipedal_walker_hardcore", 24, 4, "",
+      "Box2D: Gymnasium's BipedalWalkerHardcore-v3 (stumps, pits, stairs)"},
+     bipedalFactory(true)},
 };
 
 }  // namespace

@@ -188,7 +188,7 @@ int main(int argc, char** argv) {
     for (const auto& t : e2dc::sim::registeredTasks()) {
       const std::string origin = e2dc::sim::taskOrigin(t.name);
       const std::string from = origin == "built in" ? "" : " (" + origin + ")";
-      std::printf("%-18s obs %4d  act %3d  %s%s\n", t.name.c_str(), t.obsDim, t.actDim,
+      std::printf("%-24s obs %4d  act %3d  %s%s\n", t.name.c_str(), t.obsDim, t.actDim,
                   t.summary.c_str(), from.c_str());
     }
     if (opts.task.empty()) return 0;

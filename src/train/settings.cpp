@@ -95,7 +95,8 @@ const std::vector<Entry>& table() {
             "registered task: the core's (e2dc_task_info --list) or one of task_library's",
             E2DC_STR(task.task)),
       textE("model", T | L | A | S,
-            "MJCF file replacing the task's own (same joints and actuators)", E2DC_STR(task.model)),
+            "MJCF file replacing a MuJoCo task's own (same joints and actuators)",
+            E2DC_STR(task.model)),
       textE("task_library", T | L | A | S,
             "shared libraries (':'-separated paths) loaded first; each registers tasks "
             "(docs/simulators.md)",

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace e2dc {
@@ -74,18 +75,29 @@ TEST(TaskRegistry, DeclaredDimsMatchTheLoadedModels) {
 }
 
 TEST(TaskRegistry, TheCoreTasksComeFirstBuiltInWithTheirModels) {
-  const std::vector<std::string> core = {"cartpole", "halfcheetah", "hopper",   "walker2d",
-                                         "ant",      "ant_contact", "humanoid", "humanoidstandup",
-                                         "swimmer"};
+  // The MuJoCo tasks read an MJCF file, the Box2D ones none.
+  const std::vector<std::pair<std::string, bool>> core = {{"cartpole", true},
+                                                          {"halfcheetah", true},
+                                                          {"hopper", true},
+                                                          {"walker2d", true},
+                                                          {"ant", true},
+                                                          {"ant_contact", true},
+                                                          {"humanoid", true},
+                                                          {"humanoidstandup", true},
+                                                          {"swimmer", true},
+                                                          {"bipedal_walker", false},
+                                                          {"bipedal_walker_hardcore", false}};
   const std::vector<TaskInfo> tasks = registeredTasks();
   ASSERT_GE(tasks.size(), core.size());
   for (size_t i = 0; i < core.size(); ++i) {
-    SCOPED_TRACE(core[i]);
-    EXPECT_EQ(tasks[i].name, core[i]);
-    EXPECT_EQ(taskOrigin(core[i]), "built in");
+    const std::string& name = core[i].first;
+    SCOPED_TRACE(name);
+    EXPECT_EQ(tasks[i].name, name);
+    EXPECT_EQ(taskOrigin(name), "built in");
     EXPECT_FALSE(tasks[i].summary.empty());
-    ASSERT_FALSE(tasks[i].modelFile.empty());
-    EXPECT_EQ(defaultModelPath(core[i]), modelDirectory() + "/" + tasks[i].modelFile);
+    EXPECT_EQ(tasks[i].modelFile.empty(), !core[i].second);
+    EXPECT_EQ(defaultModelPath(name),
+              core[i].second ? modelDirectory() + "/" + tasks[i].modelFile : "");
   }
   EXPECT_EQ(defaultModelPath("ant_contact"), modelDirectory() + "/ant.xml");
 }

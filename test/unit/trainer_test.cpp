@@ -108,6 +108,7 @@ INSTANTIATE_TEST_SUITE_P(Variants, TrainerResume,
                                            VariantTask{"sac", "cartpole"},
                                            VariantTask{"e2dc", "hopper"}, VariantTask{"iqn", "ant"},
                                            VariantTask{"e2dc", "humanoid"},
+                                           VariantTask{"e2dc", "bipedal_walker_hardcore"},
                                            VariantTask{"e2dc", "double_integrator"}),
                          [](const ::testing::TestParamInfo<VariantTask>& i) {
                            return std::get<0>(i.param) + "_" + std::get<1>(i.param);
