@@ -78,6 +78,31 @@ target_compile_definitions(e2dc_core PUBLIC
   E2DC_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 set_target_properties(e2dc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# What a tool was built from (e2dc_train --build-info): the commit, regenerated at every build,
+# and the compiler, build type and flags. The study's run markers record it.
+execute_process(COMMAND ${CMAKE_CXX_COMPILER} --version OUTPUT_VARIABLE E2DC_CXX_VERSION
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REGEX REPLACE "\n.*" "" E2DC_CXX_VERSION "${E2DC_CXX_VERSION}")
+string(TOUPPER "${CMAKE_BUILD_TYPE}" E2DC_BUILD_TYPE_UPPER)
+string(REPLACE ";" " " E2DC_OPT_FLAGS_TEXT "${E2DC_OPT_FLAGS}")
+file(STRINGS ${E2DC_DNNL_INCLUDE}/oneapi/dnnl/dnnl_version.h E2DC_DNNL_VERSION_LINES
+     REGEX "#define DNNL_VERSION_(MAJOR|MINOR|PATCH) ")
+string(REGEX REPLACE "[^0-9;]" "" E2DC_DNNL_VERSION "${E2DC_DNNL_VERSION_LINES}")
+string(REPLACE ";" "." E2DC_DNNL_VERSION "${E2DC_DNNL_VERSION}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/e2dc_build_settings.txt
+     "build_type: ${CMAKE_BUILD_TYPE}\ncompiler: ${E2DC_CXX_VERSION}\n"
+     "flags: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${E2DC_BUILD_TYPE_UPPER}} ${E2DC_OPT_FLAGS_TEXT}\n"
+     "eigen: ${Eigen3_VERSION}\nonednn: ${E2DC_DNNL_VERSION}\n")
+set(E2DC_BUILD_INFO_CPP ${CMAKE_CURRENT_BINARY_DIR}/e2dc_build_info.cpp)
+add_custom_target(e2dc_build_info_source
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${E2DC_BUILD_INFO_CPP}
+          -DSETTINGS_FILE=${CMAKE_CURRENT_BINARY_DIR}/e2dc_build_settings.txt
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${E2DC_BUILD_INFO_CPP} VERBATIM
+  COMMENT "e2dc: build info")
+add_library(e2dc_build_info STATIC ${E2DC_BUILD_INFO_CPP})
+add_dependencies(e2dc_build_info e2dc_build_info_source)
+
 # Command-line tools built on the core.
 file(GLOB E2DC_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*_main.cpp)
 set(E2DC_TOOLS)
@@ -85,7 +110,7 @@ foreach(src ${E2DC_TOOL_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "_main$" "" name ${name})
   add_executable(e2dc_${name} ${src})
-  target_link_libraries(e2dc_${name} e2dc_core)
+  target_link_libraries(e2dc_${name} e2dc_core e2dc_build_info)
   set_target_properties(e2dc_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${E2DC_BIN_DIR})
   list(APPEND E2DC_TOOLS e2dc_${name})
 endforeach()

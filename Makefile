@@ -47,8 +47,9 @@ bench: build
 	@bash scripts/stack_bench.sh auto float
 	@bash scripts/stack_bench.sh auto bfloat16
 
-# The learning study of docs/study (about 90 minutes on 2 cores; resumable). STUDY_ARGS go to
-# scripts/study.py, e.g. STUDY_ARGS=--report-only.
+# The learning study of docs/results.md (scripts/run_study.sh: 75 runs, two at a time; resumable;
+# runs in .study/, the report in docs/study/). STUDY_ARGS go to scripts/study.py, e.g.
+# STUDY_ARGS=--report-only.
 study: build
 	bash scripts/run_study.sh $(STUDY_ARGS)
 

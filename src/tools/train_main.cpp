@@ -1,11 +1,16 @@
 // e2dc_train: the single-process trainer. Every setting is a flag `--key value` (the keys of
 // config/*.yaml and of train/settings.h's table); `--config FILE` applies a YAML file, in order.
-// `--settings-markdown` prints the table of every program's settings (the README's).
+// `--settings-markdown` prints the table of every program's settings (the README's);
+// `--build-info` what this program was built from; `--print-settings` (anywhere among the flags)
+// prints every resolved setting as flat YAML instead of training.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
 
+#include <vector>
+
+#include "build_info.h"
 #include "e2dc/train/settings.h"
 #include "e2dc/train/trainer.h"
 #include "e2dc/util/threads.h"
@@ -14,10 +19,12 @@ using e2dc::train::Progress;
 
 static void usage() {
   std::printf(
-      "usage: e2dc_train [--config FILE]... [--KEY VALUE]...\n"
+      "usage: e2dc_train [--config FILE]... [--KEY VALUE]... [--print-settings]\n"
+      "       e2dc_train --build-info | --settings-markdown\n"
       "  Files and flags apply in order, except that the variant's defaults come first whatever\n"
-      "  its position. The settings e2dc_train reads (the README's table lists every "
-      "program's):\n\n");
+      "  its position. --print-settings prints every resolved setting (KEY: VALUE) and exits;\n"
+      "  --build-info prints the commit and build this program was made from. The settings\n"
+      "  e2dc_train reads (the README's table lists every program's):\n\n");
   for (const auto& i : e2dc::train::settingsTable()) {
     if (!(i.programs & e2dc::train::kTrainer)) continue;
     std::string kind = i.type + (i.unit.empty() ? "" : ", " + i.unit);
@@ -34,8 +41,20 @@ int main(int argc, char** argv) {
     std::printf("%s", e2dc::train::settingsMarkdown().c_str());
     return 0;
   }
+  if (argc == 2 && std::strcmp(argv[1], "--build-info") == 0) {
+    std::printf("%s", e2dc::buildInfo());
+    return 0;
+  }
+  std::vector<const char*> args;
+  bool printSettings = false;
+  for (int i = 0; i < argc; ++i) {
+    if (i > 0 && std::strcmp(argv[i], "--print-settings") == 0)
+      printSettings = true;
+    else
+      args.push_back(argv[i]);
+  }
   e2dc::train::SettingsBuilder builder(e2dc::train::kTrainer);
-  if (!builder.addFlags(argc, argv, &help, &error)) {
+  if (!builder.addFlags(static_cast<int>(args.size()), args.data(), &help, &error)) {
     std::fprintf(stderr, "e2dc_train: %s\n", error.c_str());
     return 2;
   }
@@ -44,6 +63,16 @@ int main(int argc, char** argv) {
     return 0;
   }
   const e2dc::train::TrainerConfig config = builder.build();
+  if (printSettings) {
+    if (!e2dc::train::validate(config, e2dc::train::kTrainer, &error)) {
+      std::fprintf(stderr, "e2dc_train: %s\n", error.c_str());
+      return 2;
+    }
+    for (const auto& i : e2dc::train::settingsTable())
+      if (i.programs & e2dc::train::kTrainer)
+        std::printf("%s: %s\n", i.key.c_str(), e2dc::train::settingText(config, i.key).c_str());
+    return 0;
+  }
   auto trainer = e2dc::train::Trainer::create(config, &error);
   if (!trainer) {
     std::fprintf(stderr, "e2dc_train: %s\n", error.c_str());
