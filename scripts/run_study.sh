@@ -23,4 +23,9 @@ exec /usr/bin/python3 "$ROOT/scripts/study.py" --out "${STUDY_OUT:-$ROOT/docs/st
   --set threads=1 \
   --set-for iqn+iqn_ucb:target_quantiles=32,target_actions=1 \
   --set-for e2dc+iqn_mtv:target_quantiles=8,target_actions=4 \
-  "${extras[@]}" --w1-starts 10 --rollouts 50 --jobs 2 "$@"
+  "${extras[@]}" \
+  --compare e2dc:iqn,e2dc:sac,e2dc:sac-w256,iqn:sac,sac-w256:sac \
+  --compare e2dc:iqn_mtv,e2dc:iqn_ucb,iqn_mtv:iqn,iqn_ucb:iqn,e2dc-bf16:e2dc \
+  --reference hopper=1834,walker2d=557,halfcheetah=5547 \
+  --reference-name "SAC at 200K steps, the paper's Table 1" --panel-reference e2dc,iqn \
+  --w1-task hopper --w1-starts 10 --rollouts 50 --jobs 2 "$@"

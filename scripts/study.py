@@ -17,16 +17,17 @@ start marker matches, else starts again. As many runs go at once as --jobs (defa
            [--work DIR] [--source DIR] [--report-only] [--keep-stale]
 """
 import argparse
-import csv
 import hashlib
 import json
-import math
 import os
 import subprocess
 import sys
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import study_report  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -54,6 +55,7 @@ class Run:
         base = os.path.join(self.dir, "seed%d" % seed)
         self.csv, self.ckpt, self.log, self.started, self.done = (
             base + e for e in (".csv", ".ckpt", ".log", ".started", ".done"))
+        self.quantile_critic = variant != "sac"
         self.identity = None  # set by identify()
         self.state = "new"    # new | done | stale | resumable | failed
 
@@ -92,24 +94,19 @@ class Run:
         return None
 
     def difference(self, marker_path):
-        """None when the marker records this run's identity, else why not."""
+        """None when the marker records this run's build and settings, else what differs."""
         try:
             with open(marker_path) as f:
                 old = json.load(f)
         except (OSError, ValueError) as e:
             return "unreadable marker (%s)" % e
-        if old.get("fingerprint") == self.identity["fingerprint"]:
-            return None
         why = []
-        ob, nb = old.get("build", {}), self.identity["build"]
-        for k in sorted(set(ob) | set(nb)):
-            if ob.get(k) != nb.get(k):
-                why.append("%s %s -> %s" % (k, ob.get(k), nb.get(k)))
-        os_, ns = old.get("settings", {}), self.identity["settings"]
-        for k in sorted(set(os_) | set(ns)):
-            if os_.get(k) != ns.get(k):
-                why.append("%s %s -> %s" % (k, os_.get(k), ns.get(k)))
-        return ", ".join(why) or "fingerprint differs"
+        for part in ("build", "settings"):
+            was, now = old.get(part) or {}, self.identity[part]
+            for k in sorted(set(was) | set(now)):
+                if was.get(k) != now.get(k):
+                    why.append("%s %s -> %s" % (k, was.get(k), now.get(k)))
+        return ", ".join(why) or None
 
     def marker(self, **more):
         m = dict(self.identity)
@@ -210,134 +207,44 @@ def execute(run, train, progress):
     return True
 
 
-def read_curve(path):
-    """steps -> (eval mean, wall_s); a resumed run may repeat a row: the last one wins."""
-    rows = {}
-    if not os.path.exists(path):
-        return rows
-    with open(path) as f:
-        for r in csv.DictReader(f):
-            try:
-                rows[int(r["steps"])] = (float(r["eval_mean"]), float(r.get("wall_s") or "nan"))
-            except (KeyError, ValueError):
-                continue
-    return dict(sorted(rows.items()))
+def wall_times(runs):
+    """Median wall time per arm of the finished runs (from their done markers), in s."""
+    out = {}
+    for r in runs:
+        if r.state != "done":
+            continue
+        try:
+            with open(r.done) as f:
+                out.setdefault((r.task, r.label), []).append(float(json.load(f)["wall_s"]))
+        except (OSError, ValueError, KeyError):
+            continue
+    return out
 
 
-def mean_std(xs):
-    m = sum(xs) / len(xs)
-    return m, math.sqrt(sum((x - m) ** 2 for x in xs) / len(xs))
-
-
-def report(out, runs, args, dist_match):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    runs = [r for r in runs if r.state in ("done", "stale")]
-    tasks = list(dict.fromkeys(r.task for r in runs))
-    labels = list(dict.fromkeys(r.label for r in runs))
-    lines = ["# Study results", "",
-             "Protocol: `%s`" % " ".join(sys.argv[1:]) if not args.protocol_note else
-             args.protocol_note, ""]
-    table = {}
-    for task in tasks:
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
-        for label in labels:
-            curves = [read_curve(r.csv) for r in runs if r.task == task and r.label == label]
-            curves = [c for c in curves if c]
-            if not curves:
-                continue
-            common = sorted(set.intersection(*(set(c) for c in curves)))
-            if not common:
-                continue
-            ms = [mean_std([c[s][0] for c in curves]) for s in common]
-            m = [x[0] for x in ms]
-            sd = [x[1] for x in ms]
-            ax.plot(common, m, label="%s (%d seeds)" % (label, len(curves)))
-            ax.fill_between(common, [a - b for a, b in zip(m, sd)], [a + b for a, b in zip(m, sd)],
-                            alpha=0.2)
-            last = common[-1]
-            finals = [c[last][0] for c in curves]
-            # A single evaluation is noisy: also the mean of each seed's last five.
-            tail = common[-5:]
-            recent = [sum(c[s][0] for s in tail) / len(tail) for c in curves]
-            table[(task, label)] = (last, mean_std(finals), len(curves), mean_std(recent),
-                                    tail[0])
-        ax.set_title(task)
-        ax.set_xlabel("environment steps")
-        ax.set_ylabel("evaluation return (deterministic, mean of episodes)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "curves_%s.png" % task), dpi=110)
-        plt.close(fig)
-
-    for title, pick in (("Final evaluation", lambda v: (v[1], "%g K steps, %d seeds" %
-                                                           (v[0] / 1000, v[2]))),
-                        ("Mean of the last five evaluations",
-                         lambda v: (v[3], "%g-%g K steps" % (v[4] / 1000, v[0] / 1000)))):
-        lines += ["### " + title, "", "| task | " + " | ".join(labels) + " |",
-                  "|---|" + "---|" * len(labels)]
-        for task in tasks:
-            cells = []
-            for label in labels:
-                if (task, label) in table:
-                    (m, sd), what = pick(table[(task, label)])
-                    cells.append("%.1f +- %.1f (%s)" % (m, sd, what))
-                else:
-                    cells.append("-")
-            lines.append("| %s | %s |" % (task, " | ".join(cells)))
-        lines.append("")
-    lines.append("Returns of the deterministic policy (mean over the evaluation's episodes), mean "
-                 "+- population std over seeds, at the last step every seed of the arm reached.")
-    lines.append("")
-
-    if dist_match:
-        lines += ["## Distribution matching (final checkpoints)", "",
-                  "| task | run | W1 | rollouts mean | rollouts std | critic mean | critic std |",
-                  "|---|---|---|---|---|---|---|"]
-        for r in runs:
-            if not os.path.exists(r.done) or not os.path.exists(r.ckpt):
-                continue
-            name = "w1_%s_%s_seed%d" % (r.task, r.label, r.seed)
-            res = os.path.join(out, name + ".txt")
-            if not os.path.exists(res):
-                cmd = [dist_match] + r.base_command(dist_match)[1:]
-                cmd += ["--checkpoint", r.ckpt,
-                        "--rollouts", str(args.rollouts),
-                        "--csv", os.path.join(out, name + ".csv"),
-                        "--png", os.path.join(out, name + ".png")]
-                p = subprocess.run(cmd, capture_output=True, text=True)
-                if p.returncode != 0:
-                    print("study: %s failed: %s" % (name, p.stderr.strip()[-400:]))
-                    continue
-                with open(res, "w") as f:
-                    f.write(p.stdout)
-            with open(res) as f:
-                final = [l for l in f.read().splitlines() if l.startswith("W1 ")]
-            if not final:
-                continue
-            nums = parse_w1(final[-1])
-            if nums:
-                lines.append("| %s | %s seed %d | %.1f | %.1f | %.1f | %.1f | %.1f |" %
-                             ((r.task, r.label, r.seed) + nums))
-        lines.append("")
-    with open(os.path.join(out, "results.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print("\n".join(lines))
-
-
-def parse_w1(line):
-    """'W1 12.3 | rollouts mean 95.1 std 3.2 (R 500) | critic mean 90.0 std 4.1 (N 64)'"""
-    try:
-        parts = [p.strip() for p in line.split("|")]
-        w1 = float(parts[0].split()[1])
-        r = parts[1].split()
-        c = parts[2].split()
-        return (w1, float(r[2]), float(r[4]), float(c[2]), float(c[4]))
-    except (IndexError, ValueError):
-        return None
+def header(runs, build, args):
+    lines = ["# Study report", "",
+             "Generated by `scripts/study.py` (protocol: `scripts/run_study.sh`, `make study`). "
+             "Binary built from commit `%s` (%s, %s, flags `%s`, oneDNN %s)." % (
+                 build.get("commit"), build.get("build_type"), build.get("compiler"),
+                 build.get("flags", "").strip(), build.get("onednn")), "",
+             "| arm | task(s) | seeds | settings after the variant's and task's files%s | "
+             "median wall s per run |" % (" and `%s`" % os.path.relpath(args.preset, ROOT)
+                                          if args.preset else ""),
+             "|---|---|---|---|---|"]
+    walls = wall_times(runs)
+    arms = list(dict.fromkeys(r.label for r in runs))
+    for arm in arms:
+        mine = [r for r in runs if r.label == arm]
+        tasks = list(dict.fromkeys(r.task for r in mine))
+        seeds = sorted(set(r.seed for r in mine))
+        sets = " ".join("%s=%s" % kv for kv in mine[0].settings if kv[0] != "log_every")
+        w = [x for t in tasks for x in walls.get((t, arm), [])]
+        lines.append("| %s | %s | %s | `%s` | %s |" % (
+            arm, ", ".join(tasks), ",".join(map(str, seeds)), sets,
+            "%.0f" % sorted(w)[len(w) // 2] if w else "-"))
+    lines += ["", "Wall times: two runs at a time on the 2-core machine, one thread each, while "
+              "other work shared it; they are not benchmarks.", ""]
+    return lines
 
 
 def main():
@@ -372,7 +279,16 @@ def main():
                     help="start states per final checkpoint for the distribution matching")
     ap.add_argument("--report-only", action="store_true")
     ap.add_argument("--no-dist-match", action="store_true")
-    ap.add_argument("--protocol-note", default="", help="the protocol line of results.md")
+    ap.add_argument("--compare", action="append", default=[], metavar="X:Y,...",
+                    help="arm pairs for the probability of improvement P(X > Y)")
+    ap.add_argument("--reference", default="", metavar="TASK=RETURN,...",
+                    help="the return that normalises to 1 per task (0 is a random policy)")
+    ap.add_argument("--reference-name", default="the reference")
+    ap.add_argument("--w1-task", default="", help="the task whose final checkpoints get the "
+                    "distribution matching (every quantile-critic arm on it)")
+    ap.add_argument("--panel-reference", default="",
+                    help="arms drawn beside a task's own extra arms in its second panel")
+    ap.add_argument("--bootstrap-reps", type=int, default=2000)
     args = ap.parse_args()
 
     train = find_binary("e2dc_train", args.train)
@@ -451,7 +367,17 @@ def main():
         with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
             ok = all(list(pool.map(lambda r: execute(r, train, progress),
                                    [r for r in runs if r.state != "failed"]))) and ok
-    report(out, runs, args, dist_match)
+    task_info = find_binary("e2dc_task_info", os.path.join(os.path.dirname(train),
+                                                           "e2dc_task_info"))
+    opts = {"reps": args.bootstrap_reps, "work": work, "w1_task": args.w1_task,
+            "w1_starts": args.w1_starts, "rollouts": args.rollouts,
+            "compare": [tuple(p.split(":", 1)) for p in ",".join(args.compare).split(",") if p],
+            "reference": {k: float(v) for k, v in parse_pairs([args.reference])},
+            "reference_name": args.reference_name,
+            "reference_short": args.reference_name.split(",")[0],
+            "panel_reference": [a for a in args.panel_reference.split(",") if a]}
+    study_report.report(out, runs, opts, {"task_info": task_info, "dist_match": dist_match},
+                        header(runs, build, args))
     return 0 if ok else 1
 
 

@@ -1,7 +1,8 @@
 // scripts/study.py with a tiny budget: variants x seeds on the cart-pole plus an extra arm, run two
-// at a time through the built e2dc_train; curves, the results table and the distribution-matching
-// table come out; a second call skips finished runs and a run whose completion mark is gone
-// resumes from its checkpoint.
+// at a time through the built e2dc_train in a fresh work folder; the report (interval tables,
+// curves, profiles, distribution matching over two start states) comes out; a second call skips
+// finished runs, a run whose completion mark is gone resumes, and a run whose marker names another
+// setting or commit is redone.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -46,64 +47,167 @@ bool has(const std::string& text, const std::string& part) {
 class StudySmoke : public ::testing::Test {
  protected:
   void SetUp() override {
-    out_ = fs::temp_directory_path() / ("e2dc_study_smoke_" + std::to_string(getpid()));
-    fs::remove_all(out_);
+    dir_ = fs::temp_directory_path() / ("e2dc_study_smoke_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    out_ = dir_ / "out";
+    work_ = dir_ / "work";
     const std::string bin = binDir();
     cmd_ = std::string("/usr/bin/python3 ") + E2DC_SOURCE_DIR + "/scripts/study.py --out " +
-           out_.string() + " --train " + bin + "/e2dc_train --dist-match " + bin +
+           out_.string() + " --work " + work_.string() + " --train " + bin +
+           "/e2dc_train --dist-match " + bin +
            "/e2dc_dist_match --tasks cartpole --variants sac,e2dc --seeds 0,1 --steps 600"
            " --set warmup_steps=300,eval_every=300,eval_episodes=1,hidden=8,batch_size=16"
            " --set-for e2dc:embed_dim=4,num_quantiles=4,summary_quantiles=4,target_quantiles=2,"
-           "target_actions=2,ucb_candidates=3,ucb_lambda=1"
-           " --extra sampled:e2dc:cartpole:ucb_fractions=sampled --rollouts 8 --jobs 2";
+           "target_actions=2,ucb_candidates=3"
+           " --extra sampled:e2dc:cartpole:ucb_fractions=sampled --rollouts 8 --w1-starts 2"
+           " --w1-task cartpole --compare e2dc:sac --reference cartpole=1000"
+           " --bootstrap-reps 100 --jobs 2";
   }
-  void TearDown() override { fs::remove_all(out_); }
-  fs::path out_;
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path runPath(const char* arm, int seed) const {
+    return work_ / "runs" / "cartpole" / arm / ("seed" + std::to_string(seed));
+  }
+  fs::path dir_, out_, work_;
   std::string cmd_;
 };
 
 TEST_F(StudySmoke, RunsReportsSkipsAndResumes) {
-  Result r = run(cmd_);
+  Result r = run(cmd_ + " --set-for sac:policy_lr=0.0003");
   ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(has(r.output, "skip")) << r.output;
   for (const char* arm : {"sac", "e2dc", "e2dc-sampled"}) {
     for (int seed : {0, 1}) {
-      const fs::path base = out_ / "runs" / "cartpole" / arm / ("seed" + std::to_string(seed));
-      for (const char* ext : {".csv", ".ckpt", ".done", ".log"})
+      const fs::path base = runPath(arm, seed);
+      for (const char* ext : {".csv", ".ckpt", ".done", ".started", ".log"})
         EXPECT_TRUE(fs::exists(base.string() + ext)) << base << ext;
       // Evaluations at 300 and 600 steps.
       const std::string csv = slurp(base.string() + ".csv");
       EXPECT_TRUE(has(csv, "\n300,") && has(csv, "\n600,")) << arm << " " << seed << ":\n" << csv;
+      // The report holds the per-run CSVs, nothing else of the runs.
+      EXPECT_EQ(slurp(out_ / "runs" / "cartpole" / arm / ("seed" + std::to_string(seed) + ".csv")),
+                csv);
+      EXPECT_FALSE(fs::exists(out_ / "runs" / "cartpole" / arm / "seed0.ckpt"));
     }
   }
+  // The marker names the binary's commit and build and every resolved setting.
+  const std::string done = slurp(runPath("e2dc", 0).string() + ".done");
+  EXPECT_TRUE(has(done, "\"commit\": \"")) << done;
+  EXPECT_TRUE(has(done, "\"compiler\": \"")) << done;
+  EXPECT_TRUE(has(done, "\"ucb_candidates\": \"3\"")) << done;
+  EXPECT_TRUE(has(done, "\"gamma\": \"0.99\"")) << done;
+  EXPECT_TRUE(has(done, "\"fingerprint\": \"")) << done;
+
   EXPECT_GT(fs::file_size(out_ / "curves_cartpole.png"), 1000u);
-  const std::string table = slurp(out_ / "results.md");
-  EXPECT_TRUE(has(table, "| task | sac | e2dc | e2dc-sampled |")) << table;
-  EXPECT_TRUE(has(table, "| cartpole | ")) << table;
-  EXPECT_TRUE(has(table, "0.6 K steps, 2 seeds")) << table;
-  // Distribution matching for the runs with a quantile critic (not sac's scalar one).
-  EXPECT_TRUE(has(table, "| cartpole | e2dc seed 0 |")) << table;
-  EXPECT_TRUE(has(table, "| cartpole | e2dc-sampled seed 1 |")) << table;
-  EXPECT_FALSE(has(table, "| cartpole | sac seed")) << table;
-  EXPECT_TRUE(fs::exists(out_ / "w1_cartpole_e2dc_seed0.png"));
+  EXPECT_GT(fs::file_size(out_ / "profile.png"), 1000u);
+  const std::string table = slurp(out_ / "report.md");
+  EXPECT_TRUE(has(table, "| arm | runs | IQM [95% CI] |")) << table;
+  EXPECT_TRUE(has(table, "| e2dc-sampled | 2 | ")) << table;
+  EXPECT_TRUE(has(table, "| e2dc | sac | cartpole | ")) << table;
+  EXPECT_TRUE(has(table, "normalised IQM")) << table;
+  // Distribution matching for the arms with a quantile critic (not sac's scalar one), two start
+  // states each.
+  const std::string w1 = slurp(out_ / "w1.csv");
+  EXPECT_TRUE(has(w1, "cartpole,e2dc,0,1,")) << w1;
+  EXPECT_TRUE(has(w1, "cartpole,e2dc-sampled,1,0,")) << w1;
+  EXPECT_FALSE(has(w1, ",sac,")) << w1;
 
   // Again: nothing left to do.
-  r = run(cmd_);
+  r = run(cmd_ + " --set-for sac:policy_lr=0.0003");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(has(r.output, "cartpole e2dc seed 0: skip (done)")) << r.output;
   EXPECT_FALSE(has(r.output, ": start")) << r.output;
 
   // A run without its completion mark resumes from its checkpoint.
-  fs::remove(out_ / "runs" / "cartpole" / "sac" / "seed1.done");
-  r = run(cmd_);
+  fs::remove(runPath("sac", 1).string() + ".done");
+  r = run(cmd_ + " --set-for sac:policy_lr=0.0003");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(has(r.output, "cartpole sac seed 1: start (resume)")) << r.output;
-  EXPECT_TRUE(has(slurp(out_ / "runs" / "cartpole" / "sac" / "seed1.log"), "--resume true"));
+  EXPECT_TRUE(has(slurp(runPath("sac", 1).string() + ".log"), "--resume true"));
+
+  // A changed setting redoes the runs it touches, from scratch, and only those.
+  r = run(cmd_ + " --set-for sac:policy_lr=0.001");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "cartpole sac seed 0: redo: policy_lr 0.0003 -> 0.001")) << r.output;
+  EXPECT_TRUE(has(r.output, "cartpole sac seed 1: redo: policy_lr 0.0003 -> 0.001")) << r.output;
+  EXPECT_TRUE(has(r.output, "cartpole e2dc seed 0: skip (done)")) << r.output;
+  EXPECT_FALSE(has(slurp(runPath("sac", 1).string() + ".log"), "--resume true"));
+  EXPECT_TRUE(has(slurp(runPath("sac", 1).string() + ".done"), "\"policy_lr\": \"0.001\""));
+
+  // A marker of another commit is redone too; --keep-stale keeps it and the report says so.
+  const fs::path marker = runPath("sac", 0).string() + ".done";
+  std::string text = slurp(marker);
+  const size_t at = text.find("\"commit\": \"") + 11;
+  text.replace(at, 7, "0000000");
+  std::ofstream(marker) << text;
+  r = run(cmd_ + " --set-for sac:policy_lr=0.001 --keep-stale");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "cartpole sac seed 0: kept stale (--keep-stale): commit 0000000"))
+      << r.output;
+  EXPECT_TRUE(has(slurp(out_ / "report.md"), "**Stale runs kept**")) << slurp(out_ / "report.md");
+  r = run(cmd_ + " --set-for sac:policy_lr=0.001");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "cartpole sac seed 0: redo: commit 0000000")) << r.output;
+  EXPECT_TRUE(has(r.output, "cartpole sac seed 0: start")) << r.output;
 }
 
 TEST_F(StudySmoke, AFailingRunIsReportedAndTheStudyFails) {
   const Result r = run(cmd_ + " --set no_such_key=1");
   EXPECT_EQ(r.status, 1) << r.output;
-  EXPECT_TRUE(has(r.output, "FAILED (exit 2")) << r.output;
+  EXPECT_TRUE(has(r.output, "FAILED")) << r.output;
+  EXPECT_TRUE(has(r.output, "no_such_key")) << r.output;
+}
+
+TEST_F(StudySmoke, MissingRunsAreNamedInTheReport) {
+  Result r = run(cmd_ + " --report-only");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(slurp(out_ / "report.md"), "**Missing runs**")) << slurp(out_ / "report.md");
+  EXPECT_TRUE(has(slurp(out_ / "report.md"), "cartpole e2dc seed 1")) << slurp(out_ / "report.md");
+}
+
+// Both protocols resolve every run's settings with this build (no run is started).
+TEST(StudyProtocols, EveryRunResolves) {
+  const std::string bin = binDir();
+  const fs::path dir = fs::temp_directory_path() / ("e2dc_protocols_" + std::to_string(getpid()));
+  for (const char* script : {"run_study.sh", "run_paper_study.sh"}) {
+    fs::remove_all(dir);
+    const Result r = run("STUDY_WORK=" + dir.string() + " STUDY_OUT=" + dir.string() +
+                         "/out bash " + E2DC_SOURCE_DIR + "/scripts/" + script +
+                         " --report-only --no-dist-match --train " + bin + "/e2dc_train");
+    EXPECT_EQ(r.status, 0) << script << ":\n" << r.output;
+    EXPECT_FALSE(has(r.output, "FAILED")) << script << ":\n" << r.output;
+    const std::string report = slurp(dir / "out" / "report.md");
+    EXPECT_TRUE(has(report, "**Missing runs**")) << script << ":\n" << report;
+    EXPECT_TRUE(has(report, "| e2dc | ")) << script << ":\n" << report;
+  }
+  fs::remove_all(dir);
+  // The study's protocol: 3 tasks x 3 variants, sac at width 256 on each, two ablations and a
+  // bfloat16 arm on hopper, 5 seeds each.
+  const Result r = run(std::string("STUDY_WORK=") + dir.string() + " STUDY_OUT=" + dir.string() +
+                       "/out bash " + E2DC_SOURCE_DIR + "/scripts/run_study.sh --report-only " +
+                       "--no-dist-match --train " + bin + "/e2dc_train");
+  const std::string report = slurp(dir / "out" / "report.md");
+  for (const char* arm : {"| sac-w256 | hopper, walker2d, halfcheetah | 0,1,2,3,4 |",
+                          "| iqn_mtv | hopper | 0,1,2,3,4 |", "| iqn_ucb | hopper | 0,1,2,3,4 |",
+                          "| e2dc-bf16 | hopper | 0,1,2,3,4 |"})
+    EXPECT_TRUE(has(report, arm)) << arm << "\n" << report;
+  fs::remove_all(dir);
+}
+
+// The report's numbers come from runs made by this checkout's build, never from files in git.
+TEST(StudySources, NoRunsOrMarkersAreCommitted) {
+  const Result r = run(std::string("git -C ") + E2DC_SOURCE_DIR +
+                       " ls-files docs | grep -E '[.](done|started|ckpt|log)$' || true");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output, "") << r.output;
+}
+
+// The interval estimators against cases with known answers.
+TEST(StudyStats, SelfTest) {
+  const Result r = run(std::string("/usr/bin/python3 ") + E2DC_SOURCE_DIR +
+                       "/scripts/study_stats.py --self-test");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(has(r.output, "FAIL")) << r.output;
+  EXPECT_TRUE(has(r.output, "ok  : p(x > y) averages tasks")) << r.output;
 }
 
 }  // namespace
