@@ -188,8 +188,7 @@ def report(out, runs, opts, tools, header_lines):
             ax.set_xlabel("normalised final return tau (0 random, 1 %s)" %
                           opts.get("reference_short", "reference"))
             ax.set_ylabel("fraction of runs with score > tau")
-            ax.set_title("Performance profiles over %s (%s)" % (", ".join(tasks),
-                                                                  "95% bootstrap bands"))
+            ax.set_title("%s (95%% bootstrap bands)" % ", ".join(tasks), fontsize=10)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
             fig.tight_layout()
