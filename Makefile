@@ -47,8 +47,8 @@ bench: build
 	@bash scripts/stack_bench.sh auto float
 	@bash scripts/stack_bench.sh auto bfloat16
 
-# The learning study of docs/results.md (scripts/run_study.sh: 75 runs, two at a time; resumable;
-# runs in .study/, the report in docs/study/). STUDY_ARGS go to scripts/study.py, e.g.
+# The learning study of docs/results.md (scripts/run_study.sh: 75 runs, two at a time, 84 minutes
+# at 33e2610 on the 2-core machine; resumable; runs in .study/, the report in docs/study/). STUDY_ARGS go to scripts/study.py, e.g.
 # STUDY_ARGS=--report-only.
 study: build
 	bash scripts/run_study.sh $(STUDY_ARGS)
