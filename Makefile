@@ -52,7 +52,7 @@ bench: build
 study: build
 	bash scripts/run_study.sh $(STUDY_ARGS)
 
-# The README's parameter table, from the core's settings table (settings_test checks them).
+# docs/parameters.md's table, from the core's settings table (settings_test checks them).
 settings-table: build
 	bash scripts/update_settings_table.sh
 

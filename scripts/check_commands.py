@@ -10,8 +10,9 @@ Where commands are read from:
 - the shebang of every script under scripts/ and test/;
 - subprocess/os.system calls in Python files and std::system/popen calls in C++ tests;
 - launch-prefix attributes and nodes of other ROS packages in launch/ and test/ files;
-- README.md: every line of a ```bash / ```sh / ```console block (in console blocks the lines after
-  a "$ " prompt), and inline `code` whose first word is an installed program or a ROS tool.
+- the documentation (README.md, CHANGELOG.md and docs/**/*.md): every line of a ```bash / ```sh /
+  ```console block (in console blocks the lines after a "$ " prompt), and inline `code` whose first
+  word is an installed program or a ROS tool.
 
 A failure names the command, where it is used and the package that provides it (or that none is
 installed here). Exit status 0 when all resolve, 1 otherwise.
@@ -266,10 +267,19 @@ def launch_uses(root, own_package):
                 yield Use("ros:%s/%s" % (pkg, typ), "%s:%d" % (rel, n))
 
 
-def readme_uses(root):
-    path = os.path.join(root, "README.md")
-    if not os.path.exists(path):
-        return
+def doc_files(root):
+    """The documentation's markdown files, relative to root."""
+    paths = [os.path.join(root, "README.md"), os.path.join(root, "CHANGELOG.md")]
+    paths += sorted(glob.glob(os.path.join(root, "docs", "**", "*.md"), recursive=True))
+    return [os.path.relpath(p, root) for p in paths if os.path.isfile(p)]
+
+
+def doc_uses(root):
+    for rel in doc_files(root):
+        yield from markdown_uses(os.path.join(root, rel), rel)
+
+
+def markdown_uses(path, rel):
     lines = read(path).split("\n")
     fence = None
     block = []
@@ -280,7 +290,7 @@ def readme_uses(root):
                 fence, block = m.group(1), []
             else:
                 if fence in ("bash", "sh", "shell", "console"):
-                    yield from readme_block(block, fence)
+                    yield from markdown_block(block, fence, rel)
                 fence = None
             continue
         if fence is not None:
@@ -290,10 +300,10 @@ def readme_uses(root):
             if len(span.split()) < 2:
                 continue  # a lone word is a name (a package, a key), not a command line
             for c in line_commands(span):
-                yield Use(c, "README.md:%d" % n, strict=False)
+                yield Use(c, "%s:%d" % (rel, n), strict=False)
 
 
-def readme_block(block, fence):
+def markdown_block(block, fence, rel):
     joined = []
     for n, line in block:
         if joined and joined[-1][1].endswith("\\"):
@@ -309,7 +319,7 @@ def readme_block(block, fence):
         elif s.startswith("$ "):
             s = s[2:]
         for c in line_commands(s):
-            yield Use(c, "README.md:%d" % n)
+            yield Use(c, "%s:%d" % (rel, n))
 
 
 def all_uses(root):
@@ -323,7 +333,7 @@ def all_uses(root):
     yield from python_uses(root)
     yield from cpp_uses(root)
     yield from launch_uses(root, package_name(root))
-    yield from readme_uses(root)
+    yield from doc_uses(root)
 
 
 def package_name(root):
@@ -473,7 +483,7 @@ def main():
             checked[key] = (exe, own)
         exe, own = checked[key]
         if not use.strict and not exe and not ROS_TOOL.match(cmd):
-            continue  # inline README text that is not a program name
+            continue  # inline documentation text that is not a program name
         counted.add(cmd)
         if args.list:
             print("%-24s %-40s %s" % (cmd, ",".join(own) or "-", use.where))

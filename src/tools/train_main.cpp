@@ -1,6 +1,6 @@
 // e2dc_train: the single-process trainer. Every setting is a flag `--key value` (the keys of
 // config/*.yaml and of train/settings.h's table); `--config FILE` applies a YAML file, in order.
-// `--settings-markdown` prints the table of every program's settings (the README's).
+// `--settings-markdown` prints the table of every program's settings (docs/parameters.md's).
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -16,7 +16,7 @@ static void usage() {
   std::printf(
       "usage: e2dc_train [--config FILE]... [--KEY VALUE]...\n"
       "  Files and flags apply in order, except that the variant's defaults come first whatever\n"
-      "  its position. The settings e2dc_train reads (the README's table lists every "
+      "  its position. The settings e2dc_train reads (docs/parameters.md lists every "
       "program's):\n\n");
   for (const auto& i : e2dc::train::settingsTable()) {
     if (!(i.programs & e2dc::train::kTrainer)) continue;

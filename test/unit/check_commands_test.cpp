@@ -58,6 +58,7 @@ class ConstructedRepo : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(root_); }
   void write(const std::string& rel, const std::string& text) {
+    fs::create_directories((root_ / rel).parent_path());
     std::ofstream(root_ / rel) << text;
   }
   fs::path root_;
@@ -71,6 +72,9 @@ TEST_F(ConstructedRepo, FindsCommandsBehindWrappersPipesAndSubstitutions) {
         "Inline `rosservice list` counts, `threads: 1` does not.\n\n"
         "```bash\nrosrun demo tool.py\n```\n\n```text\nmerge GEMM 1 thread\n```\n\n"
         "```console\n$ rosbag info x.bag\noutput line\n```\n");
+  // The documentation's pages are read like the README: CHANGELOG.md and docs/, nested ones too.
+  write("CHANGELOG.md", "Renamed: `rosparam get /x` works.\n");
+  write("docs/guide/page.md", "Text.\n\n```bash\nroswtf\n```\n");
   write("scripts/run.sh",
         "#!/bin/bash\nfor a in \"$@\"; do echo \"$a\"; done\n$SUDO catkin_make\n"
         "x=(\n  notacommand\n)\n");
@@ -78,7 +82,8 @@ TEST_F(ConstructedRepo, FindsCommandsBehindWrappersPipesAndSubstitutions) {
   EXPECT_EQ(r.status, 1) << r.output;
   for (const char* expected :
        {"`rostopic` (Makefile:2)", "`git` (Makefile:3)", "`rosservice` (README.md:1)",
-        "`rosrun` (README.md:4)", "`rosbag` (README.md:12)", "`catkin_make` (scripts/run.sh:3)"})
+        "`rosrun` (README.md:4)", "`rosbag` (README.md:12)", "`catkin_make` (scripts/run.sh:3)",
+        "`rosparam` (CHANGELOG.md:1)", "`roswtf` (docs/guide/page.md:4)"})
     EXPECT_TRUE(has(r.output, expected)) << expected << " missing from\n" << r.output;
   // grep, timeout, nohup, echo and the shebang's bash come with every Debian system; prose,
   // output lines, loop variables and array elements are not commands.

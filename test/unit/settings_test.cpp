@@ -1,6 +1,7 @@
 // Tests of the settings table: the variant first whatever the order, one meaning and unit per
 // key, ranges checked before any cast, typed values as ROS gives them, the rules between fields,
-// the README's table being the table's own, and the agent's dynamic_reconfigure knobs being keys.
+// docs/parameters.md's table being the table's own, and the agent's dynamic_reconfigure knobs
+// being keys.
 #include "e2dc/train/settings.h"
 
 #include <gtest/gtest.h>
@@ -42,7 +43,7 @@ std::string tempFile(const std::string& name, const std::string& text) {
   return path;
 }
 
-// The bug: `--target_quantiles 4 --variant e2dc` ended with M = 8 (the variant applied again).
+// The variant's defaults come first: `--target_quantiles 4 --variant e2dc` keeps M = 4.
 TEST(Settings, VariantDefaultsComeFirstWhateverTheFlagOrder) {
   EXPECT_EQ(fromFlags({"--target_quantiles", "4", "--variant", "e2dc"}).learner.targetQuantiles, 4);
   EXPECT_EQ(fromFlags({"--variant", "e2dc", "--target_quantiles", "4"}).learner.targetQuantiles, 4);
@@ -74,7 +75,8 @@ TEST(Settings, RenamedKeysAreRefusedWithTheirNewNames) {
   EXPECT_NE(m.find("sim_mode"), std::string::npos) << m;
 }
 
-// The bug: eval_episodes 4294967297 became 1 through an unchecked cast.
+// Ranges are checked on the parsed value, before the cast to the field's type: eval_episodes
+// 4294967297 is refused, not wrapped to 1.
 TEST(Settings, RangesAreCheckedBeforeAnyCast) {
   const std::string e = refusal({{"eval_episodes", "4294967297"}});
   EXPECT_NE(e.find("eval_episodes"), std::string::npos) << e;
@@ -165,7 +167,7 @@ TEST(Settings, AutoWords) {
   EXPECT_EQ(settingText(s, "target_entropy"), "auto");
 }
 
-// Every key's printed default parses back to itself: the table, --help and the README agree
+// Every key's printed default parses back to itself: the table, --help and docs/parameters.md agree
 // with what the parser takes.
 TEST(Settings, EveryDefaultRoundTrips) {
   const Settings defaults;
@@ -218,26 +220,26 @@ TEST(Settings, RulesBetweenFields) {
   EXPECT_NE(error.find("eval_episodes"), std::string::npos) << error;
 }
 
-TEST(Settings, ReadmeTableIsTheTable) {
-  std::ifstream in(std::string(E2DC_SOURCE_DIR) + "/README.md");
+TEST(Settings, ParametersPageIsTheTable) {
+  std::ifstream in(std::string(E2DC_SOURCE_DIR) + "/docs/parameters.md");
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string readme = ss.str();
+  const std::string page = ss.str();
   const std::string begin = "<!-- settings:begin -->\n", end = "<!-- settings:end -->";
-  const size_t a = readme.find(begin), b = readme.find(end);
-  ASSERT_NE(a, std::string::npos);
-  ASSERT_NE(b, std::string::npos);
-  std::istringstream inReadme(readme.substr(a + begin.size(), b - a - begin.size()));
+  const size_t a = page.find(begin), b = page.find(end);
+  ASSERT_NE(a, std::string::npos) << "docs/parameters.md has no " << begin;
+  ASSERT_NE(b, std::string::npos) << "docs/parameters.md has no " << end;
+  std::istringstream inPage(page.substr(a + begin.size(), b - a - begin.size()));
   std::istringstream inTable(settingsMarkdown());
   std::string got, want;
   int line = 0;
   for (;;) {
-    const bool g = static_cast<bool>(std::getline(inReadme, got));
+    const bool g = static_cast<bool>(std::getline(inPage, got));
     const bool w = static_cast<bool>(std::getline(inTable, want));
     ++line;
     if (!g && !w) break;
     ASSERT_EQ(g ? got : "(end)", w ? want : "(end)")
-        << "README table line " << line
+        << "docs/parameters.md table line " << line
         << " differs; regenerate it: scripts/update_settings_table.sh (make settings-table)";
   }
 }

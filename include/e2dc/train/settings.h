@@ -139,13 +139,13 @@ struct SettingValue {
   static SettingValue ofDouble(double v);
 };
 
-// One row of the table, for printing and for the README (the rest stays in settings.cpp).
+// One row of the table, for printing and for docs/parameters.md (the rest stays in settings.cpp).
 struct SettingInfo {
   std::string key, type, unit, range, defaultValue, doc;
   unsigned programs = 0;
 };
 std::vector<SettingInfo> settingsTable();
-// The table as markdown (the README's parameter table is this text; settings_test checks it).
+// The table as markdown (docs/parameters.md's table is this text; settings_test checks it).
 std::string settingsMarkdown();
 // The current value of a key in s, as text ("" for an unknown key).
 std::string settingText(const Settings& s, const std::string& key);
