@@ -1,5 +1,5 @@
-// Checkpoint cost for a large replay buffer (issue 13, finding 10): how long the training thread
-// is held and how much memory a save adds on top of the buffer it writes.
+// Checkpoint cost for a large replay buffer: how long the training thread is held and how much
+// memory a save adds on top of the buffer it writes.
 // Args: dims (0 hopper obs 11 / act 3, 1 humanoid obs 376 / act 17), transitions in the buffer,
 // and 0 for the blocking save (the trainer's, and learner_node's at shutdown) or 1 for the
 // background one (learner_node's periodic one; the time is until the files are in place).

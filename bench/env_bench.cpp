@@ -4,7 +4,8 @@
 //                        raw, so both see the same machine load; reports env_steps_per_s,
 //                        raw_steps_per_s and overhead = env time / raw time - 1.
 // Both use the same cyclic stream of uniformly random actions and reset where the task's
-// episodes end (the raw side with mj_resetData + mj_forward). The goal: overhead < 10%.
+// episodes end (the raw side with mj_resetData + mj_forward). The task layer's goal: overhead
+// below 10%.
 // No main() here: the bench executable's main lives in another file.
 #include <benchmark/benchmark.h>
 

@@ -21,7 +21,7 @@
        0600, when absent; copy it to every machine of a multi-machine run). '' = unauthenticated. -->
   <arg name="key_file" default="$(env HOME)/.ros/e2dc.key"/>
   <!-- Loopback unless the environment names an address: every node advertises 127.0.0.1 (see
-       README, Security and failure model). -->
+       docs/security.md). -->
   <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>
   <arg name="selection" default=""/>   <!-- '': tanh(mu); ucb | mean | cvar: best of L samples -->
   <arg name="risk_level" default=""/>  <!-- cvar's level ('': the setting's, 0.25) -->

@@ -23,7 +23,7 @@
        0600, when absent; copy it to every machine of a multi-machine run). '' = unauthenticated. -->
   <arg name="key_file" default="$(env HOME)/.ros/e2dc.key"/>
   <!-- Loopback unless the environment names an address: every node advertises 127.0.0.1 (see
-       README, Security and failure model). -->
+       docs/security.md). -->
   <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>
 
   <!-- The learner uses every core (threads: auto) at nice 10, so the simulators and agents on

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""A second simulator in Python (rospy + numpy) honouring the e2dc topic contract (README.md, The ROS stack).
+"""A second simulator in Python (rospy + numpy) honouring the e2dc topic contract
+(docs/ros_interface.md).
 
 A cart-pole with the same interface as the core's `cartpole` task (Gym's InvertedPendulum):
 observation [cart position (m), pole angle (rad), cart velocity (m/s), pole angular velocity

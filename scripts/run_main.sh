@@ -17,7 +17,7 @@ fi
 source "$WS/devel/setup.bash"
 
 # Loopback unless the user asks for a network: the master and every node advertise 127.0.0.1
-# (README, Security and failure model). Set ROS_MASTER_URI / ROS_IP yourself to use a network.
+# (docs/security.md). Set ROS_MASTER_URI / ROS_IP yourself to use a network.
 export ROS_MASTER_URI="${ROS_MASTER_URI:-http://127.0.0.1:11311}"
 [[ -n "${ROS_IP:-}${ROS_HOSTNAME:-}" ]] || export ROS_IP=127.0.0.1
 

@@ -1,6 +1,6 @@
 # E2DC (Teng, van de Panne, Wood, ICML 2022): twin IQN critics, multi-sample targets (M=8 x K=8), UCB acting.
 # Flat key: value settings read by the trainer (e2dc_train --config) and loaded as private
-# parameters of agent_node and learner_node by launch/train.launch. Keys are rl::setOption's.
+# parameters of agent_node and learner_node by launch/train.launch. Keys: docs/parameters.md.
 variant: e2dc  # applied first: sets the critic kind, M, K, target_policy and ucb below
 # Networks and optimisation (all variants; the DSAC reference implementation's values).
 hidden: 256             # width of every policy and critic layer

@@ -1,6 +1,6 @@
 # IQN with UCB candidate selection only (M=64, K=1; L=12, lambda=50).
 # Flat key: value settings read by the trainer (e2dc_train --config) and loaded as private
-# parameters of agent_node and learner_node by launch/train.launch. Keys are rl::setOption's.
+# parameters of agent_node and learner_node by launch/train.launch. Keys: docs/parameters.md.
 variant: iqn_ucb  # applied first: sets the critic kind, M, K, target_policy and ucb below
 # Networks and optimisation (all variants; the DSAC reference implementation's values).
 hidden: 256             # width of every policy and critic layer

@@ -1,4 +1,4 @@
-// agent_node: the E2DC actor between a simulator and the learner (see README.md).
+// agent_node: the E2DC actor between a simulator and the learner (see docs/ros_interface.md).
 #include <ros/ros.h>
 
 #include <stdexcept>

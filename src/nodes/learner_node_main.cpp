@@ -1,4 +1,5 @@
-// learner_node: replay buffer, updates and weight pushes for any number of agents (see README.md).
+// learner_node: replay buffer, updates and weight pushes for any number of agents
+// (docs/ros_interface.md).
 // Exit status: 0 after a clean stop with the final checkpoint written, 1 when the node could not
 // start (bad parameters, a checkpoint it may not replace or cannot write), 2 when the final
 // checkpoint failed.

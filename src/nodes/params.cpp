@@ -76,7 +76,7 @@ bool loadKey(const train::Settings& settings, const std::string& node, Key* key,
   if (settings.keyFile.empty()) {
     ROS_WARN(
         "%s: no key_file: weights and transitions are NOT authenticated; anyone on the ROS "
-        "graph can push weights and feed transitions (see README, Security)",
+        "graph can push weights and feed transitions (see docs/security.md)",
         node.c_str());
     return true;
   }

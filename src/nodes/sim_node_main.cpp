@@ -1,4 +1,5 @@
-// sim_node: a core task stepped on e2dc/Action, publishing e2dc/Observation (see README.md).
+// sim_node: a core task stepped on e2dc/Action, publishing e2dc/Observation
+// (docs/ros_interface.md).
 #include <ros/ros.h>
 
 #include <stdexcept>

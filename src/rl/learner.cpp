@@ -272,11 +272,11 @@ UpdateStats Learner<T>::update(const Batch<T>& batch) {
                                          atomW_.data(), c == 0 ? &st.zStd : nullptr);
     criticOpt_[c].step(critic_[c]->params().value(), critic_[c]->params().grad());
   }
-  // 6: policy through the updated critics.
+  // 5: policy through the updated critics.
   st.policyLoss = policyLossAndGrad(batch.obs, noise_.policyEps.data(), noise_.policyTau.data(),
                                     noise_.policyW.data(), a, &st.q, &st.logProb);
   policyOpt_.step(policy_->params().value(), policy_->params().grad());
-  // 7: Polyak averaging of the targets.
+  // 6: Polyak averaging of the targets.
   const T tau = static_cast<T>(config_.softTau);
   for (int c = 0; c < 2; ++c) targetCritic_[c]->params().softUpdateFrom(critic_[c]->params(), tau);
   if (config_.targetPolicy) targetPolicy_->params().softUpdateFrom(policy_->params(), tau);

@@ -1,5 +1,7 @@
 #!/usr/bin/python3
-"""kill -9 of each node and recovery (issue 13, findings 8 and 9)."""
+"""kill -9 of each node and recovery: the agent and the simulator respawn (the agent takes the
+learner's current weights at once and does not redo its warm-up), and a learner killed with SIGKILL
+and relaunched with resume is taken up by the agent at its lower version."""
 import os
 import shutil
 import signal

@@ -19,7 +19,7 @@ from e2dc.msg import Transition
 
 from e2dc_rostest import wait_for
 
-# The documented keys, in their order (README, "Diagnostics"; train/health.cpp).
+# The documented keys, in their order (docs/operations.md, "Diagnostics"; train/health.cpp).
 KEYS = {
     "learner: training": [
         "updates", "update_rate", "transitions", "transition_rate", "update_to_data",

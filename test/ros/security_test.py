@@ -1,5 +1,7 @@
 #!/usr/bin/python3
-"""Trust nothing on the graph (issue 13): what a hostile node can no longer do to the stack."""
+"""Trust nothing on the graph: forged, replayed and unsigned weight pushes, unsigned transitions
+from many names and in a flood, a hanging agent and oversized transitions leave the real agent
+training and the learner updating."""
 import os
 import sys
 import threading
@@ -139,8 +141,9 @@ class SecurityTest(unittest.TestCase):
         self.assertGreater(self.version(), v, "pushes to the real agent stopped")
 
     def test_5_oversized_transitions_are_dropped_on_arrival(self):
-        # 20 transitions of 4 MB each (the finding: 20 x 40 MB took the learner to 901 MB while
-        # they queued): dropped by the intake thread before they can queue, and counted.
+        # 20 transitions of 4 MB each, far larger than the task's (queued, a flood of them would
+        # hold its whole size in the learner's memory): dropped by the intake thread before they
+        # can queue, and counted.
         before = self.stats.last
         big = [0.0] * (1 << 20)
         for i in range(20):

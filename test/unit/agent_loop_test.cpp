@@ -57,8 +57,8 @@ std::vector<bool> run(AgentLoop* a, Sim* sim, int n, bool listening = true) {
   return random;
 }
 
-// The bug: warm-up was counted from published transitions, so an agent with
-// publish_transitions: false in train mode acted randomly forever.
+// Warm-up counts decisions, not published transitions: an agent with publish_transitions: false
+// in train mode leaves it too.
 TEST(AgentLoop, WarmupEndsWithoutPublishing) {
   AgentLoop a(small({{"publish_transitions", "false"}, {"throttle", "false"}}));
   Sim sim;
@@ -105,7 +105,7 @@ TEST(AgentLoop, EvalCandidatesPickByTheSelectionRule) {
   EXPECT_EQ(act->decision->lambda, 0.0);
 }
 
-// The bug: the summary carried the configured ucb_lambda although the actor scored with 0.
+// A one-sample decision scores nothing: its summary says lambda 0, whatever ucb_lambda is set to.
 TEST(AgentLoop, OneSampleDecisionsSayLambdaZero) {
   AgentLoop a(small({{"ucb", "false"}, {"throttle", "false"}, {"warmup_steps", "0"}}));
   Sim sim;
@@ -143,10 +143,10 @@ TEST(AgentLoop, ThrottleHoldsUntilTheLearnerAllows) {
   EXPECT_TRUE(a.act(true));
 }
 
-// The bug: a learner that had seen higher seqs of this agent's name (a replayed bag of an earlier
-// run, or this agent before a restart) acknowledged none of the new ones until their seq passed its
-// record, so the agent counted nothing in flight and ran on unthrottled whenever the learner was
-// busy (the stack ran 2300 transitions past the allowance in half a second).
+// A learner that has seen higher seqs of this agent's name (a replayed bag of an earlier run, or
+// this agent before a restart) acknowledges none of the agent's transitions until their seq passes
+// its record. The agent therefore counts on from that record, so that its transitions in flight
+// count and the throttle holds it while the learner is busy.
 TEST(AgentLoop, CountsOnFromTheLearnersRecordOfItsName) {
   AgentLoop a(small());
   Sim sim;

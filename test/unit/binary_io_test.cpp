@@ -1,6 +1,7 @@
-// Tests of the bounds-checked byte reader and writer, empty arrays included: reading one used to
-// pass an empty vector's null data() to memcpy, which UBSan reports as undefined behaviour (found
-// by fuzz/weights_fuzzer on a weights file with no tensors; the fuzz build checks it with UBSan).
+// Tests of the bounds-checked byte reader and writer, empty arrays included: reading one must not
+// pass an empty vector's null data() to memcpy, which UBSan reports as undefined behaviour
+// (fuzz/weights_fuzzer's input: a weights file with no tensors; the fuzz build checks it with
+// UBSan).
 #include "e2dc/util/binary_io.h"
 
 #include <gtest/gtest.h>

@@ -30,7 +30,7 @@ TEST(ByteBoundedQueue, DropsWhatWouldExceedTheBudget) {
   EXPECT_EQ(q.bytes(), 0u);
 }
 
-// 20 x 40 MB during a stall (issue 13's finding 5) cost at most the budget.
+// A flood of large items while the consumer stalls (20 x 40 MB) costs at most the budget.
 TEST(ByteBoundedQueue, AFloodOfLargeItemsCostsAtMostTheBudget) {
   const size_t budget = size_t(64) << 20;
   ByteBoundedQueue<int> q(budget);

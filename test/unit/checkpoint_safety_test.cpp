@@ -1,9 +1,9 @@
-// Tests that no run is silently lost and that checkpoints do not stall training (issue 13,
-// findings 7 and 10): an existing checkpoint is not replaced without overwrite, an unwritable
-// directory and stale temporaries are dealt with at the start, a failed save is an error naming
-// the file, the companions are renamed before the checkpoint and carry its update count (and are
-// repaired on resume), and a checkpoint written beside training is byte for byte the blocking one
-// while transitions and updates go on, with every transition that arrived meanwhile kept.
+// Tests that no run is silently lost and that checkpoints do not stall training: an existing
+// checkpoint is not replaced without overwrite, an unwritable directory and stale temporaries are
+// dealt with at the start, a failed save is an error naming the file, the companions are renamed
+// before the checkpoint and carry its update count (and are repaired on resume), and a checkpoint
+// written beside training is byte for byte the blocking one while transitions and updates go on,
+// with every transition that arrived meanwhile kept.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>

@@ -60,8 +60,8 @@ TEST(PlotScript, DrawsThePng) {
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
 }
 
-// The README's cart-pole settings (small networks, e2dc), but with gamma 0.95 and soft_tau 0.02:
-// with gamma 0.99 and soft_tau 0.005 the policy solves the task (8000 steps) long before the
+// docs/training.md's cart-pole settings (small networks, e2dc), but with gamma 0.95 and soft_tau
+// 0.02: with gamma 0.99 and soft_tau 0.005 the policy solves the task (8000 steps) long before the
 // critic's value at the start state has caught up (measured: critic mean 27 against rollout
 // returns of 100 at 8000 steps, 82 at 40000 steps), and 40000 steps do not fit this test's time.
 TrainerConfig cartPoleConfig() {

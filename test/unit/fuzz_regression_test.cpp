@@ -1,6 +1,6 @@
-// Inputs the fuzzers (fuzz/) found, kept as tests of the plain build: a checkpoint whose header
-// promises a 4 GB weights section made loadCheckpointWeights allocate it before finding the file
-// 80 bytes long (checkpoint_fuzzer, out-of-memory).
+// Inputs from the fuzzers (fuzz/), kept as tests of the plain build: a checkpoint whose header
+// promises a 4 GB weights section in an 80-byte file is refused by loadCheckpointWeights before it
+// allocates anything (checkpoint_fuzzer's out-of-memory input).
 #include <gtest/gtest.h>
 #include <stdlib.h>
 #include <sys/resource.h>

@@ -1,8 +1,9 @@
 // Learning: e2dc, iqn and sac each solve the cart-pole (deterministic evaluation return >= 950 of
 // 1000, mean of 10 episodes) within a stated step budget, with small networks. A run is
 // deterministic for its seed on a given machine, so these are not flaky. The budget has a margin:
-// with the reference's initialisation and temperature (alpha from 1), one thread, seed 0 solved at
-// 11K (sac), 16K (iqn) and 9K (e2dc) steps in float and 25K, 15K and 17K in bfloat16.
+// with the reference's initialisation and temperature (alpha from 1), one thread, seed 0 solves at
+// 20K (sac), 14K (iqn) and 10K (e2dc) steps in float and 19K, 14K and 13K in bfloat16
+// (docs/testing.md has the run).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -42,8 +43,8 @@ TEST_P(CartPoleLearning, SolvesWithinBudget) {
   }
   if (std::string(k.variant) == "sac") {
     // With rlkit's Q-network init (hidden biases 0.1, last layer U(+-3e-3)) and alpha from 1,
-    // hidden 64 and 128 no longer solved it in 40K steps (evaluations 3-9 at the end, seed 0); the
-    // reference's own width, 256, solved at 11K.
+    // hidden 64 and 128 do not solve it in 40K steps (evaluations 3-9 at the end, seed 0); the
+    // reference's own width, 256, does.
     c.learner.hidden = 256;
     c.learner.batchSize = 256;
   }

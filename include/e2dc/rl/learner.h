@@ -1,8 +1,8 @@
 // The E2DC learner: twin critics (quantile or scalar) with target copies, a tanh-Gaussian policy
 // with a target copy, automatic or fixed temperature, and one gradient step in the DSAC
-// reference's order (see ../shared/reference/algorithm.md):
+// reference's order (docs/algorithm.md, "The update"):
 //   1 policy sample on s;  2 temperature step;  3 target atoms from K next actions x M fractions;
-//   4 critic losses and steps;  6 policy loss through the updated critics;  7 soft target updates.
+//   4 critic losses and steps;  5 policy loss through the updated critics;  6 soft target updates.
 // All buffers are sized at construction: update() allocates nothing.
 #pragma once
 
