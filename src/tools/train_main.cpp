@@ -1,13 +1,12 @@
 // e2dc_train: the single-process trainer. Every setting is a flag `--key value` (the keys of
 // config/*.yaml and of train/settings.h's table); `--config FILE` applies a YAML file, in order.
-// `--settings-markdown` prints the table of every program's settings (the README's);
+// `--settings-markdown` prints the table of every program's settings (docs/parameters.md's);
 // `--build-info` what this program was built from; `--print-settings` (anywhere among the flags)
 // prints every resolved setting as flat YAML instead of training.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
-
 #include <vector>
 
 #include "build_info.h"
@@ -24,7 +23,7 @@ static void usage() {
       "  Files and flags apply in order, except that the variant's defaults come first whatever\n"
       "  its position. --print-settings prints every resolved setting (KEY: VALUE) and exits;\n"
       "  --build-info prints the commit and build this program was made from. The settings\n"
-      "  e2dc_train reads (the README's table lists every program's):\n\n");
+      "  e2dc_train reads (docs/parameters.md lists every program's):\n\n");
   for (const auto& i : e2dc::train::settingsTable()) {
     if (!(i.programs & e2dc::train::kTrainer)) continue;
     std::string kind = i.type + (i.unit.empty() ? "" : ", " + i.unit);
