@@ -26,6 +26,9 @@ build: deps $(WS)/src/e2dc
 run: build
 	@bash scripts/run_main.sh $(RUN_ARGS)
 
+# The single-process trainer. Give it a preset: RUN_ARGS="--config config/presets/smoke.yaml"
+# (17 s), or a task and config/presets/quick.yaml (about 3 minutes per run on one core); without
+# one it runs the cart-pole at the paper's network sizes for 100K steps, which takes hours here.
 train: build
 	$(BIN)/e2dc_train $(RUN_ARGS)
 
