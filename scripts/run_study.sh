@@ -10,14 +10,14 @@
 # $STUDY_OUT (default docs/study/). Extra arguments go to scripts/study.py (e.g. --report-only).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-tasks=(hopper walker2d halfcheetah)
+tasks="hopper,walker2d,halfcheetah"
 extras=()
-for t in "${tasks[@]}"; do extras+=(--extra "w256:sac:$t:hidden=256"); done
+for t in ${tasks//,/ }; do extras+=(--extra "w256:sac:$t:hidden=256"); done
 extras+=(--extra ":iqn_mtv:hopper:" --extra ":iqn_ucb:hopper:")
 extras+=(--extra "bf16:e2dc:hopper:precision=bfloat16")
 exec /usr/bin/python3 "$ROOT/scripts/study.py" --out "${STUDY_OUT:-$ROOT/docs/study}" \
   --work "${STUDY_WORK:-$ROOT/.study}" \
-  --tasks "$(IFS=,; echo "${tasks[*]}")" --variants sac,iqn,e2dc --seeds 0,1,2,3,4 \
+  --tasks "$tasks" --variants sac,iqn,e2dc --seeds 0,1,2,3,4 \
   --preset "$ROOT/config/presets/quick.yaml" --steps 25000 \
   --set eval_every=2500,eval_episodes=10,replay_capacity=50000,checkpoint_every_updates=5000 \
   --set threads=1 \
