@@ -180,6 +180,12 @@ def clear(run):
     for companion in (".weights", ".yaml", ".tmp"):
         if os.path.exists(run.ckpt + companion):
             os.remove(run.ckpt + companion)
+    # The distribution matching's results of the old checkpoint (study_report.w1_for).
+    prefix = "seed%d.w1_" % run.seed
+    if os.path.isdir(run.dir):
+        for name in os.listdir(run.dir):
+            if name.startswith(prefix):
+                os.remove(os.path.join(run.dir, name))
 
 
 def execute(run, train, progress):

@@ -124,7 +124,10 @@ TEST_F(StudySmoke, RunsReportsSkipsAndResumes) {
   EXPECT_TRUE(has(r.output, "cartpole sac seed 1: start (resume)")) << r.output;
   EXPECT_TRUE(has(slurp(runPath("sac", 1).string() + ".log"), "--resume true"));
 
-  // A changed setting redoes the runs it touches, from scratch, and only those.
+  // A changed setting redoes the runs it touches, from scratch, and only those; a redone run's
+  // distribution matching is computed again.
+  EXPECT_TRUE(fs::exists(runPath("e2dc", 0).string() + ".w1_start0_r8.txt"));
+  std::ofstream(runPath("sac", 0).string() + ".w1_start0_r8.txt") << "of the old checkpoint\n";
   r = run(cmd_ + " --set-for sac:policy_lr=0.001");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(has(r.output, "cartpole sac seed 0: redo: policy_lr 0.0003 -> 0.001")) << r.output;
@@ -132,6 +135,8 @@ TEST_F(StudySmoke, RunsReportsSkipsAndResumes) {
   EXPECT_TRUE(has(r.output, "cartpole e2dc seed 0: skip (done)")) << r.output;
   EXPECT_FALSE(has(slurp(runPath("sac", 1).string() + ".log"), "--resume true"));
   EXPECT_TRUE(has(slurp(runPath("sac", 1).string() + ".done"), "\"policy_lr\": \"0.001\""));
+  EXPECT_FALSE(fs::exists(runPath("sac", 0).string() + ".w1_start0_r8.txt"));
+  EXPECT_TRUE(fs::exists(runPath("e2dc", 0).string() + ".w1_start0_r8.txt"));
 
   // A marker of another commit is redone too; --keep-stale keeps it and the report says so.
   const fs::path marker = runPath("sac", 0).string() + ".done";
