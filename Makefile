@@ -26,6 +26,9 @@ build: deps $(WS)/src/e2dc
 run: build
 	@bash scripts/run_main.sh $(RUN_ARGS)
 
+# The single-process trainer. Give it a preset: RUN_ARGS="--config config/presets/smoke.yaml"
+# (17 s), or a task and config/presets/quick.yaml (about 3 minutes per run on one core); without
+# one it runs the cart-pole at the paper's network sizes for 100K steps, which takes hours here.
 train: build
 	$(BIN)/e2dc_train $(RUN_ARGS)
 
@@ -47,12 +50,13 @@ bench: build
 	@bash scripts/stack_bench.sh auto float
 	@bash scripts/stack_bench.sh auto bfloat16
 
-# The learning study of docs/study (about 90 minutes on 2 cores; resumable). STUDY_ARGS go to
-# scripts/study.py, e.g. STUDY_ARGS=--report-only.
+# The learning study of docs/results.md (scripts/run_study.sh: 75 runs, two at a time, 84 minutes
+# at 33e2610 on the 2-core machine; resumable; runs in .study/, the report in docs/study/). STUDY_ARGS go to scripts/study.py, e.g.
+# STUDY_ARGS=--report-only.
 study: build
 	bash scripts/run_study.sh $(STUDY_ARGS)
 
-# The README's parameter table, from the core's settings table (settings_test checks them).
+# docs/parameters.md's table, from the core's settings table (settings_test checks them).
 settings-table: build
 	bash scripts/update_settings_table.sh
 
