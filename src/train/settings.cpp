@@ -98,8 +98,8 @@ const std::vector<Entry>& table() {
             "MJCF file replacing a MuJoCo task's own (same joints and actuators)",
             E2DC_STR(task.model)),
       textE("task_library", T | L | A | S,
-            "shared libraries (':'-separated paths) loaded first; each registers tasks "
-            "(docs/simulators.md)",
+            "shared libraries loaded first, each registering tasks: ':'-separated paths, or "
+            "file names found on LD_LIBRARY_PATH (docs/simulators.md)",
             E2DC_STR(task.library)),
       intE("obs_dim", "values", 0, 1 << 20, L | A,
            "observation size of a simulator outside the core (0: the task's)",
