@@ -18,10 +18,13 @@ that heads for the goal scores far above a random one (docs/simulators.md measur
 
 Private parameters: those of sim_contract.py (sim_mode, seed, resend_period, realtime_factor,
 world_frame, base_frame, tf_period, max_steps).
-"""
-import numpy as np
 
-import sim_contract
+`point_mass_sim.py --baselines [EPISODES]` runs no node: it prints the returns of a random policy
+and of one that heads for the goal (EPISODES each, default 500, seed 0).
+"""
+import sys
+
+import numpy as np
 
 
 class PointMass:
@@ -67,5 +70,34 @@ class PointMass:
         return terms, arrived
 
 
+def baselines(episodes, seed=0):
+    """Prints mean and std of the return, mean length and arrival rate of two fixed policies."""
+    policies = [
+        ("uniform random actions", lambda t, rng: rng.uniform(-1.0, 1.0, 2)),
+        ("3 * (goal - position) - velocity", lambda t, rng: 3.0 * (t.goal - t.p) - t.v),
+    ]
+    for name, policy in policies:
+        rng, task = np.random.default_rng(seed), PointMass()
+        returns, lengths, arrived = [], [], 0
+        for _ in range(episodes):
+            task.reset(rng)
+            ret, steps, done = 0.0, 0, False
+            while steps < task.MAX_STEPS and not done:
+                terms, done = task.step(np.clip(policy(task, rng), -1.0, 1.0))
+                ret += sum(terms)
+                steps += 1
+            returns.append(ret)
+            lengths.append(steps)
+            arrived += done
+        print("%-34s return %8.2f +- %6.2f  length %6.2f  arrived %5.1f%%  (%d episodes)" % (
+            name, np.mean(returns), np.std(returns), np.mean(lengths), 100.0 * arrived / episodes,
+            episodes))
+
+
 if __name__ == "__main__":
-    sim_contract.run(PointMass, "point_mass_sim.py")
+    if len(sys.argv) > 1 and sys.argv[1] == "--baselines":
+        baselines(int(sys.argv[2]) if len(sys.argv) > 2 else 500)
+    else:
+        import sim_contract  # rospy and the e2dc messages: only the node needs them
+
+        sim_contract.run(PointMass, "point_mass_sim.py")
