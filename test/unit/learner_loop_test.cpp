@@ -94,11 +94,36 @@ TEST(LearnerLoop, AllowanceIsLearningStartsPlusUpdatesOverRatioPlusSlack) {
   }
   const int64_t u = loop->learner().updates();
   EXPECT_EQ(loop->allowedTransitions(), static_cast<uint64_t>(10 + u / 0.5 + 3));
-  // An agent that stops at the allowance cannot push the ratio below its target by more than the
-  // slack.
-  EXPECT_GE(static_cast<int64_t>(loop->allowedTransitions()) - 30, 0);
   Settings none = small(0);
   EXPECT_EQ(make(none)->allowedTransitions(), std::numeric_limits<uint64_t>::max());
+}
+
+// An agent that stops at the allowance while the learner lags cannot push the learner further
+// below its ratio than utd_slack transitions' worth of updates; with a larger slack it runs
+// further ahead, by the difference.
+TEST(LearnerLoop, TheSlackBoundsHowFarTheAgentsRunAhead) {
+  int64_t ahead[2] = {0, 0};
+  const int64_t slacks[2] = {3, 9};
+  for (int k = 0; k < 2; ++k) {
+    Settings s = small(1.0);
+    s.loop.utdSlack = slacks[k];
+    auto loop = make(s);
+    Feed f;
+    for (int round = 0; round < 200; ++round) {
+      if (static_cast<uint64_t>(loop->replay().added()) < loop->allowedTransitions()) {
+        ASSERT_TRUE(loop->add(f.view(), nullptr));
+      }
+      if (round % 4 == 0 && loop->updateDue()) loop->update();  // a learner four times too slow
+    }
+    const LoopStats st = loop->stats();
+    ASSERT_EQ(static_cast<uint64_t>(st.transitions), loop->allowedTransitions()) << "not held";
+    // Updates short of ratio * (t - learning_starts + 1): the slack's worth, plus one.
+    const double owed = 1.0 * (st.transitions - st.learningStarts + 1) - st.updates;
+    EXPECT_GE(owed, slacks[k]);
+    EXPECT_LE(owed, slacks[k] + 1);
+    ahead[k] = st.transitions - st.updates;
+  }
+  EXPECT_EQ(ahead[1] - ahead[0], slacks[1] - slacks[0]);
 }
 
 TEST(LearnerLoop, RefusesBadTransitionsAndStoresNothing) {
