@@ -39,9 +39,10 @@ inline double updateFlops(const rl::LearnerConfig& c) {
   return f;
 }
 
-// One UCB decision with the tau embedding of the fixed fractions cached.
+// One exploring decision with the tau embedding of the fixed fractions cached.
 inline double decisionFlops(const rl::LearnerConfig& c, const rl::ActorConfig& a) {
-  const double L = a.ucb ? a.candidates : 1, N = a.numQuantiles, H = c.hidden;
+  const double L = rl::scoresCandidates(a.selection) ? a.candidates : 1, N = a.numQuantiles;
+  const double H = c.hidden;
   const double D = c.obsDim + c.actDim;
   return policyForwardFlops(c, L) + 2 * (2 * L * D * H + 2 * L * N * H * H + 2 * L * N * H);
 }

@@ -74,8 +74,8 @@ e2dc_fuzzer(checkpoint)
 e2dc_fuzzer(weights)
 e2dc_fuzzer(flat_yaml)
 
-# The message target: the generated headers of a catkin build, ROS's serialization library and the
-# nodes' conversions.cpp compiled in.
+# The message target: the generated headers of a catkin build, ROS's serialization library, the
+# nodes' conversions.cpp and the core's train/transition.cpp compiled in.
 add_executable(make_seeds make_seeds.cpp)
 target_link_libraries(make_seeds e2dc_fuzz_core)
 set(E2DC_MSG_INCLUDE ${E2DC_WS}/devel/include)
@@ -84,7 +84,7 @@ if(EXISTS ${E2DC_MSG_INCLUDE}/e2dc/SetWeights.h AND EXISTS ${E2DC_MSG_INCLUDE}/e
   find_library(E2DC_ROS_TIME rostime REQUIRED)
   find_library(E2DC_ROS_COMMON cpp_common REQUIRED)
   set(E2DC_ROS_LIBS ${E2DC_ROS_SERIALIZATION} ${E2DC_ROS_TIME} ${E2DC_ROS_COMMON})
-  e2dc_fuzzer(messages ${E2DC_ROOT}/src/nodes/conversions.cpp)
+  e2dc_fuzzer(messages ${E2DC_ROOT}/src/nodes/conversions.cpp ${E2DC_ROOT}/src/train/transition.cpp)
   target_include_directories(messages_fuzzer PRIVATE ${E2DC_ROOT}/src/nodes)
   target_include_directories(messages_fuzzer SYSTEM PRIVATE ${E2DC_MSG_INCLUDE})
   target_link_libraries(messages_fuzzer ${E2DC_ROS_LIBS})

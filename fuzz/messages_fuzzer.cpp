@@ -2,7 +2,8 @@
 // messages deserialized from arbitrary bytes by ros::serialization, as roscpp does for the agent's
 // set_weights service and the learner's transitions topic. The first byte picks the message: even
 // SetWeights::Request (requestToSnapshot, checkSnapshot against the fuzz learner's layout, the
-// weights tag), odd Transition (checkVector, checkFinite, the transition tag).
+// weights tag), odd Transition (the learner's path: train::oversized, messageToTransition, the
+// transition tag over train::signedFields, the reward check and the replay buffer's add).
 #include <ros/serialization.h>
 
 #include <cstdint>
@@ -14,7 +15,9 @@
 #include "conversions.h"
 #include "e2dc/SetWeights.h"
 #include "e2dc/Transition.h"
+#include "e2dc/rl/replay_buffer.h"
 #include "e2dc/rl/signing.h"
+#include "e2dc/train/transition.h"
 #include "fuzz_setup.h"
 #include "ros_wire.h"
 
@@ -76,30 +79,20 @@ void transition(const uint8_t* data, size_t size) {
   if (!e2dc::fuzz::lengthsFit(data, size, "iiissqqiIIiIbbqs")) return;
   e2dc::Transition t;
   if (!deserialize(data, size, &t)) return;
-  const int obsDim = e2dc::fuzz::learnerConfig().obsDim,
-            actDim = e2dc::fuzz::learnerConfig().actDim;
-  std::string why = e2dc::nodes::checkVector("observation", t.observation, obsDim);
-  why += e2dc::nodes::checkVector("action", t.action, actDim);
-  why += e2dc::nodes::checkVector("next_observation", t.next_observation, obsDim);
-  why += e2dc::checkFinite("reward", t.reward);
-  e2dc::rl::TransitionFields f;
-  f.agent = t.agent.data();
-  f.agentSize = t.agent.size();
-  f.seq = t.seq;
-  f.episode = t.episode;
-  f.step = t.step;
-  f.observation = t.observation.data();
-  f.observationSize = t.observation.size();
-  f.action = t.action.data();
-  f.actionSize = t.action.size();
-  f.reward = t.reward;
-  f.nextObservation = t.next_observation.data();
-  f.nextObservationSize = t.next_observation.size();
-  f.terminal = t.terminal;
-  f.truncated = t.truncated;
-  f.policyVersion = t.policy_version;
-  f.stampNs = t.header.stamp.toNSec();
-  e2dc::rl::signTransition(&signer(), f);
+  // The learner node's path: the intake drops what is far too large for the task, the loop
+  // checks the rest's MAC and values and the replay buffer stores it or says why not.
+  const e2dc::rl::LearnerConfig& lc = e2dc::fuzz::learnerConfig();
+  if (e2dc::train::oversized(e2dc::nodes::sizesOf(t), lc.obsDim, lc.actDim)) return;
+  const e2dc::train::TransitionView v = e2dc::nodes::messageToTransition(t, 0.0);
+  const e2dc::Tag tag = e2dc::rl::signTransition(&signer(), e2dc::train::signedFields(v));
+  (void)e2dc::tagMatches(tag, v.mac, v.macSize);
+  std::string why = e2dc::checkFinite("reward", v.reward);
+  if (!why.empty()) return;
+  static e2dc::rl::ReplayBuffer* replay = new e2dc::rl::ReplayBuffer(lc.obsDim, lc.actDim, 16);
+  const bool stored = replay->add(v.obs, static_cast<int>(v.obsSize), v.action,
+                                  static_cast<int>(v.actionSize), static_cast<float>(v.reward),
+                                  v.nextObs, static_cast<int>(v.nextObsSize), v.terminal, &why);
+  requireMessage(stored, why, "ReplayBuffer::add");
 }
 
 }  // namespace

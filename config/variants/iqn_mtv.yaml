@@ -1,7 +1,7 @@
 # IQN with multi-sample target values only (M=8 x K=8), one policy sample.
 # Flat key: value settings read by the trainer (e2dc_train --config) and loaded as private
 # parameters of agent_node and learner_node by launch/train.launch. Keys are rl::setOption's.
-variant: iqn_mtv  # applied first: sets the critic kind, M, K, target_policy and ucb below
+variant: iqn_mtv  # applied first: sets the critic kind, M, K, target_policy and selection below
 # Networks and optimisation (all variants; the DSAC reference implementation's values).
 hidden: 256             # width of every policy and critic layer
 embed_dim: 64           # cosine features cos(pi * i * tau), i = 1..64, of the tau embedding
@@ -25,9 +25,9 @@ target_quantiles: 8     # M: fractions per next action in the target
 target_actions: 8       # K: next actions per next state in the target (K = 1: plain IQN/DSAC)
 target_policy: true     # draw next actions from a target policy (DSAC) rather than the online one
 num_quantiles: 64       # N: fractions of the predicted distribution (paper: 64)
-fractions: iqn          # iqn: random fractions per sample (weights u + 0.1); fix: midpoints (i + 0.5) / N
+fractions: sampled      # sampled: random fractions per sample (weights u + 0.1); fixed: midpoints (i + 0.5) / N
 summary_quantiles: 64   # N of the agent's per-candidate summaries and UCB scores
-ucb_fractions: fixed    # UCB scores at fixed midpoints (i + 0.5) / N, or `sampled` per decision
+ucb_fractions: fixed    # candidates scored at fixed midpoints (i + 0.5) / N, or `sampled` per decision
 # Acting.
-ucb: false              # UCB over ucb_candidates policy samples; false: one policy sample
+selection: sample       # one policy sample; ucb, mean, cvar: the best of ucb_candidates samples by that score
 

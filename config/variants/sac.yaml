@@ -1,7 +1,7 @@
 # SAC: two scalar Q-networks with an MSE loss, one next action from the online policy, one sample.
 # Flat key: value settings read by the trainer (e2dc_train --config) and loaded as private
 # parameters of agent_node and learner_node by launch/train.launch. Keys are rl::setOption's.
-variant: sac  # applied first: sets the critic kind, M, K, target_policy and ucb below
+variant: sac  # applied first: sets the critic kind, M, K, target_policy and selection below
 # Networks and optimisation (all variants; the DSAC reference implementation's values).
 hidden: 256             # width of every policy and critic layer
 embed_dim: 64           # cosine features cos(pi * i * tau), i = 1..64, of the tau embedding
@@ -26,5 +26,5 @@ target_actions: 1       # K: next actions per next state in the target (K = 1: p
 target_policy: false     # draw next actions from a target policy (DSAC) rather than the online one
 
 # Acting.
-ucb: false              # UCB over ucb_candidates policy samples; false: one policy sample
+selection: sample       # one policy sample; ucb, mean, cvar: the best of ucb_candidates samples by that score
 

@@ -1,14 +1,11 @@
 #include "agent_node.h"
 
-#include <fstream>
 #include <stdexcept>
 
 #include "conversions.h"
 #include "e2dc/Action.h"
 #include "e2dc/QuantileSummary.h"
 #include "e2dc/Transition.h"
-#include "e2dc/rl/checkpoint.h"
-#include "e2dc/rl/weights_file.h"
 #include "e2dc/util/threads.h"
 
 namespace e2dc {
@@ -28,7 +25,11 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   bool haveKey = false;
   require(loadKey(settings_, "agent_node", &key, &haveKey, &error), error);
   if (haveKey) loop_->setKey(key);
-  loadInitialWeights(settings_.loop.checkpoint, settings_.agent.weightsFile);
+  std::string weightsFrom;
+  require(loop_->loadInitialWeights(&weightsFrom, &error), error);
+  if (!weightsFrom.empty())
+    ROS_INFO("agent_node: weights version %lu from %s",
+             static_cast<unsigned long>(loop_->actor().version()), weightsFrom.c_str());
 
   agentId_ = ros::this_node::getNamespace();
   const auto noDelay = ros::TransportHints().tcpNoDelay();
@@ -47,8 +48,9 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
            settings_.learner.obsDim, settings_.learner.actDim,
            loop_->eval() ? (settings_.agent.evalCandidates ? "eval, best of L samples by selection"
                                                            : "deterministic (eval)")
-           : ac.ucb      ? ("L candidates scored by " + rl::selectionName(ac.selection)).c_str()
-                         : "one policy sample",
+           : rl::scoresCandidates(ac.selection)
+               ? ("L candidates scored by " + rl::selectionName(ac.selection)).c_str()
+               : "one policy sample",
            loop_->throttled() ? ", throttled by the learner" : "",
            static_cast<long>(loop_->eval() ? 0 : settings_.loop.warmupSteps),
            static_cast<unsigned long>(loop_->actor().version()));
@@ -66,25 +68,6 @@ void AgentNode::connectLearner() {
   if (loop_->throttled() && !progressSub_)
     progressSub_ = nh_.subscribe(ros::names::append(learnerNs, "progress"), 10,
                                  &AgentNode::onProgress, this, ros::TransportHints().tcpNoDelay());
-}
-
-void AgentNode::loadInitialWeights(const std::string& checkpoint, const std::string& weightsFile) {
-  std::string path = weightsFile, error;
-  if (path.empty() && !checkpoint.empty()) path = checkpoint + ".weights";
-  if (path.empty()) return;
-  rl::WeightSnapshot snap;
-  if (std::ifstream(path).good()) {
-    require(rl::loadWeightsFile(path, &snap, &error), error);
-  } else {
-    require(!checkpoint.empty(), "weights file '" + path + "' does not exist");
-    // No weights file beside it (e.g. a trainer's checkpoint): the copy at the checkpoint's front.
-    require(rl::loadCheckpointWeights(checkpoint, &snap, &error), error);
-    path = checkpoint;
-  }
-  if (snap.version == 0) snap.version = 1;  // version 0 is the initial weights; take it anyway
-  require(loop_->actor().loadWeights(snap, &error), path + ": " + error);
-  ROS_INFO("agent_node: weights version %lu from %s", static_cast<unsigned long>(snap.version),
-           path.c_str());
 }
 
 void AgentNode::onObservation(const Observation::ConstPtr& msg) {
@@ -113,22 +96,10 @@ void AgentNode::onObservation(const Observation::ConstPtr& msg) {
     if (loop_->lastAction()) actionPub_.publish(lastAction_);
   }
   if (r.transition) {
-    const train::TransitionRecord& t = loop_->transition();
     Transition m;
-    m.header.stamp = ros::Time::now();
-    m.agent = agentId_;
-    m.seq = t.seq;
-    m.episode = t.episode;
-    m.step = t.step;
-    m.observation = t.obs;
-    m.action = t.action;
-    m.reward = t.reward;
-    m.next_observation = t.nextObs;
-    m.terminal = t.terminal;
-    m.truncated = t.truncated;
-    m.policy_version = t.policyVersion;
+    transitionToMessage(loop_->transition(), agentId_, ros::Time::now(), &m);
     if (loop_->authenticated()) {
-      const Tag tag = loop_->signTransition(agentId_, m.header.stamp.toNSec());
+      const Tag tag = loop_->signTransition(messageToTransition(m, 0));
       m.mac.assign(tag.begin(), tag.end());
     }
     transitionPub_.publish(m);

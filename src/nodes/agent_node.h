@@ -5,7 +5,7 @@
 //   `set_weights`: new weights, checked whole by the actor and swapped in between two decisions.
 //   <learner_ns>/progress: the learner's allowance, which the throttle holds the agent to.
 //   /diagnostics (agent_diagnostics.h) and dynamic_reconfigure's ~set_parameters
-//   (agent_reconfigure.h: ucb, selection, ucb_lambda, risk_level, agent_mode).
+//   (agent_reconfigure.h: selection, ucb_lambda, risk_level, agent_mode).
 // Everything runs on one spinner thread, so a weights swap can never interleave with a decision.
 #pragma once
 
@@ -38,7 +38,6 @@ class AgentNode {
   void onObservation(const Observation::ConstPtr& msg);
   void onProgress(const Progress::ConstPtr& msg);
   bool onSetWeights(SetWeights::Request& req, SetWeights::Response& res);
-  void loadInitialWeights(const std::string& checkpoint, const std::string& weightsFile);
   // Acts on the pending observation if there is one and the learner allows it.
   void tryAct();
   // The transition topic and the learner's progress, when this agent's mode needs them (at

@@ -10,9 +10,9 @@ namespace {
 std::string actingText(const train::AgentLoop& loop) {
   const rl::ActorConfig& c = loop.actor().config();
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%s mode, ucb %s, selection %s, ucb_lambda %g, risk_level %g",
-                loop.eval() ? "eval" : "train", c.ucb ? "true" : "false",
-                rl::selectionName(c.selection).c_str(), c.lambda, c.riskLevel);
+  std::snprintf(buf, sizeof buf, "%s mode, selection %s, ucb_lambda %g, risk_level %g",
+                loop.eval() ? "eval" : "train", rl::selectionName(c.selection).c_str(), c.lambda,
+                c.riskLevel);
   return buf;
 }
 
@@ -22,7 +22,7 @@ AgentReconfigure::AgentReconfigure(ros::NodeHandle pnh, train::AgentLoop* loop,
                                    const std::string& agentId, std::function<void()> onModeChange)
     : loop_(loop), agentId_(agentId), onModeChange_(std::move(onModeChange)), server_(mutex_, pnh) {
   // The server read the private parameters, with the .cfg's defaults for the missing ones (a
-  // variant's ucb: false among them): the agent's own values replace all of them first.
+  // variant's selection: sample among them): the agent's own values replace all of them first.
   server_.updateConfig(current());
   server_.setCallback([this](AgentConfig& c, uint32_t level) { onRequest(c, level); });
 }
@@ -30,7 +30,6 @@ AgentReconfigure::AgentReconfigure(ros::NodeHandle pnh, train::AgentLoop* loop,
 AgentConfig AgentReconfigure::current() const {
   const rl::ActorConfig& a = loop_->actor().config();
   AgentConfig c;
-  c.ucb = a.ucb;
   c.selection = rl::selectionName(a.selection);
   c.ucb_lambda = a.lambda;
   c.risk_level = a.riskLevel;
@@ -43,11 +42,11 @@ void AgentReconfigure::onRequest(AgentConfig& config, uint32_t /*level*/) {
   rl::Selection selection = rl::Selection::kUcb;
   std::string error;
   if (!rl::parseSelection(config.selection, &selection))
-    error = "selection = '" + config.selection + "' is not one of ucb | mean | cvar";
+    error = "selection = '" + config.selection + "' is not one of sample | ucb | mean | cvar";
   else if (config.agent_mode != "train" && config.agent_mode != "eval")
     error = "agent_mode = '" + config.agent_mode + "' is not one of train | eval";
   else
-    loop_->actor().setSelection(config.ucb, selection, config.ucb_lambda, config.risk_level,
+    loop_->actor().setSelection(selection, config.ucb_lambda, config.risk_level,
                                 &error);  // checks it all, changes nothing when it refuses
   if (!error.empty()) {
     ROS_WARN("agent_node %s: refusing the reconfiguration: %s (still %s)", agentId_.c_str(),
@@ -61,8 +60,8 @@ void AgentReconfigure::onRequest(AgentConfig& config, uint32_t /*level*/) {
   if (modeChanged) loop_->setMode(mode);
   if (modeChanged && onModeChange_) onModeChange_();
   const AgentConfig after = current();
-  if (after.ucb != now.ucb || after.selection != now.selection ||
-      after.ucb_lambda != now.ucb_lambda || after.risk_level != now.risk_level || modeChanged)
+  if (after.selection != now.selection || after.ucb_lambda != now.ucb_lambda ||
+      after.risk_level != now.risk_level || modeChanged)
     ROS_INFO("agent_node %s: now acting in %s", agentId_.c_str(), actingText(*loop_).c_str());
   config = after;
 }

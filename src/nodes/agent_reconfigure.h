@@ -1,5 +1,5 @@
-// The agent's run-time knobs through dynamic_reconfigure (cfg/Agent.cfg): ucb, selection,
-// ucb_lambda, risk_level and agent_mode, the settings table's keys. A change applies between two
+// The agent's run-time knobs through dynamic_reconfigure (cfg/Agent.cfg): selection, ucb_lambda,
+// risk_level and agent_mode, the settings table's keys. A change applies between two
 // decisions: the server's service runs on the node's one spinner thread (the global queue, like
 // onObservation), so it never interleaves with a decision. The server starts from what the agent
 // does (its settings), not from the .cfg's defaults. An impossible change (cvar or ucb scoring

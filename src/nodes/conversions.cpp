@@ -29,5 +29,55 @@ void decisionToSummary(const rl::Decision& d, QuantileSummary* msg) {
   }
 }
 
+void transitionToMessage(const train::TransitionRecord& r, const std::string& agent,
+                         const ros::Time& stamp, Transition* m) {
+  m->header.stamp = stamp;
+  m->agent = agent;
+  m->seq = r.seq;
+  m->episode = r.episode;
+  m->step = r.step;
+  m->observation = r.obs;
+  m->action = r.action;
+  m->reward = r.reward;
+  m->next_observation = r.nextObs;
+  m->terminal = r.terminal;
+  m->truncated = r.truncated;
+  m->policy_version = r.policyVersion;
+  m->mac.clear();
+}
+
+train::TransitionView messageToTransition(const Transition& m, double now) {
+  train::TransitionView t;
+  t.agent = &m.agent;
+  t.seq = m.seq;
+  t.episode = m.episode;
+  t.step = m.step;
+  t.obs = m.observation.data();
+  t.obsSize = m.observation.size();
+  t.action = m.action.data();
+  t.actionSize = m.action.size();
+  t.reward = m.reward;
+  t.nextObs = m.next_observation.data();
+  t.nextObsSize = m.next_observation.size();
+  t.terminal = m.terminal;
+  t.truncated = m.truncated;
+  t.policyVersion = m.policy_version;
+  t.stampNs = m.header.stamp.toNSec();
+  t.now = now;
+  t.mac = m.mac.data();
+  t.macSize = m.mac.size();
+  return t;
+}
+
+train::TransitionSizes sizesOf(const Transition& m) {
+  train::TransitionSizes s;
+  s.obs = m.observation.size();
+  s.action = m.action.size();
+  s.nextObs = m.next_observation.size();
+  s.agent = m.agent.size();
+  s.mac = m.mac.size();
+  return s;
+}
+
 }  // namespace nodes
 }  // namespace e2dc

@@ -1,5 +1,7 @@
 // Conversions between the core's structs and the package's messages, and the size/finiteness
-// checks the nodes apply to what arrives from outside. No logic beyond copying and checking.
+// checks the nodes apply to what arrives from outside. No logic beyond copying and checking. Each
+// message's fields are copied here and nowhere else: the nodes, the message fuzzer
+// (fuzz/messages_fuzzer.cpp) and the tests all call these.
 #pragma once
 
 #include <string>
@@ -7,8 +9,10 @@
 
 #include "e2dc/QuantileSummary.h"
 #include "e2dc/SetWeights.h"
+#include "e2dc/Transition.h"
 #include "e2dc/rl/actor.h"
 #include "e2dc/rl/weight_snapshot.h"
+#include "e2dc/train/transition.h"
 #include "e2dc/util/check_values.h"
 
 namespace e2dc {
@@ -70,6 +74,17 @@ inline bool requestToSnapshot(const SetWeights::Request& req, rl::WeightSnapshot
 
 // Fills everything of the summary that the decision holds (not the header, episode, step, flags).
 void decisionToSummary(const rl::Decision& d, QuantileSummary* msg);
+
+// The agent's transition as the message it publishes by `agent`, with header stamp `stamp` (the
+// MAC is the caller's: it signs messageToTransition of this message).
+void transitionToMessage(const train::TransitionRecord& r, const std::string& agent,
+                         const ros::Time& stamp, Transition* m);
+// A received message as the learner loop takes it, arriving at `now` (seconds on the loop's
+// clock): views into m, valid while m lives and is not changed. What the MAC covers is the
+// view's (train::signedFields), so signing and checking read the same fields.
+train::TransitionView messageToTransition(const Transition& m, double now);
+// The sizes of a received message, before any value is read (train::oversized).
+train::TransitionSizes sizesOf(const Transition& m);
 
 }  // namespace nodes
 }  // namespace e2dc

@@ -58,13 +58,10 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
 }
 
 void LearnerNode::onTransitionIntake(const Transition::ConstPtr& m) {
-  const size_t O = static_cast<size_t>(settings_.learner.obsDim);
-  const size_t A = static_cast<size_t>(settings_.learner.actDim);
   // Far too large to be one of this task's transitions: dropped here, before it can queue (a
   // slightly wrong size goes on to be refused, with its reason, by the loop).
-  auto tooLarge = [](size_t n, size_t expected) { return n > 2 * expected + 64; };
-  if (tooLarge(m->observation.size(), O) || tooLarge(m->next_observation.size(), O) ||
-      tooLarge(m->action.size(), A) || m->agent.size() > 4096 || m->mac.size() > 64) {
+  const train::TransitionSizes sizes = sizesOf(*m);
+  if (train::oversized(sizes, settings_.learner.obsDim, settings_.learner.actDim)) {
     ++oversize_;
     ROS_WARN_THROTTLE(5,
                       "learner_node: dropping oversized transitions (%lu so far; obs %zu, "
@@ -73,38 +70,16 @@ void LearnerNode::onTransitionIntake(const Transition::ConstPtr& m) {
                       m->action.size(), m->agent.c_str());
     return;
   }
-  const size_t bytes = sizeof(Transition) +
-                       4 * (m->observation.size() + m->next_observation.size() + m->action.size()) +
-                       m->agent.size() + m->mac.size();
-  if (!inbox_->push(m, bytes))
+  if (!inbox_->push(m, train::queuedBytes(sizes, sizeof(Transition))))
     ROS_WARN_THROTTLE(5, "learner_node: the transition queue is full (%ld bytes): dropped %lu",
                       static_cast<long>(settings_.learnerNode.transitionQueueBytes),
                       static_cast<unsigned long>(inbox_->dropped()));
 }
 
 void LearnerNode::onTransition(const Transition::ConstPtr& m) {
-  train::TransitionView t;
-  t.agent = &m->agent;
-  t.seq = m->seq;
-  t.obs = m->observation.data();
-  t.obsSize = m->observation.size();
-  t.action = m->action.data();
-  t.actionSize = m->action.size();
-  t.reward = m->reward;
-  t.nextObs = m->next_observation.data();
-  t.nextObsSize = m->next_observation.size();
-  t.terminal = m->terminal;
-  t.truncated = m->truncated;
-  t.now = ros::WallTime::now().toSec();
-  t.episode = m->episode;
-  t.step = m->step;
-  t.policyVersion = m->policy_version;
-  t.stampNs = m->header.stamp.toNSec();
-  t.mac = m->mac.data();
-  t.macSize = m->mac.size();
   progressDirty_ = true;
   std::string why;
-  if (loop_->add(t, &why)) return;
+  if (loop_->add(messageToTransition(*m, ros::WallTime::now().toSec()), &why)) return;
   if (refusals_.count())
     ROS_WARN("learner_node: refusing transition %lu from %s: %s (%ld refused so far)",
              static_cast<unsigned long>(m->seq), m->agent.c_str(), why.c_str(),

@@ -2,7 +2,6 @@
 
 #include <ros/param.h>
 
-#include "e2dc/sim/task.h"
 #include "e2dc/util/key_file.h"
 
 namespace e2dc {
@@ -42,7 +41,7 @@ bool loadSettings(const ros::NodeHandle& pnh, unsigned program, train::Settings*
     if (key.find('/') != std::string::npos) continue;  // a nested namespace, not ours
     XmlRpc::XmlRpcValue v;
     if (!pnh.getParam(key, v)) continue;
-    if (!train::isSettingKey(key) && key != "checkpoint_every" && key != "mode") {
+    if (!train::isSettingKey(key) && !train::isRenamedKey(key)) {  // a renamed one is refused
       ROS_WARN("%s: unknown parameter (not a setting of any e2dc program; ignored)", full.c_str());
       continue;
     }
@@ -50,17 +49,9 @@ bool loadSettings(const ros::NodeHandle& pnh, unsigned program, train::Settings*
   }
   *out = builder.build();
   train::Settings& s = *out;
-  if (s.learner.obsDim <= 0 || s.learner.actDim <= 0) {
-    // A user model (or an unknown task): its sizes are the model's.
-    std::string why;
-    auto task = sim::makeTask(s.task.task, s.task.model, &why);
-    if (!task) {
-      *error = pnh.resolveName("task") + " = '" + s.task.task + "': " + why +
-               " (set obs_dim and act_dim for a simulator outside the core)";
-      return false;
-    }
-    s.learner.obsDim = task->spec().obsDim;
-    s.learner.actDim = task->spec().actDim;
+  if (!train::resolveSizes(&s, error)) {
+    *error = "settings under " + pnh.getNamespace() + ": " + *error;
+    return false;
   }
   std::string why;
   if (!train::validate(s, program, &why)) {

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "e2dc/rl/candidate_selector.h"
 #include "e2dc/rl/quantile_critic.h"
 #include "e2dc/rl/scalar_critic.h"
-#include "e2dc/rl/ucb_selector.h"
 
 namespace e2dc {
 namespace rl {
@@ -57,7 +57,7 @@ Actor::Actor(const LearnerConfig& learner, const ActorConfig& actor)
   for (int c = 0; c < 2; ++c) {
     const size_t width = static_cast<size_t>(critic_[c]->embeddingWidth());
     emb_[c].resize(static_cast<size_t>(N_) * width);
-    if (actor.fractions == UcbFractions::kSampled) drawnEmb_[c].resize(N_ * width);
+    if (actor.fractions == Fractions::kSampled) drawnEmb_[c].resize(N_ * width);
   }
   embedFixedFractions();
 }
@@ -78,15 +78,27 @@ const char* ruleName(Rule r) {
   return "?";
 }
 
+Rule ruleOf(Selection s) {
+  switch (s) {
+    case Selection::kSample:
+      return Rule::kSample;
+    case Selection::kUcb:
+      return Rule::kUcb;
+    case Selection::kMean:
+      return Rule::kMean;
+    case Selection::kCvar:
+      return Rule::kCvar;
+  }
+  return Rule::kSample;
+}
+
 void Actor::embedFixedFractions() {
   for (int c = 0; c < 2; ++c)
     critic_[c]->embedFractions(fixedFractions_.data(), N_, emb_[c].data());
 }
 
-bool Actor::setSelection(bool ucb, Selection selection, double lambda, double riskLevel,
-                         std::string* error) {
+bool Actor::setSelection(Selection selection, double lambda, double riskLevel, std::string* error) {
   ActorConfig next = actorConfig_;
-  next.ucb = ucb;
   next.selection = selection;
   next.lambda = lambda;
   next.riskLevel = riskLevel;
@@ -146,10 +158,11 @@ void Actor::summarize(int L, Rule rule, const AlignedVector<float>* embedding) {
   for (int l = 0; l < L; ++l)
     std::sort(decision_.values.begin() + static_cast<size_t>(l) * N_,
               decision_.values.begin() + static_cast<size_t>(l + 1) * N_);
+  // One sample and the deterministic action are scored by their mean (nothing to choose).
   const Selection scoring = rule == Rule::kMean   ? Selection::kMean
                             : rule == Rule::kCvar ? Selection::kCvar
                             : rule == Rule::kUcb  ? Selection::kUcb
-                                                  : Selection::kMean;
+                                                  : Selection::kSample;
   decision_.rule = rule;
   decision_.lambda = rule == Rule::kUcb ? actorConfig_.lambda : 0.0;
   decision_.riskLevel = rule == Rule::kCvar ? actorConfig_.riskLevel : 0.0;
@@ -159,18 +172,14 @@ void Actor::summarize(int L, Rule rule, const AlignedVector<float>* embedding) {
                                      decision_.stdDev.data(), decision_.score.data());
 }
 
-const Decision& Actor::decide(const float* obs, Rng& rng, bool candidates, bool drawFractions) {
-  const int L = candidates ? L_ : 1;
+const Decision& Actor::decide(const float* obs, Rng& rng, Rule rule, bool drawFractions) {
+  const int L = rule == Rule::kSample ? 1 : L_;
   for (int l = 0; l < L; ++l) {
     std::copy(obs, obs + obs_, obsRep_.data() + static_cast<size_t>(l) * obs_);
     std::copy(obs, obs + obs_, sa_.data() + static_cast<size_t>(l) * (obs_ + act_));
   }
   for (int i = 0; i < L * act_; ++i) eps_[i] = static_cast<float>(rng.normal());
   policy_->sample(obsRep_.data(), eps_.data(), L, decision_.actions.data(), logProb_.data());
-  const Rule rule = !candidates                                  ? Rule::kSample
-                    : actorConfig_.selection == Selection::kMean ? Rule::kMean
-                    : actorConfig_.selection == Selection::kCvar ? Rule::kCvar
-                                                                 : Rule::kUcb;
   if (drawFractions && critic_[0]->isQuantile()) {
     // Fresh fractions tau ~ U(0, 1) for this decision; sorted, so that the sorted values line up
     // with them as a quantile function. Mean and std are the plain sample ones.
@@ -187,11 +196,12 @@ const Decision& Actor::decide(const float* obs, Rng& rng, bool candidates, bool 
 }
 
 const Decision& Actor::act(const float* obs, Rng& rng) {
-  return decide(obs, rng, actorConfig_.ucb, actorConfig_.fractions == UcbFractions::kSampled);
+  return decide(obs, rng, ruleOf(actorConfig_.selection),
+                actorConfig_.fractions == Fractions::kSampled);
 }
 
 const Decision& Actor::actCandidates(const float* obs, Rng& rng) {
-  return decide(obs, rng, true, false);
+  return decide(obs, rng, ruleOf(actorConfig_.selection), false);
 }
 
 const Decision& Actor::actDeterministic(const float* obs) {

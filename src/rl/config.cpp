@@ -19,14 +19,14 @@ const Named<Variant> kVariants[] = {{Variant::kSac, "sac"},
                                     {Variant::kIqnMtv, "iqn_mtv"},
                                     {Variant::kIqnUcb, "iqn_ucb"},
                                     {Variant::kE2dc, "e2dc"}};
-const Named<FractionType> kFractionTypes[] = {{FractionType::kIqn, "iqn"},
-                                              {FractionType::kFix, "fix"}};
+const Named<Fractions> kFractions[] = {{Fractions::kFixed, "fixed"},
+                                       {Fractions::kSampled, "sampled"}};
 const Named<TemperatureLoss> kTemperatureLosses[] = {{TemperatureLoss::kDsac, "dsac"},
                                                      {TemperatureLoss::kSac, "sac"}};
-const Named<UcbFractions> kUcbFractions[] = {{UcbFractions::kFixed, "fixed"},
-                                             {UcbFractions::kSampled, "sampled"}};
-const Named<Selection> kSelections[] = {
-    {Selection::kUcb, "ucb"}, {Selection::kMean, "mean"}, {Selection::kCvar, "cvar"}};
+const Named<Selection> kSelections[] = {{Selection::kSample, "sample"},
+                                        {Selection::kUcb, "ucb"},
+                                        {Selection::kMean, "mean"},
+                                        {Selection::kCvar, "cvar"}};
 const Named<nn::Precision> kPrecisions[] = {{nn::Precision::kFloat, "float"},
                                             {nn::Precision::kBfloat16, "bfloat16"}};
 
@@ -55,23 +55,17 @@ bool parseVariant(const std::string& name, Variant* out) {
 std::string variantName(Variant v) {
   return nameOf(kVariants, v);
 }
-bool parseFractionType(const std::string& name, FractionType* out) {
-  return parseNamed(kFractionTypes, name, out);
+bool parseFractions(const std::string& name, Fractions* out) {
+  return parseNamed(kFractions, name, out);
 }
-std::string fractionTypeName(FractionType f) {
-  return nameOf(kFractionTypes, f);
+std::string fractionsName(Fractions f) {
+  return nameOf(kFractions, f);
 }
 bool parseTemperatureLoss(const std::string& name, TemperatureLoss* out) {
   return parseNamed(kTemperatureLosses, name, out);
 }
 std::string temperatureLossName(TemperatureLoss t) {
   return nameOf(kTemperatureLosses, t);
-}
-bool parseUcbFractions(const std::string& name, UcbFractions* out) {
-  return parseNamed(kUcbFractions, name, out);
-}
-std::string ucbFractionsName(UcbFractions f) {
-  return nameOf(kUcbFractions, f);
 }
 bool parsePrecision(const std::string& name, nn::Precision* out) {
   return parseNamed(kPrecisions, name, out);
@@ -113,7 +107,9 @@ void applyVariant(Variant v, LearnerConfig* learner, ActorConfig* actor) {
         break;
     }
   }
-  if (actor) actor->ucb = (v == Variant::kIqnUcb || v == Variant::kE2dc);
+  if (actor)
+    actor->selection =
+        v == Variant::kIqnUcb || v == Variant::kE2dc ? Selection::kUcb : Selection::kSample;
 }
 
 double targetEntropyOf(const LearnerConfig& c) {
@@ -160,15 +156,15 @@ bool validate(const ActorConfig& c, std::string* error) {
 }
 
 bool needsQuantiles(const ActorConfig& c) {
-  return c.ucb && c.selection != Selection::kMean;
+  return c.selection == Selection::kUcb || c.selection == Selection::kCvar;
 }
 
 bool validate(const LearnerConfig& learner, const ActorConfig& actor, std::string* error) {
   if (!validate(learner, error) || !validate(actor, error)) return false;
   if (needsQuantiles(actor) && !isDistributional(learner.variant))
-    return fail(error, "ucb with selection " + selectionName(actor.selection) +
+    return fail(error, "selection " + selectionName(actor.selection) +
                            " needs a quantile critic; variant " + variantName(learner.variant) +
-                           " has none (use selection: mean or ucb: false)");
+                           " has none (use selection: mean or sample)");
   return true;
 }
 

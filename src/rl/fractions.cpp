@@ -4,11 +4,11 @@ namespace e2dc {
 namespace rl {
 
 template <class T>
-void sampleFractions(FractionType type, int rows, int n, Rng& rng, T* tauHat, T* weight) {
+void sampleFractions(Fractions type, int rows, int n, Rng& rng, T* tauHat, T* weight) {
   for (int r = 0; r < rows; ++r) {
     T* th = tauHat + static_cast<size_t>(r) * n;
     T* w = weight + static_cast<size_t>(r) * n;
-    if (type == FractionType::kFix) {
+    if (type == Fractions::kFixed) {
       for (int i = 0; i < n; ++i) {
         w[i] = T(1) / T(n);
         th[i] = (T(i) + T(0.5)) / T(n);
@@ -32,8 +32,8 @@ void sampleFractions(FractionType type, int rows, int n, Rng& rng, T* tauHat, T*
   }
 }
 
-template void sampleFractions<float>(FractionType, int, int, Rng&, float*, float*);
-template void sampleFractions<double>(FractionType, int, int, Rng&, double*, double*);
+template void sampleFractions<float>(Fractions, int, int, Rng&, float*, float*);
+template void sampleFractions<double>(Fractions, int, int, Rng&, double*, double*);
 
 }  // namespace rl
 }  // namespace e2dc

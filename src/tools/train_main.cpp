@@ -54,12 +54,12 @@ int main(int argc, char** argv) {
   const auto& c = trainer->config();
   std::printf(
       "e2dc_train: task %s, variant %s, seed %llu, %lld steps (warm-up %lld), batch %d, "
-      "hidden %d, N %d, M %d x K %d, ucb %s (L %d, lambda %g), threads %d\n",
+      "hidden %d, N %d, M %d x K %d, selection %s (L %d, lambda %g), threads %d\n",
       c.task.task.c_str(), e2dc::rl::variantName(c.learner.variant).c_str(),
       static_cast<unsigned long long>(c.learner.seed), static_cast<long long>(c.run.steps),
       static_cast<long long>(c.loop.warmupSteps), c.learner.batchSize, c.learner.hidden,
       c.learner.numQuantiles, c.learner.targetQuantiles, c.learner.targetActions,
-      c.actor.ucb ? "on" : "off", c.actor.candidates, c.actor.lambda,
+      e2dc::rl::selectionName(c.actor.selection).c_str(), c.actor.candidates, c.actor.lambda,
       c.learner.threads > 0 ? c.learner.threads : e2dc::hardwareThreads());
   std::fflush(stdout);
   const bool ok = trainer->run(

@@ -1,10 +1,12 @@
 #include "e2dc/train/agent_loop.h"
 
+#include <algorithm>
+#include <fstream>
 #include <stdexcept>
 
-#include <algorithm>
-
+#include "e2dc/rl/checkpoint.h"
 #include "e2dc/rl/signing.h"
+#include "e2dc/rl/weights_file.h"
 #include "e2dc/util/check_values.h"
 
 namespace e2dc {
@@ -23,6 +25,32 @@ AgentLoop::AgentLoop(const Settings& s)
   // the sampling stream differs per actor.
   rng_.reseed(s.learner.seed * 0x9E3779B97F4A7C15ULL +
               0x1000003ULL * static_cast<uint64_t>(s.agent.actorIndex + 1));
+}
+
+bool AgentLoop::loadInitialWeights(std::string* from, std::string* error) {
+  const std::string& checkpoint = settings_.loop.checkpoint;
+  std::string path = settings_.agent.weightsFile;
+  if (path.empty() && !checkpoint.empty()) path = checkpoint + ".weights";
+  from->clear();
+  if (path.empty()) return true;
+  rl::WeightSnapshot snap;
+  if (std::ifstream(path).good()) {
+    if (!rl::loadWeightsFile(path, &snap, error)) return false;
+  } else if (checkpoint.empty()) {
+    *error = "weights file '" + path + "' does not exist";
+    return false;
+  } else {
+    if (!rl::loadCheckpointWeights(checkpoint, &snap, error)) return false;
+    path = checkpoint;
+  }
+  if (snap.version == 0) snap.version = 1;
+  std::string why;
+  if (!actor_->loadWeights(snap, &why)) {
+    *error = path + ": " + why;
+    return false;
+  }
+  *from = path;
+  return true;
 }
 
 void AgentLoop::setKey(const Key& key) {
@@ -52,9 +80,8 @@ bool AgentLoop::acceptWeights(const rl::WeightSnapshot& snap, uint64_t runId, co
   return true;
 }
 
-Tag AgentLoop::signTransition(const std::string& agent, uint64_t stampNs) {
-  if (!mac_) return Tag{};
-  return rl::signTransition(mac_.get(), signedFields(viewOf(transition_, agent, stampNs)));
+Tag AgentLoop::signTransition(const TransitionView& t) const {
+  return mac_ ? rl::signTransition(mac_.get(), signedFields(t)) : Tag{};
 }
 
 void AgentLoop::setMode(AgentMode mode) {
@@ -64,12 +91,9 @@ void AgentLoop::setMode(AgentMode mode) {
 }
 
 rl::Rule AgentLoop::nextRule() const {
-  const rl::ActorConfig& c = actor_->config();
-  const rl::Rule scored = c.selection == rl::Selection::kMean   ? rl::Rule::kMean
-                          : c.selection == rl::Selection::kCvar ? rl::Rule::kCvar
-                                                                : rl::Rule::kUcb;
-  if (eval_) return evalCandidates_ ? scored : rl::Rule::kDeterministic;
-  return c.ucb ? scored : rl::Rule::kSample;
+  const rl::Rule chosen = rl::ruleOf(actor_->config().selection);
+  if (eval_) return evalCandidates_ ? chosen : rl::Rule::kDeterministic;
+  return chosen;
 }
 
 bool AgentLoop::inWarmup() const {

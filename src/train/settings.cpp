@@ -46,11 +46,10 @@ constexpr double kBig = 1e12;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 const char* const kVariantNames[] = {"sac", "iqn", "iqn_mtv", "iqn_ucb", "e2dc", nullptr};
-const char* const kFractionNames[] = {"iqn", "fix", nullptr};
+const char* const kFractionNames[] = {"fixed", "sampled", nullptr};
 const char* const kTemperatureNames[] = {"dsac", "sac", nullptr};
-const char* const kUcbFractionNames[] = {"fixed", "sampled", nullptr};
 const char* const kPrecisionNames[] = {"float", "bfloat16", nullptr};
-const char* const kSelectionNames[] = {"ucb", "mean", "cvar", nullptr};
+const char* const kSelectionNames[] = {"sample", "ucb", "mean", "cvar", nullptr};
 const char* const kAgentModeNames[] = {"train", "eval", nullptr};
 const char* const kTristateNames[] = {"auto", "true", "false", nullptr};
 const char* const kSimModeNames[] = {"lockstep", "realtime", nullptr};
@@ -104,7 +103,7 @@ const std::vector<Entry>& table() {
            "action size of a simulator outside the core (0: the task's)", E2DC_INT(task.actDim)),
       // --- the learner
       choiceE("variant", kVariantNames, T | L | A,
-              "applied before every other key: critic kind, M, K, target_policy, ucb, "
+              "applied before every other key: critic kind, M, K, target_policy, selection, "
               "temperature_loss",
               E2DC_INT(learner.variant)),
       intE("hidden", "units", 1, 65536, T | L | A, "width of every policy and critic layer",
@@ -120,7 +119,8 @@ const std::vector<Entry>& table() {
       intE("target_actions", "actions", 1, 4096, T | L,
            "K: next actions per next state in the target", E2DC_INT(learner.targetActions)),
       choiceE("fractions", kFractionNames, T | L,
-              "critic fractions: iqn (random per sample) or fix (midpoints (i + 0.5) / N)",
+              "critic fractions: sampled (random per sample, IQN's) or fixed (midpoints "
+              "(i + 0.5) / N)",
               E2DC_INT(learner.fractions)),
       dblE("gamma", "", 0, 1, T | L, "discount", E2DC_DBL(learner.gamma)),
       dblE("soft_tau", "", 1e-9, 1, T | L, "target networks move this fraction per update",
@@ -154,13 +154,13 @@ const std::vector<Entry>& table() {
       intE("seed", "", 0, 9.2e18, T | L | A | S,
            "networks and sampling (a simulator: its reset noise)", E2DC_INT(learner.seed)),
       // --- acting
-      boolE("ucb", T | A, "score ucb_candidates policy samples by selection; false: one sample",
-            E2DC_INT(actor.ucb)),
-      intE("ucb_candidates", "actions", 1, 4096, T | A, "L: policy samples scored per decision",
-           E2DC_INT(actor.candidates)),
       choiceE("selection", kSelectionNames, T | A,
-              "what scores the candidates: ucb (mean + ucb_lambda std), mean, cvar (risk_level)",
+              "how exploring decisions choose: sample (one policy sample), or the best of "
+              "ucb_candidates samples by ucb (mean + ucb_lambda std), mean or cvar (risk_level)",
               E2DC_INT(actor.selection)),
+      intE("ucb_candidates", "actions", 1, 4096, T | A,
+           "L: policy samples a scoring selection compares per decision",
+           E2DC_INT(actor.candidates)),
       dblE("ucb_lambda", "", -1e6, 1e6, T | A, "selection ucb: score = mean + lambda * std",
            E2DC_DBL(actor.lambda)),
       dblE("risk_level", "", 1e-6, 1, T | A,
@@ -169,7 +169,7 @@ const std::vector<Entry>& table() {
       intE("summary_quantiles", "fractions", 1, 4096, T | A,
            "quantiles per candidate in the scores and the QuantileSummary",
            E2DC_INT(actor.numQuantiles)),
-      choiceE("ucb_fractions", kUcbFractionNames, T | A,
+      choiceE("ucb_fractions", kFractionNames, T | A,
               "exploring scores at fixed midpoints or at fractions sampled per decision",
               E2DC_INT(actor.fractions)),
       // --- the training loop
@@ -307,7 +307,8 @@ const std::vector<Entry>& table() {
 #undef E2DC_DBL
 #undef E2DC_STR
 
-// Keys that were renamed because their meaning differed between programs.
+// Keys that were renamed, refused with what replaces them: the meaning differed between programs
+// (checkpoint_every, mode), or a bool stood for a choice (ucb).
 struct Renamed {
   const char* old;
   const char* now;
@@ -317,6 +318,21 @@ const Renamed kRenamed[] = {
      "checkpoint_every_updates (updates) or checkpoint_period (seconds); it counted steps in "
      "e2dc_train and updates in learner_node"},
     {"mode", "sim_mode (lockstep | realtime) or agent_mode (train | eval)"},
+    {"ucb",
+     "selection (sample | ucb | mean | cvar): ucb: false is selection: sample, and ucb: true "
+     "scores the candidates by the rule selection names"},
+};
+
+// Values of a choice that were renamed: one spelling of the fractions for both keys that take
+// them (fractions, ucb_fractions: fixed | sampled).
+struct RenamedValue {
+  const char* key;
+  const char* old;
+  const char* now;
+};
+const RenamedValue kRenamedValues[] = {
+    {"fractions", "iqn", "sampled"},
+    {"fractions", "fix", "fixed"},
 };
 
 int find(const std::string& key) {
@@ -554,6 +570,12 @@ bool isSettingKey(const std::string& key) {
   return find(key) >= 0;
 }
 
+bool isRenamedKey(const std::string& key) {
+  for (const Renamed& r : kRenamed)
+    if (key == r.old) return true;
+  return false;
+}
+
 SettingsBuilder::SettingsBuilder(unsigned programs) : programs_(programs) {}
 
 bool SettingsBuilder::add(const std::string& key, const SettingValue& value,
@@ -571,6 +593,14 @@ bool SettingsBuilder::add(const std::string& key, const SettingValue& value,
   }
   const Entry& e = table()[i];
   if (!(e.programs & programs_)) return true;  // another program's key
+  for (const RenamedValue& r : kRenamedValues) {
+    if (key == r.key && value.kind == SettingValue::kText && value.text == r.old) {
+      if (error)
+        *error = origin + ": " + key + " = '" + r.old + "' was renamed: use '" + r.now + "' (" +
+                 key + " takes " + choicesText(e.choices) + ")";
+      return false;
+    }
+  }
   Settings scratch;
   std::string why;
   if (!apply(e, value, &scratch, &why)) {
@@ -628,6 +658,21 @@ Settings SettingsBuilder::build() const {
     s.learner.actDim = s.task.actDim;
   }
   return s;
+}
+
+bool resolveSizes(Settings* s, std::string* error) {
+  if (s->learner.obsDim > 0 && s->learner.actDim > 0) return true;
+  std::string why;
+  auto task = sim::makeTask(s->task.task, s->task.model, &why);
+  if (!task) {
+    if (error)
+      *error = "task = '" + s->task.task + "': " + why +
+               " (set obs_dim and act_dim for a simulator outside the core)";
+    return false;
+  }
+  s->learner.obsDim = task->spec().obsDim;
+  s->learner.actDim = task->spec().actDim;
+  return true;
 }
 
 bool settingsFrom(const std::vector<std::pair<std::string, std::string>>& keyValues,

@@ -1,27 +1,9 @@
 #include "e2dc/train/transition.h"
 
+#include <algorithm>
+
 namespace e2dc {
 namespace train {
-
-TransitionView viewOf(const TransitionRecord& r, const std::string& agent, uint64_t stampNs) {
-  TransitionView t;
-  t.agent = &agent;
-  t.seq = r.seq;
-  t.episode = r.episode;
-  t.step = r.step;
-  t.obs = r.obs.data();
-  t.obsSize = r.obs.size();
-  t.action = r.action.data();
-  t.actionSize = r.action.size();
-  t.reward = r.reward;
-  t.nextObs = r.nextObs.data();
-  t.nextObsSize = r.nextObs.size();
-  t.terminal = r.terminal;
-  t.truncated = r.truncated;
-  t.policyVersion = r.policyVersion;
-  t.stampNs = stampNs;
-  return t;
-}
 
 rl::TransitionFields signedFields(const TransitionView& t) {
   rl::TransitionFields f;
@@ -42,6 +24,18 @@ rl::TransitionFields signedFields(const TransitionView& t) {
   f.policyVersion = t.policyVersion;
   f.stampNs = t.stampNs;
   return f;
+}
+
+bool oversized(const TransitionSizes& s, int obsDim, int actDim) {
+  auto tooLarge = [](size_t n, int expected) {
+    return n > 2 * static_cast<size_t>(std::max(expected, 0)) + 64;
+  };
+  return tooLarge(s.obs, obsDim) || tooLarge(s.nextObs, obsDim) || tooLarge(s.action, actDim) ||
+         s.agent > 4096 || s.mac > 64;
+}
+
+size_t queuedBytes(const TransitionSizes& s, size_t fixed) {
+  return fixed + sizeof(float) * (s.obs + s.nextObs + s.action) + s.agent + s.mac;
 }
 
 }  // namespace train

@@ -6,8 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
+
+#include "e2dc/rl/checkpoint.h"
+#include "e2dc/rl/weights_file.h"
 
 namespace e2dc {
 namespace train {
@@ -57,8 +61,8 @@ std::vector<bool> run(AgentLoop* a, Sim* sim, int n, bool listening = true) {
   return random;
 }
 
-// The bug: warm-up was counted from published transitions, so an agent with
-// publish_transitions: false in train mode acted randomly forever.
+// Warm-up counts decisions, not published transitions: an agent with publish_transitions: false
+// in train mode leaves it too.
 TEST(AgentLoop, WarmupEndsWithoutPublishing) {
   AgentLoop a(small({{"publish_transitions", "false"}, {"throttle", "false"}}));
   Sim sim;
@@ -105,9 +109,9 @@ TEST(AgentLoop, EvalCandidatesPickByTheSelectionRule) {
   EXPECT_EQ(act->decision->lambda, 0.0);
 }
 
-// The bug: the summary carried the configured ucb_lambda although the actor scored with 0.
+// A decision says the lambda it scored with: 0 for one sample, whatever ucb_lambda is.
 TEST(AgentLoop, OneSampleDecisionsSayLambdaZero) {
-  AgentLoop a(small({{"ucb", "false"}, {"throttle", "false"}, {"warmup_steps", "0"}}));
+  AgentLoop a(small({{"selection", "sample"}, {"throttle", "false"}, {"warmup_steps", "0"}}));
   Sim sim;
   a.onObservation(sim.next(), nullptr);
   const ActionRecord* act = a.act(true);
@@ -263,14 +267,14 @@ TEST(AgentLoop, SetModeSwitchesActingThrottleAndTransitions) {
   EXPECT_EQ(act->decision->candidates, 3);
   // The acting knobs dynamic_reconfigure turns, between two decisions.
   std::string error;
-  ASSERT_TRUE(a.actor().setSelection(true, rl::Selection::kCvar, 1.0, 0.3, &error)) << error;
+  ASSERT_TRUE(a.actor().setSelection(rl::Selection::kCvar, 1.0, 0.3, &error)) << error;
   EXPECT_EQ(a.nextRule(), rl::Rule::kCvar);
   a.onObservation(sim.next(), nullptr);
   act = a.act(true);
   ASSERT_TRUE(act);
   EXPECT_EQ(act->decision->rule, rl::Rule::kCvar);
   EXPECT_DOUBLE_EQ(act->decision->riskLevel, 0.3);
-  ASSERT_TRUE(a.actor().setSelection(false, rl::Selection::kCvar, 1.0, 0.3, &error)) << error;
+  ASSERT_TRUE(a.actor().setSelection(rl::Selection::kSample, 1.0, 0.3, &error)) << error;
   EXPECT_EQ(a.nextRule(), rl::Rule::kSample);
 }
 
@@ -298,7 +302,7 @@ TEST(AgentLoop, SetModeKeepsExplicitTrainSettingsAndEvalCandidates) {
 }
 
 TEST(AgentLoop, RefusesSettingsItCannotActOn) {
-  EXPECT_THROW(AgentLoop(small({{"variant", "sac"}, {"ucb", "true"}})), std::invalid_argument);
+  EXPECT_THROW(AgentLoop(small({{"variant", "sac"}, {"selection", "ucb"}})), std::invalid_argument);
 }
 
 }  // namespace
@@ -329,6 +333,61 @@ TEST(AgentLoop, AListedAgentActsWithinItsShare) {
   p.agentAllowed = 3;
   a.onProgress(p);
   EXPECT_TRUE(a.act(true));
+}
+
+// The weights an agent starts from: weights_file, else <checkpoint>.weights, else the copy at the
+// checkpoint's front; none without either; version 0 taken as 1; a missing file named.
+TEST(AgentLoop, InitialWeightsFromTheWeightsFileOrTheCheckpoint) {
+  const std::string dir = ::testing::TempDir();
+  const Settings s = small();
+  rl::Learner<float> learner(s.learner);
+  rl::WeightSnapshot snap = learner.snapshot();
+  std::string error, from;
+  snap.version = 7;
+  const std::string weights = dir + "/e2dc_agent_loop_test.weights";
+  ASSERT_TRUE(rl::saveWeightsFile(weights, snap, &error)) << error;
+
+  AgentLoop none(s);
+  ASSERT_TRUE(none.loadInitialWeights(&from, &error)) << error;
+  EXPECT_EQ(from, "");
+  EXPECT_EQ(none.actor().version(), 0u);
+
+  AgentLoop file(small({{"weights_file", weights}}));
+  ASSERT_TRUE(file.loadInitialWeights(&from, &error)) << error;
+  EXPECT_EQ(from, weights);
+  EXPECT_EQ(file.actor().version(), 7u);
+
+  // <checkpoint>.weights beside the checkpoint, when weights_file is not set.
+  const std::string ckpt = dir + "/e2dc_agent_loop_test";
+  AgentLoop beside(small({{"checkpoint", ckpt}}));
+  ASSERT_TRUE(beside.loadInitialWeights(&from, &error)) << error;
+  EXPECT_EQ(from, weights);
+
+  // A checkpoint without one beside it: the weights at its front; version 0 is taken as 1.
+  const std::string lone = dir + "/e2dc_agent_loop_test_lone.ckpt";
+  std::remove((lone + ".weights").c_str());
+  rl::ReplayBuffer replay(s.learner.obsDim, s.learner.actDim, 10);
+  ASSERT_TRUE(rl::saveCheckpoint(lone, learner, replay, {}, &error)) << error;
+  AgentLoop front(small({{"checkpoint", lone}}));
+  ASSERT_TRUE(front.loadInitialWeights(&from, &error)) << error;
+  EXPECT_EQ(from, lone);
+  EXPECT_EQ(front.actor().version(), 1u);
+
+  AgentLoop missing(small({{"weights_file", dir + "/no_such.weights"}}));
+  EXPECT_FALSE(missing.loadInitialWeights(&from, &error));
+  EXPECT_EQ(error, "weights file '" + dir + "/no_such.weights' does not exist");
+  AgentLoop broken(small({{"checkpoint", dir + "/no_such.ckpt"}}));
+  EXPECT_FALSE(broken.loadInitialWeights(&from, &error));
+  EXPECT_NE(error.find("no_such.ckpt"), std::string::npos) << error;
+
+  // Weights of another network are refused, naming the file.
+  rl::LearnerConfig wide = s.learner;
+  wide.hidden = 16;
+  rl::WeightSnapshot other = rl::Learner<float>(wide).snapshot();
+  ASSERT_TRUE(rl::saveWeightsFile(weights, other, &error)) << error;
+  AgentLoop wrong(small({{"weights_file", weights}}));
+  EXPECT_FALSE(wrong.loadInitialWeights(&from, &error));
+  EXPECT_EQ(error.rfind(weights + ": ", 0), 0u) << error;
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
-// Tests of the authenticated paths without ROS: an agent takes weights only with the key's MAC,
-// orders versions per learner run (a resumed or fresh learner is not locked out, a replay or a
-// version of 2^64-1 gains nothing), and the learner takes only signed transitions.
+// Tests of the authenticated paths without a ROS master: an agent takes weights only with the
+// key's MAC, orders versions per learner run (a resumed or fresh learner is not locked out, a
+// replay or a version of 2^64-1 gains nothing), and the learner takes only signed transitions,
+// through the nodes' own message conversions (src/nodes/conversions.h): the message the agent
+// node publishes and signs is the one the learner node converts and checks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "conversions.h"
 #include "e2dc/rl/signing.h"
 #include "e2dc/train/agent_loop.h"
 #include "e2dc/train/learner_loop.h"
@@ -149,39 +152,31 @@ TEST(Authentication, TheLearnerTakesOnlySignedTransitions) {
   observe(0);
   ASSERT_TRUE(agent.act(true));
   ASSERT_TRUE(observe(1).transition);
-  const TransitionRecord& r = agent.transition();
-  const uint64_t stamp = 123456789;
-  Tag mac = agent.signTransition(name, stamp);
-  TransitionView t;
-  t.agent = &name;
-  t.seq = r.seq;
-  t.episode = r.episode;
-  t.step = r.step;
-  t.obs = r.obs.data();
-  t.obsSize = r.obs.size();
-  t.action = r.action.data();
-  t.actionSize = r.action.size();
-  t.reward = r.reward;
-  t.nextObs = r.nextObs.data();
-  t.nextObsSize = r.nextObs.size();
-  t.policyVersion = r.policyVersion;
-  t.stampNs = stamp;
-  t.mac = mac.data();
-  t.macSize = mac.size();
+  // As agent_node publishes it: the message, signed over the view the learner will take of it.
+  Transition m;
+  nodes::transitionToMessage(agent.transition(), name, ros::Time(1700000000, 5), &m);
+  const Tag mac = agent.signTransition(nodes::messageToTransition(m, 0));
+  m.mac.assign(mac.begin(), mac.end());
+  // As learner_node takes it.
+  const TransitionView t = nodes::messageToTransition(m, 1.0);
+  EXPECT_EQ(t.seq, agent.transition().seq);
+  EXPECT_EQ(t.stampNs, 1700000000ull * 1000000000ull + 5);
   std::string why;
   EXPECT_TRUE(learner->add(t, &why)) << why;
-  TransitionView tampered = t;
+  // Any field of the message changed after signing, the stamp included, is refused.
+  Transition tampered = m;
   tampered.reward = 100;
-  EXPECT_FALSE(learner->add(tampered, &why));
+  EXPECT_FALSE(learner->add(nodes::messageToTransition(tampered, 1.0), &why));
   EXPECT_NE(why.find("not signed"), std::string::npos) << why;
-  TransitionView unsigned_ = t;
-  unsigned_.mac = nullptr;
-  unsigned_.macSize = 0;
-  const std::string bogus = "/bogus";
-  unsigned_.agent = &bogus;
-  EXPECT_FALSE(learner->add(unsigned_, &why));
+  tampered = m;
+  tampered.header.stamp.nsec += 1;
+  EXPECT_FALSE(learner->add(nodes::messageToTransition(tampered, 1.0), &why));
+  Transition unsigned_ = m;
+  unsigned_.mac.clear();
+  unsigned_.agent = "/bogus";
+  EXPECT_FALSE(learner->add(nodes::messageToTransition(unsigned_, 1.0), &why));
   EXPECT_EQ(learner->agents().count("/bogus"), 0u) << "a refused transition registered an agent";
-  EXPECT_EQ(learner->stats().unauthenticated, 2);
+  EXPECT_EQ(learner->stats().unauthenticated, 3);
   EXPECT_EQ(learner->stats().transitions, 1);
 }
 

@@ -14,7 +14,7 @@ TEST(Fractions, FixAreMidpointsWithEqualWeights) {
   std::vector<double> tau(rows * n, -1), w(rows * n, -1);
   Rng rng(1);
   const auto before = rng.state();
-  sampleFractions(FractionType::kFix, rows, n, rng, tau.data(), w.data());
+  sampleFractions(Fractions::kFixed, rows, n, rng, tau.data(), w.data());
   const double expected[4] = {0.125, 0.375, 0.625, 0.875};  // (i + 0.5) / 4
   for (int r = 0; r < rows; ++r) {
     for (int i = 0; i < n; ++i) {
@@ -30,7 +30,7 @@ TEST(Fractions, FixFloatOddCount) {
   const int n = 5;
   std::vector<float> tau(n), w(n);
   Rng rng(2);
-  sampleFractions(FractionType::kFix, 1, n, rng, tau.data(), w.data());
+  sampleFractions(Fractions::kFixed, 1, n, rng, tau.data(), w.data());
   const float expected[5] = {0.1f, 0.3f, 0.5f, 0.7f, 0.9f};
   for (int i = 0; i < n; ++i) {
     EXPECT_FLOAT_EQ(tau[i], expected[i]);
@@ -72,7 +72,7 @@ TEST(Fractions, IqnWeightsAndMidpoints) {
   for (int n : {1, 2, 8, 64}) {
     std::vector<double> tau(rows * n), w(rows * n);
     Rng rng(7 + n);
-    sampleFractions(FractionType::kIqn, rows, n, rng, tau.data(), w.data());
+    sampleFractions(Fractions::kSampled, rows, n, rng, tau.data(), w.data());
     for (int r = 0; r < rows; ++r) checkIqnRow(&tau[r * n], &w[r * n], n);
   }
 }
@@ -81,7 +81,7 @@ TEST(Fractions, IqnFloatWeightsSumToOne) {
   const int rows = 20, n = 32;
   std::vector<float> tau(rows * n), w(rows * n);
   Rng rng(3);
-  sampleFractions(FractionType::kIqn, rows, n, rng, tau.data(), w.data());
+  sampleFractions(Fractions::kSampled, rows, n, rng, tau.data(), w.data());
   for (int r = 0; r < rows; ++r) {
     double sum = 0;
     for (int i = 0; i < n; ++i) {
@@ -103,7 +103,7 @@ TEST(Fractions, IqnWeightsAreNormalisedUniformsPlusOneTenth) {
   const int rows = 4, n = 5;
   std::vector<double> tau(rows * n), w(rows * n);
   Rng rng(11), replay(11);
-  sampleFractions(FractionType::kIqn, rows, n, rng, tau.data(), w.data());
+  sampleFractions(Fractions::kSampled, rows, n, rng, tau.data(), w.data());
   for (int r = 0; r < rows; ++r) {
     double u[5], sum = 0;
     for (int i = 0; i < n; ++i) {
@@ -121,9 +121,9 @@ TEST(Fractions, IqnFreshPerRowAndSeeded) {
   std::vector<double> a(rows * n), wa(rows * n), b(rows * n), wb(rows * n), c(rows * n),
       wc(rows * n);
   Rng r1(42), r2(42), r3(43);
-  sampleFractions(FractionType::kIqn, rows, n, r1, a.data(), wa.data());
-  sampleFractions(FractionType::kIqn, rows, n, r2, b.data(), wb.data());
-  sampleFractions(FractionType::kIqn, rows, n, r3, c.data(), wc.data());
+  sampleFractions(Fractions::kSampled, rows, n, r1, a.data(), wa.data());
+  sampleFractions(Fractions::kSampled, rows, n, r2, b.data(), wb.data());
+  sampleFractions(Fractions::kSampled, rows, n, r3, c.data(), wc.data());
   EXPECT_EQ(a, b);
   EXPECT_EQ(wa, wb);
   EXPECT_NE(a, c);
@@ -136,7 +136,7 @@ TEST(Fractions, IqnFreshPerRowAndSeeded) {
     }
   }
   // A second call continues the stream: new fractions.
-  sampleFractions(FractionType::kIqn, rows, n, r1, b.data(), wb.data());
+  sampleFractions(Fractions::kSampled, rows, n, r1, b.data(), wb.data());
   EXPECT_NE(a, b);
 }
 
@@ -146,7 +146,7 @@ TEST(Fractions, IqnMeanWeightIsUniform) {
   const int rows = 20000, n = 4;
   std::vector<double> tau(rows * n), w(rows * n);
   Rng rng(5);
-  sampleFractions(FractionType::kIqn, rows, n, rng, tau.data(), w.data());
+  sampleFractions(Fractions::kSampled, rows, n, rng, tau.data(), w.data());
   for (int i = 0; i < n; ++i) {
     double mw = 0, mt = 0;
     for (int r = 0; r < rows; ++r) {

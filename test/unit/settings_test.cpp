@@ -46,8 +46,8 @@ std::string tempFile(const std::string& name, const std::string& text) {
 TEST(Settings, VariantDefaultsComeFirstWhateverTheFlagOrder) {
   EXPECT_EQ(fromFlags({"--target_quantiles", "4", "--variant", "e2dc"}).learner.targetQuantiles, 4);
   EXPECT_EQ(fromFlags({"--variant", "e2dc", "--target_quantiles", "4"}).learner.targetQuantiles, 4);
-  const Settings iqn = fromFlags({"--ucb", "true", "--variant", "iqn"});
-  EXPECT_TRUE(iqn.actor.ucb);  // iqn's default is false, the explicit flag wins
+  const Settings iqn = fromFlags({"--selection", "cvar", "--variant", "iqn"});
+  EXPECT_EQ(iqn.actor.selection, rl::Selection::kCvar);  // iqn's is sample, the explicit flag wins
   EXPECT_EQ(iqn.learner.targetQuantiles, 64);
 }
 
@@ -57,7 +57,7 @@ TEST(Settings, VariantFirstAcrossFilesAndFlags) {
   EXPECT_EQ(s.learner.variant, rl::Variant::kE2dc);  // the last variant named
   EXPECT_EQ(s.learner.targetQuantiles, 3);
   EXPECT_EQ(s.learner.targetActions, 2);
-  EXPECT_TRUE(s.actor.ucb);
+  EXPECT_EQ(s.actor.selection, rl::Selection::kUcb);
 }
 
 TEST(Settings, LaterValuesOverrideEarlierOnes) {
@@ -72,6 +72,36 @@ TEST(Settings, RenamedKeysAreRefusedWithTheirNewNames) {
   const std::string m = refusal({{"mode", "eval"}}, kAgentNode);
   EXPECT_NE(m.find("agent_mode"), std::string::npos) << m;
   EXPECT_NE(m.find("sim_mode"), std::string::npos) << m;
+  const std::string u = refusal({{"ucb", "false"}}, kAgentNode);
+  EXPECT_NE(u.find("'ucb' was renamed: use selection (sample | ucb | mean | cvar)"),
+            std::string::npos)
+      << u;
+  EXPECT_TRUE(isRenamedKey("ucb"));
+  EXPECT_TRUE(isRenamedKey("mode"));
+  EXPECT_FALSE(isRenamedKey("selection"));
+  EXPECT_FALSE(isRenamedKey("ucb_lamda"));
+}
+
+// One spelling of the fractions for both keys that take them: fixed | sampled.
+TEST(Settings, FractionsAreSpelledFixedOrSampled) {
+  Settings s;
+  std::string error;
+  ASSERT_TRUE(
+      settingsFrom({{"fractions", "fixed"}, {"ucb_fractions", "sampled"}}, kTrainer, &s, &error))
+      << error;
+  EXPECT_EQ(s.learner.fractions, rl::Fractions::kFixed);
+  EXPECT_EQ(s.actor.fractions, rl::Fractions::kSampled);
+  EXPECT_EQ(Settings().learner.fractions, rl::Fractions::kSampled);
+  EXPECT_EQ(Settings().actor.fractions, rl::Fractions::kFixed);
+  const std::string iqn = refusal({{"fractions", "iqn"}});
+  EXPECT_NE(iqn.find("fractions = 'iqn' was renamed: use 'sampled' (fractions takes fixed | "
+                     "sampled)"),
+            std::string::npos)
+      << iqn;
+  const std::string fix = refusal({{"fractions", "fix"}}, kLearnerNode);
+  EXPECT_NE(fix.find("use 'fixed'"), std::string::npos) << fix;
+  EXPECT_NE(refusal({{"ucb_fractions", "fix"}}).find("not one of fixed | sampled"),
+            std::string::npos);
 }
 
 // The bug: eval_episodes 4294967297 became 1 through an unchecked cast.
@@ -131,17 +161,19 @@ TEST(Settings, TypedValuesAsRosGivesThem) {
   EXPECT_TRUE(b.add("ucb_lambda", SettingValue::ofInt(3), "/a/ucb_lambda", &e)) << e;
   EXPECT_TRUE(b.add("hidden", SettingValue::ofDouble(32.0), "/a/hidden", &e)) << e;
   EXPECT_TRUE(b.add("throttle", SettingValue::ofBool(false), "/a/throttle", &e)) << e;
-  EXPECT_TRUE(b.add("ucb", SettingValue::ofBool(false), "/a/ucb", &e)) << e;
+  EXPECT_TRUE(b.add("eval_candidates", SettingValue::ofBool(true), "/a/eval_candidates", &e)) << e;
   EXPECT_TRUE(b.add("replay_capacity", SettingValue::ofDouble(1e6), "/a/replay", &e)) << e;
   EXPECT_FALSE(b.add("hidden", SettingValue::ofDouble(32.5), "/a/hidden", &e));
   EXPECT_NE(e.find("/a/hidden"), std::string::npos) << e;
-  EXPECT_FALSE(b.add("ucb", SettingValue::ofInt(1), "/a/ucb", &e));
+  EXPECT_FALSE(b.add("eval_candidates", SettingValue::ofInt(1), "/a/eval_candidates", &e));
+  EXPECT_FALSE(b.add("selection", SettingValue::ofBool(true), "/a/selection", &e));
+  EXPECT_NE(e.find("not one of sample | ucb | mean | cvar"), std::string::npos) << e;
   EXPECT_FALSE(b.add("task", SettingValue::ofInt(1), "/a/task", &e));
   const Settings s = b.build();
   EXPECT_EQ(s.actor.lambda, 3.0);
   EXPECT_EQ(s.learner.hidden, 32);
   EXPECT_EQ(s.agent.throttle, Tristate::kOff);
-  EXPECT_FALSE(s.actor.ucb);
+  EXPECT_TRUE(s.agent.evalCandidates);
   EXPECT_EQ(s.loop.replayCapacity, 1000000);
 }
 
@@ -192,16 +224,50 @@ TEST(Settings, SizesComeFromTheRegistryWithoutAModel) {
   EXPECT_EQ(model.learner.obsDim, 0);  // the program loads the model to learn its sizes
 }
 
-// The rule "ucb needs a quantile critic" lives in one place and is checked once.
+// The nodes' sizes: what build() gave, else the task built with its model; a task the core does
+// not know is refused, naming the keys that give a simulator's own sizes.
+TEST(Settings, ResolveSizesLoadsTheModelOrNamesTheKeys) {
+  Settings s = fromFlags({"--task", "humanoid"}, kAgentNode);
+  std::string error;
+  ASSERT_TRUE(resolveSizes(&s, &error)) << error;
+  EXPECT_EQ(s.learner.obsDim, 376);
+  Settings model = fromFlags(
+      {"--task", "hopper", "--model", std::string(E2DC_SOURCE_DIR) + "/models/hopper.xml"},
+      kAgentNode);
+  ASSERT_EQ(model.learner.obsDim, 0);
+  ASSERT_TRUE(resolveSizes(&model, &error)) << error;
+  EXPECT_EQ(model.learner.obsDim, 11);
+  EXPECT_EQ(model.learner.actDim, 3);
+  Settings missing = fromFlags({"--task", "hopper", "--model", "/nonexistent/x.xml"}, kAgentNode);
+  EXPECT_FALSE(resolveSizes(&missing, &error));
+  EXPECT_NE(error.find("task = 'hopper': "), std::string::npos) << error;
+  Settings unknown = fromFlags({"--task", "pendulum"}, kAgentNode);
+  EXPECT_FALSE(resolveSizes(&unknown, &error));
+  EXPECT_NE(error.find("task = 'pendulum'"), std::string::npos) << error;
+  EXPECT_NE(error.find("set obs_dim and act_dim for a simulator outside the core"),
+            std::string::npos)
+      << error;
+  Settings own = fromFlags({"--task", "pendulum", "--obs_dim", "3", "--act_dim", "1"}, kAgentNode);
+  ASSERT_TRUE(resolveSizes(&own, &error)) << error;
+  EXPECT_EQ(own.learner.obsDim, 3);
+}
+
+// The rule "ucb and cvar need a quantile critic" lives in one place and is checked once.
 TEST(Settings, RulesBetweenFields) {
   Settings s;
   std::string error;
-  ASSERT_TRUE(settingsFrom({{"variant", "sac"}, {"ucb", "true"}}, kTrainer, &s, &error));
-  EXPECT_FALSE(validate(s, kTrainer, &error));
-  EXPECT_NE(error.find("quantile critic"), std::string::npos) << error;
-  EXPECT_TRUE(validate(s, kLearnerNode, &error)) << error;  // the learner does not act
-  ASSERT_TRUE(settingsFrom({{"variant", "sac"}, {"ucb", "true"}, {"selection", "mean"}}, kTrainer,
-                           &s, &error));
+  ASSERT_TRUE(settingsFrom({{"variant", "sac"}}, kTrainer, &s, &error));
+  EXPECT_EQ(s.actor.selection, rl::Selection::kSample);
+  EXPECT_TRUE(validate(s, kTrainer, &error)) << error;
+  for (const char* scored : {"ucb", "cvar"}) {
+    ASSERT_TRUE(settingsFrom({{"variant", "sac"}, {"selection", scored}}, kTrainer, &s, &error));
+    EXPECT_FALSE(validate(s, kTrainer, &error)) << scored;
+    EXPECT_NE(error.find("selection " + std::string(scored) + " needs a quantile critic"),
+              std::string::npos)
+        << error;
+    EXPECT_TRUE(validate(s, kLearnerNode, &error)) << error;  // the learner does not act
+  }
+  ASSERT_TRUE(settingsFrom({{"variant", "sac"}, {"selection", "mean"}}, kTrainer, &s, &error));
   EXPECT_TRUE(validate(s, kTrainer, &error)) << error;  // max Q over L samples needs no quantiles
   ASSERT_TRUE(settingsFrom({{"variant", "sac"}, {"target_quantiles", "4"}}, kTrainer, &s, &error));
   EXPECT_FALSE(validate(s, kTrainer, &error));
@@ -284,8 +350,8 @@ TEST(Settings, AgentReconfigureKnobsAreAgentKeys) {
       }
     }
   }
-  EXPECT_EQ(keys, std::vector<std::string>(
-                      {"ucb", "selection", "ucb_lambda", "risk_level", "agent_mode"}));
+  EXPECT_EQ(keys,
+            std::vector<std::string>({"selection", "ucb_lambda", "risk_level", "agent_mode"}));
 }
 
 TEST(Settings, StallErrorIsNotBelowStallWarn) {

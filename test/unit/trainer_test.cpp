@@ -120,9 +120,9 @@ TEST(Trainer, RefusesBadSettingsNamingThem) {
   EXPECT_FALSE(Trainer::create(c, &error));
   EXPECT_NE(error.find("no_such_task"), std::string::npos) << error;
   TrainerConfig s = smallConfig("sac");
-  s.actor.ucb = true;
+  s.actor.selection = rl::Selection::kUcb;
   EXPECT_FALSE(Trainer::create(s, &error));
-  EXPECT_NE(error.find("ucb"), std::string::npos) << error;
+  EXPECT_NE(error.find("selection ucb needs a quantile critic"), std::string::npos) << error;
   TrainerConfig r = smallConfig("e2dc");
   r.loop.resume = true;
   r.loop.checkpoint = tempPath("missing.ckpt");

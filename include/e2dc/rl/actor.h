@@ -1,8 +1,9 @@
 // The acting side of E2DC, as the agent node and the trainer run it: a policy and both online
-// critics (float), UCB over L policy samples scored by mean + lambda * std of min(Z1, Z2) at N
-// fractions (fixed midpoints, or drawn per decision), or one policy sample, or the deterministic
-// tanh(mu). Weights arrive as snapshots and are checked whole before any of them is taken. One
-// decision allocates nothing.
+// critics (float). An exploring decision follows the actor's selection: one policy sample, or the
+// best of L policy samples scored (candidate_selector.h) from min(Z1, Z2) at N fractions (fixed
+// midpoints, or drawn per decision): ucb (mean + lambda * std, the paper's), mean or cvar. The
+// deterministic decision is tanh(mu). Weights arrive as snapshots and are checked whole before any
+// of them is taken. One decision allocates nothing.
 #pragma once
 
 #include <memory>
@@ -22,6 +23,8 @@ namespace rl {
 // sample, or the deterministic tanh(mu).
 enum class Rule { kUcb, kMean, kCvar, kSample, kDeterministic };
 const char* ruleName(Rule r);  // ucb | mean | cvar | sample | deterministic
+// The rule a decision by this selection follows.
+Rule ruleOf(Selection s);
 
 // One decision and the return distribution of each candidate action.
 struct Decision {
@@ -61,21 +64,21 @@ class Actor {
   // without building a snapshot). The learner must have this actor's configuration.
   void syncFrom(const Learner<float>& learner);
 
-  // Exploring decision (L candidates scored by the selection rule, or one sample) for obs.
+  // Exploring decision for obs by the selection (one sample, or the best of L candidates scored
+  // at the configured fractions).
   const Decision& act(const float* obs, Rng& rng);
-  // The best of L policy samples by the selection rule, scored at the fixed fractions (an
-  // evaluation that picks among samples, e.g. by CVaR), whatever `ucb` says.
+  // The same choice scored at the fixed fractions (an evaluation that picks among samples, e.g.
+  // by CVaR; with selection sample, one policy sample).
   const Decision& actCandidates(const float* obs, Rng& rng);
   // The deterministic policy tanh(mu), with the same per-action summary for that one action.
   const Decision& actDeterministic(const float* obs);
 
   // Changes how exploring decisions choose, between two decisions and without reallocating.
   // Refuses (changing nothing) what the critic cannot score, naming why.
-  bool setSelection(bool ucb, Selection selection, double lambda, double riskLevel,
-                    std::string* error);
+  bool setSelection(Selection selection, double lambda, double riskLevel, std::string* error);
 
  private:
-  const Decision& decide(const float* obs, Rng& rng, bool candidates, bool drawFractions);
+  const Decision& decide(const float* obs, Rng& rng, Rule rule, bool drawFractions);
   void summarize(int L, Rule rule, const AlignedVector<float>* embedding);
   void embedFixedFractions();
 

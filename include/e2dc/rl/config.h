@@ -13,29 +13,32 @@ namespace e2dc {
 namespace rl {
 
 enum class Variant { kSac, kIqn, kIqnMtv, kIqnUcb, kE2dc };
-enum class FractionType { kIqn, kFix };
+// Quantile fractions: fixed midpoints (i + 0.5) / N, or drawn at random (the critic: IQN's random
+// partitions per sample; the actor: N uniform draws per decision, the paper's samples
+// Z^tau ~ Z(s, a)). One spelling for both keys, `fractions` and `ucb_fractions`: fixed | sampled.
+enum class Fractions { kFixed, kSampled };
 // Temperature objective: DSAC's -mean(alpha * (log pi + H)) (gradient -alpha * mean over log_alpha)
 // or rlkit SAC's -mean(log_alpha * (log pi + H)) (gradient -mean).
 enum class TemperatureLoss { kDsac, kSac };
-// Fractions the actor scores UCB candidates at: fixed midpoints (i + 0.5) / N, or N drawn
-// uniformly per decision (the paper's samples Z^tau ~ Z(s, a)).
-enum class UcbFractions { kFixed, kSampled };
-// What scores the L candidates: the paper's mean + lambda * std, the mean alone, or the CVaR (the
-// mean of the lowest risk_level fraction of the quantiles: a risk-averse choice).
-enum class Selection { kUcb, kMean, kCvar };
+// How an exploring decision chooses its action: one policy sample, or the best of L policy samples
+// by a score: the paper's mean + lambda * std (ucb), the mean alone, or the CVaR (the mean of the
+// lowest risk_level fraction of the quantiles: a risk-averse choice).
+enum class Selection { kSample, kUcb, kMean, kCvar };
 // Enum values are in the order of their names in the settings table (train/settings.cpp).
+// Whether a selection compares L candidates (every one but sample).
+inline bool scoresCandidates(Selection s) {
+  return s != Selection::kSample;
+}
 
 bool parseVariant(const std::string& name, Variant* out);
 std::string variantName(Variant v);
-bool parseFractionType(const std::string& name, FractionType* out);
-std::string fractionTypeName(FractionType f);
+bool parseFractions(const std::string& name, Fractions* out);  // fixed | sampled
+std::string fractionsName(Fractions f);
 bool parseTemperatureLoss(const std::string& name, TemperatureLoss* out);
 std::string temperatureLossName(TemperatureLoss t);
-bool parseUcbFractions(const std::string& name, UcbFractions* out);
-std::string ucbFractionsName(UcbFractions f);
 bool parsePrecision(const std::string& name, nn::Precision* out);  // float | bfloat16
 std::string precisionName(nn::Precision p);
-bool parseSelection(const std::string& name, Selection* out);  // ucb | mean | cvar
+bool parseSelection(const std::string& name, Selection* out);  // sample | ucb | mean | cvar
 std::string selectionName(Selection s);
 
 inline bool isDistributional(Variant v) {
@@ -49,10 +52,10 @@ struct LearnerConfig {
   int hidden = 256;   // width of the policy and critic layers
   int embedDim = 64;  // cosine features of the tau embedding
   int batchSize = 256;
-  int numQuantiles = 64;    // N: fractions of the predicted distribution
-  int targetQuantiles = 8;  // M: fractions per next action in the target
-  int targetActions = 8;    // K: next actions per next state in the target
-  FractionType fractions = FractionType::kIqn;
+  int numQuantiles = 64;                      // N: fractions of the predicted distribution
+  int targetQuantiles = 8;                    // M: fractions per next action in the target
+  int targetActions = 8;                      // K: next actions per next state in the target
+  Fractions fractions = Fractions::kSampled;  // of the critic's training fractions
   double gamma = 0.99;
   double softTau = 0.005;  // target networks: theta_bar <- (1 - softTau) theta_bar + softTau theta
   double policyLr = 3e-4;
@@ -73,16 +76,16 @@ struct LearnerConfig {
 };
 
 struct ActorConfig {
-  bool ucb = true;      // score `candidates` policy samples by `selection`; else one sample
-  int candidates = 12;  // L
-  Selection selection = Selection::kUcb;
-  double lambda = 50.0;     // ucb: score = mean + lambda * std
-  double riskLevel = 0.25;  // cvar: the lowest fraction of quantiles averaged
-  int numQuantiles = 64;    // N fractions for the per-action summaries and the scores
-  UcbFractions fractions = UcbFractions::kFixed;  // of exploring decisions; evaluation: fixed
+  Selection selection = Selection::kUcb;  // of exploring decisions
+  int candidates = 12;                    // L: the policy samples a scoring selection compares
+  double lambda = 50.0;                   // ucb: score = mean + lambda * std
+  double riskLevel = 0.25;                // cvar: the lowest fraction of quantiles averaged
+  int numQuantiles = 64;                  // N fractions for the per-action summaries and the scores
+  Fractions fractions = Fractions::kFixed;  // of exploring decisions' scores; evaluation: fixed
 };
 
-// Sets what a variant fixes: critic kind, M and K, target policy, and whether the actor uses UCB.
+// Sets what a variant fixes: critic kind, M and K, target policy, and the actor's selection (ucb
+// for iqn_ucb and e2dc, sample for the others).
 void applyVariant(Variant v, LearnerConfig* learner, ActorConfig* actor);
 
 // The invariants the learner and actor classes rely on (sizes > 0, a quantile critic where the
@@ -90,7 +93,7 @@ void applyVariant(Variant v, LearnerConfig* learner, ActorConfig* actor);
 // units, by the settings table (train/settings.h) before it reaches a config.
 bool validate(const LearnerConfig& c, std::string* error);
 bool validate(const ActorConfig& c, std::string* error);
-// Whether the actor's scoring needs quantiles (ucb or cvar over candidates).
+// Whether the actor's selection needs quantiles (ucb or cvar).
 bool needsQuantiles(const ActorConfig& c);
 bool validate(const LearnerConfig& learner, const ActorConfig& actor, std::string* error);
 

@@ -76,6 +76,13 @@ class AgentLoop {
   // The answer to the current observation, once act() gave it (for a resent observation).
   const ActionRecord* lastAction() const { return acted_ ? &action_ : nullptr; }
 
+  // The weights to start from, by the settings: weights_file, else <checkpoint>.weights, else (no
+  // such file beside the checkpoint, e.g. a trainer's checkpoint) the copy at the checkpoint's
+  // front; none without either setting. Version 0 (the initial weights) is taken as version 1,
+  // so that the learner's first push of a new run replaces it as usual. False with *error naming
+  // the file and why; *from: the file they came from ("" when none is set).
+  bool loadInitialWeights(std::string* from, std::string* error);
+
   // Authenticated mode: weights are taken only with the key's MAC, and transitions carry one.
   void setKey(const Key& key);
   bool authenticated() const { return mac_ != nullptr; }
@@ -86,9 +93,9 @@ class AgentLoop {
   bool acceptWeights(const rl::WeightSnapshot& snap, uint64_t runId, const uint8_t* mac,
                      size_t macSize, std::string* error);
   uint64_t runId() const { return runId_; }
-  // The MAC of transition() as published by `agent` with header stamp stampNs (zeros without a
-  // key).
-  Tag signTransition(const std::string& agent, uint64_t stampNs);
+  // The MAC of a transition as the learner will see it (the view of the message this agent
+  // publishes, src/nodes/conversions.h); zeros without a key.
+  Tag signTransition(const TransitionView& t) const;
 
   // Switches between train and eval acting between two decisions, without reallocating. Eval
   // acts deterministically (or by eval_candidates), publishes no transitions, is not throttled

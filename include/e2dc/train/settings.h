@@ -150,6 +150,8 @@ std::string settingsMarkdown();
 // The current value of a key in s, as text ("" for an unknown key).
 std::string settingText(const Settings& s, const std::string& key);
 bool isSettingKey(const std::string& key);
+// A key that was renamed: SettingsBuilder::add refuses it with a message naming what replaces it.
+bool isRenamedKey(const std::string& key);
 
 class SettingsBuilder {
  public:
@@ -170,7 +172,8 @@ class SettingsBuilder {
   bool addFlags(int argc, const char* const* argv, bool* help, std::string* error);
 
   // Defaults, then the (last) variant's defaults, then every other value in arrival order. The
-  // observation and action sizes come from the task registry unless obs_dim/act_dim are set.
+  // observation and action sizes come from the task registry unless obs_dim/act_dim are set
+  // (with `model` set they stay 0 here: resolveSizes loads the model to learn them).
   Settings build() const;
 
  private:
@@ -182,6 +185,12 @@ class SettingsBuilder {
   unsigned programs_;
   std::vector<Pending> pending_;
 };
+
+// The observation and action sizes for a program that has no task of its own (the nodes): as
+// build() leaves them, or, where that is 0 (a `model` file, or a task the registry does not know),
+// the task built with its model. False with *error naming the task and why, and how to give the
+// sizes of a simulator outside the core (obs_dim, act_dim).
+bool resolveSizes(Settings* s, std::string* error);
 
 // Settings from key/value text pairs, as if given as flags in that order (tests and tools).
 bool settingsFrom(const std::vector<std::pair<std::string, std::string>>& keyValues,

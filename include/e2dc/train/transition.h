@@ -1,6 +1,8 @@
 // A transition on its way between the agent and the learner, in the two forms the loops hold:
 // TransitionRecord (the agent's own copy, as it publishes it) and TransitionView (views into what
-// arrived at the learner), and the one list of fields their MAC covers (rl/signing.h).
+// arrived at the learner), the one list of fields their MAC covers (rl/signing.h), and the
+// learner's rule for dropping one on arrival. The message forms are the nodes' conversions
+// (src/nodes/conversions.h).
 #pragma once
 
 #include <cstddef>
@@ -41,10 +43,21 @@ struct TransitionRecord {
   bool terminal = false, truncated = false;
 };
 
-// A record as the learner will see it, published by `agent` with header stamp stampNs (no MAC).
-TransitionView viewOf(const TransitionRecord& r, const std::string& agent, uint64_t stampNs);
 // What a transition's MAC covers.
 rl::TransitionFields signedFields(const TransitionView& t);
+
+// The sizes of a transition as it arrives (values; bytes for the agent name and the MAC).
+struct TransitionSizes {
+  size_t obs = 0, action = 0, nextObs = 0, agent = 0, mac = 0;
+};
+// Far too large to be one of this task's transitions (any array beyond twice its size plus 64
+// values, an agent name beyond 4096 bytes, a MAC beyond 64): the learner drops it on arrival,
+// before it can queue. A slightly wrong size is not oversized: the loop refuses it with its
+// reason.
+bool oversized(const TransitionSizes& s, int obsDim, int actDim);
+// The bytes a transition holds while it waits for the training thread: its arrays, its name and
+// MAC, and `fixed` for the message itself.
+size_t queuedBytes(const TransitionSizes& s, size_t fixed);
 
 }  // namespace train
 }  // namespace e2dc

@@ -1,4 +1,4 @@
-#include "e2dc/rl/ucb_selector.h"
+#include "e2dc/rl/candidate_selector.h"
 
 #include <cmath>
 #include <cstddef>
@@ -33,12 +33,12 @@ int selectCandidate(Selection rule, const T* quantiles, int L, int N, double lam
     stdDev[l] = static_cast<T>(s);
     if (rule == Selection::kUcb) {
       score[l] = static_cast<T>(m + lambda * s);
-    } else if (rule == Selection::kMean) {
-      score[l] = static_cast<T>(m);
-    } else {
+    } else if (rule == Selection::kCvar) {
       double tail = 0;
       for (int n = 0; n < k; ++n) tail += q[n];
       score[l] = static_cast<T>(tail / k);
+    } else {  // mean, sample
+      score[l] = static_cast<T>(m);
     }
     if (score[l] > score[best]) best = l;
   }

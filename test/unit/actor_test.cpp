@@ -1,16 +1,19 @@
-// Tests of UCB candidate selection (selectUcb) and of the acting side built on it (Actor): the
-// decision's structure, its determinism, and which weight snapshots it takes.
-#include "e2dc/rl/ucb_selector.h"
+// Tests of the acting side (rl/actor.h): how each selection acts (one sample, or the best of L
+// candidates by ucb, mean or cvar, at fixed or sampled fractions), the deterministic action,
+// evaluation by candidates, changing the selection between decisions, the decision's structure
+// and determinism, and which weight snapshots the actor takes.
+#include "e2dc/rl/actor.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "e2dc/rl/actor.h"
+#include "e2dc/rl/candidate_selector.h"
 #include "e2dc/rl/learner.h"
 #include "e2dc/rl/quantile_critic.h"
 
@@ -18,71 +21,12 @@ namespace e2dc {
 namespace rl {
 namespace {
 
-// Three candidates of four quantiles each:
-//   c0 = [3, 3, 3, 3]: mean 3,   std 0
-//   c1 = [0, 4, 0, 4]: mean 2,   std sqrt((4+4+4+4)/4) = 2 (the sample std would be 2.309)
-//   c2 = [1, 2, 3, 4]: mean 2.5, std sqrt((2.25+0.25+0.25+2.25)/4) = sqrt(1.25) = 1.1180340
-// With lambda = 1 the scores are 3, 4, 3.618: c1 wins although c0 has the highest mean.
-const double kQ[12] = {3, 3, 3, 3, 0, 4, 0, 4, 1, 2, 3, 4};
-
-TEST(SelectUcb, MeanStdAndArgmaxOfScore) {
-  double mean[3], sd[3], score[3];
-  const int chosen = selectUcb(kQ, 3, 4, 1.0, mean, sd, score);
-  EXPECT_EQ(chosen, 1);
-  EXPECT_DOUBLE_EQ(mean[0], 3.0);
-  EXPECT_DOUBLE_EQ(mean[1], 2.0);
-  EXPECT_DOUBLE_EQ(mean[2], 2.5);
-  EXPECT_DOUBLE_EQ(sd[0], 0.0);
-  EXPECT_DOUBLE_EQ(sd[1], 2.0);
-  EXPECT_NEAR(sd[2], 1.1180339887498949, 1e-14);
-  EXPECT_DOUBLE_EQ(score[0], 3.0);
-  EXPECT_DOUBLE_EQ(score[1], 4.0);
-  EXPECT_NEAR(score[2], 3.6180339887498949, 1e-14);
-}
-
-TEST(SelectUcb, LambdaZeroPicksHighestMean) {
-  double mean[3], sd[3], score[3];
-  EXPECT_EQ(selectUcb(kQ, 3, 4, 0.0, mean, sd, score), 0);
-  for (int l = 0; l < 3; ++l) EXPECT_DOUBLE_EQ(score[l], mean[l]);
-  // A small lambda still favours the mean (0.4: 3, 2.8, 2.947), a larger one the spread.
-  EXPECT_EQ(selectUcb(kQ, 3, 4, 0.4, mean, sd, score), 0);
-  EXPECT_EQ(selectUcb(kQ, 3, 4, 50.0, mean, sd, score), 1);
-  // Negative lambda (risk averse) prefers the certain candidate.
-  EXPECT_EQ(selectUcb(kQ, 3, 4, -1.0, mean, sd, score), 0);
-}
-
-TEST(SelectUcb, FloatAndSingleCandidate) {
-  const float q[5] = {-1.f, 0.f, 1.f, 2.f, 3.f};  // mean 1, std sqrt(2)
-  float mean, sd, score;
-  EXPECT_EQ(selectUcb(q, 1, 5, 2.0, &mean, &sd, &score), 0);
-  EXPECT_FLOAT_EQ(mean, 1.f);
-  EXPECT_FLOAT_EQ(sd, std::sqrt(2.f));
-  EXPECT_FLOAT_EQ(score, 1.f + 2.f * std::sqrt(2.f));
-}
-
-TEST(SelectUcb, TiesGoToTheFirst) {
-  // c0 mean 1; c1 and c2 both mean 3, std 0: tie between 1 and 2 -> 1.
-  const double q[6] = {1, 1, 3, 3, 3, 3};
-  double mean[3], sd[3], score[3];
-  EXPECT_EQ(selectUcb(q, 3, 2, 5.0, mean, sd, score), 1);
-  // c0 = [2, 4] (mean 3, std 1) and c1 = [1, 5] (mean 3, std 2) tie at lambda 0 -> 0.
-  const double r[4] = {2, 4, 1, 5};
-  EXPECT_EQ(selectUcb(r, 2, 2, 0.0, mean, sd, score), 0);
-  EXPECT_EQ(selectUcb(r, 2, 2, 0.1, mean, sd, score), 1);
-  // All equal -> 0.
-  const double s[6] = {7, 7, 7, 7, 7, 7};
-  EXPECT_EQ(selectUcb(s, 3, 2, 1.0, mean, sd, score), 0);
-}
-
-// ----------------------------------------------------------------------------------------------
-// Actor.
-
 struct Configs {
   LearnerConfig learner;
   ActorConfig actor;
 };
 
-Configs smallConfigs(bool ucb = true) {
+Configs smallConfigs(Selection selection = Selection::kUcb) {
   Configs c;
   c.learner.obsDim = 3;
   c.learner.actDim = 2;
@@ -95,7 +39,7 @@ Configs smallConfigs(bool ucb = true) {
   c.actor.candidates = 5;
   c.actor.numQuantiles = 7;
   c.actor.lambda = 2.0;
-  if (!ucb) c.actor.ucb = false;
+  c.actor.selection = selection;
   return c;
 }
 
@@ -261,12 +205,12 @@ TEST(Actor, SameSeedSameDecision) {
   EXPECT_TRUE(first == decide(b, 9));  // another actor with the same configuration
 }
 
-TEST(Actor, WithoutUcbOneCandidate) {
-  Configs c = smallConfigs(false);
+TEST(Actor, SelectionSampleIsOneCandidate) {
+  Configs c = smallConfigs(Selection::kSample);
   Actor actor(c.learner, c.actor);
   Rng rng(4);
   const Decision& d = actor.act(kObs, rng);
-  // Without UCB the score is the mean (lambda is not used).
+  // One sample's score is the mean (lambda is not used).
   checkDecision(d, 1, 7, 0.0);
   EXPECT_EQ(d.chosen, 0);
   EXPECT_FLOAT_EQ(d.score[0], d.mean[0]);
@@ -298,7 +242,7 @@ TEST(Actor, DeterministicIsTanhMuAndIgnoresRng) {
 // same weights), scored by the plain mean and population std. Evaluation keeps the midpoints.
 TEST(Actor, SampledFractionsAreDrawnPerDecisionAndScoreTheCandidates) {
   Configs c = smallConfigs();
-  c.actor.fractions = UcbFractions::kSampled;
+  c.actor.fractions = Fractions::kSampled;
   const int N = c.actor.numQuantiles, L = c.actor.candidates;
   Learner<float> learner(c.learner);
   Actor actor(c.learner, c.actor);
@@ -316,7 +260,9 @@ TEST(Actor, SampledFractionsAreDrawnPerDecisionAndScoreTheCandidates) {
     for (int n = 0; n < N; ++n) {
       EXPECT_GE(d.fractions[n], 0.f);
       EXPECT_LT(d.fractions[n], 1.f);
-      if (n > 0) EXPECT_LE(d.fractions[n - 1], d.fractions[n]);
+      if (n > 0) {
+        EXPECT_LE(d.fractions[n - 1], d.fractions[n]);
+      }
     }
     EXPECT_NE(std::vector<float>(d.fractions), previous) << "fractions not redrawn";
     previous = d.fractions;
@@ -339,9 +285,9 @@ TEST(Actor, SampledFractionsAreDrawnPerDecisionAndScoreTheCandidates) {
 // fractions are drawn after the policy noise).
 TEST(Actor, FixedFractionsByDefaultAndTheSameCandidatesWhenSampled) {
   Configs c = smallConfigs();
-  EXPECT_EQ(c.actor.fractions, UcbFractions::kFixed);
+  EXPECT_EQ(c.actor.fractions, Fractions::kFixed);
   Actor fixed(c.learner, c.actor);
-  c.actor.fractions = UcbFractions::kSampled;
+  c.actor.fractions = Fractions::kSampled;
   Actor sampled(c.learner, c.actor);
   EXPECT_EQ(decide(fixed, 8).actions, decide(sampled, 8).actions);
 }
@@ -473,53 +419,124 @@ TEST_F(ActorWeights, AcceptsNewerSnapshotAndUsesIt) {
   EXPECT_TRUE(after == decide(synced, 21));
 }
 
-}  // namespace
-}  // namespace rl
-}  // namespace e2dc
-
-namespace e2dc {
-namespace rl {
-namespace {
-
-// Three candidates of four ascending quantiles each:
-//   c0 = [-10, 10, 10, 10]: mean 5, std sqrt(75) = 8.660, lowest quarter -10, lowest half 0
-//   c1 = [2, 2, 2, 2]:      mean 2, std 0,                lowest quarter 2,   lowest half 2
-//   c2 = [0, 4, 4, 4]:      mean 3, std sqrt(3) = 1.732,  lowest quarter 0,   lowest half 2
-const double kRisky[12] = {-10, 10, 10, 10, 2, 2, 2, 2, 0, 4, 4, 4};
-
-int choose(Selection rule, double lambda, double level, double* score) {
-  double mean[3], sd[3];
-  return selectCandidate(rule, kRisky, 3, 4, lambda, level, mean, sd, score);
+// The score each rule gives a candidate, recomputed from the decision's sorted values.
+double ruleScore(Rule rule, const Decision& d, int l) {
+  const int N = d.quantiles;
+  const float* v = d.values.data() + static_cast<size_t>(l) * N;
+  double m = 0, var = 0;
+  for (int n = 0; n < N; ++n) m += v[n];
+  m /= N;
+  for (int n = 0; n < N; ++n) var += (v[n] - m) * (v[n] - m);
+  switch (rule) {
+    case Rule::kUcb:
+      return m + d.lambda * std::sqrt(var / N);
+    case Rule::kCvar: {
+      const int k = cvarCount(d.riskLevel, N);
+      double tail = 0;
+      for (int n = 0; n < k; ++n) tail += v[n];
+      return tail / k;
+    }
+    default:
+      return m;
+  }
 }
 
-TEST(SelectCandidate, EachRuleAgainstHandComputedChoices) {
-  double score[3];
-  EXPECT_EQ(choose(Selection::kMean, 0, 0, score), 0);
-  EXPECT_DOUBLE_EQ(score[2], 3.0);
-  EXPECT_EQ(choose(Selection::kUcb, 1.0, 0, score), 0);
-  EXPECT_NEAR(score[0], 5 + std::sqrt(75.0), 1e-12);
-  EXPECT_EQ(choose(Selection::kUcb, -1.0, 0, score), 1);  // a pessimistic lambda: 5 - 8.66 < 2
-  // The risk-averse robot avoids c0's bad tail.
-  EXPECT_EQ(choose(Selection::kCvar, 0, 0.25, score), 1);
-  EXPECT_DOUBLE_EQ(score[0], -10.0);
-  EXPECT_DOUBLE_EQ(score[1], 2.0);
-  EXPECT_DOUBLE_EQ(score[2], 0.0);
-  EXPECT_EQ(choose(Selection::kCvar, 0, 0.5, score), 1);  // c1 and c2 tie at 2: the first
-  EXPECT_DOUBLE_EQ(score[0], 0.0);
-  EXPECT_DOUBLE_EQ(score[2], 2.0);
-  EXPECT_EQ(choose(Selection::kCvar, 0, 1.0, score), 0);  // level 1 is the mean
-  EXPECT_DOUBLE_EQ(score[0], 5.0);
+// Each selection acts by its rule: sample takes one policy sample; ucb, mean and cvar take the
+// best of L candidates by their own score (and say the lambda or risk level they scored with).
+TEST(ActingRules, EachSelectionChoosesByItsOwnScore) {
+  struct Case {
+    Selection selection;
+    Rule rule;
+    int candidates;
+    double lambda, riskLevel;
+  };
+  const Case cases[] = {{Selection::kSample, Rule::kSample, 1, 0.0, 0.0},
+                        {Selection::kUcb, Rule::kUcb, 5, 2.0, 0.0},
+                        {Selection::kMean, Rule::kMean, 5, 0.0, 0.0},
+                        {Selection::kCvar, Rule::kCvar, 5, 0.0, 0.3}};
+  for (const Case& k : cases) {
+    SCOPED_TRACE(selectionName(k.selection));
+    Configs c = smallConfigs(k.selection);
+    c.actor.riskLevel = 0.3;
+    Actor actor(c.learner, c.actor);
+    EXPECT_EQ(ruleOf(k.selection), k.rule);
+    for (uint64_t seed : {1, 2, 3, 4}) {
+      Rng rng(seed);
+      const Decision& d = actor.act(kObs, rng);
+      ASSERT_EQ(d.rule, k.rule);
+      ASSERT_EQ(d.candidates, k.candidates);
+      EXPECT_EQ(d.lambda, k.lambda);
+      EXPECT_EQ(d.riskLevel, k.riskLevel);
+      int best = 0;
+      for (int l = 0; l < d.candidates; ++l) {
+        const double want = ruleScore(k.rule, d, l);
+        EXPECT_NEAR(d.score[l], want, 1e-5 * (1 + std::abs(want))) << "candidate " << l;
+        if (want > ruleScore(k.rule, d, best)) best = l;
+      }
+      EXPECT_EQ(d.chosen, best);
+      EXPECT_EQ(d.action(), d.actions.data() + static_cast<size_t>(d.chosen) * 2);
+    }
+  }
 }
 
-TEST(SelectCandidate, CvarCountRoundsUp) {
-  EXPECT_EQ(cvarCount(0.25, 4), 1);
-  EXPECT_EQ(cvarCount(0.3, 4), 2);
-  EXPECT_EQ(cvarCount(1e-6, 64), 1);
-  EXPECT_EQ(cvarCount(1.0, 64), 64);
-  EXPECT_EQ(cvarCount(0.1, 10), 1);  // 0.1 * 10 is 1 up to rounding, not 2
+// Different rules pick different candidates from the same samples: the rules are not one rule
+// under several names. cvar at a low level and ucb at a large lambda disagree somewhere.
+TEST(ActingRules, TheRulesDisagreeOnTheSameCandidates) {
+  int disagreements = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    int chosen[2];
+    const Selection rules[2] = {Selection::kUcb, Selection::kCvar};
+    for (int r = 0; r < 2; ++r) {
+      Configs c = smallConfigs(rules[r]);
+      c.actor.lambda = 50.0;
+      c.actor.riskLevel = 0.15;
+      Actor actor(c.learner, c.actor);
+      chosen[r] = decide(actor, seed).chosen;
+    }
+    disagreements += chosen[0] != chosen[1];
+  }
+  EXPECT_GT(disagreements, 0);
 }
 
-TEST(ActorSelection, ChangesBetweenDecisionsAndRefusesWhatTheCriticCannotScore) {
+// Evaluation by candidates scores at the fixed midpoints whatever ucb_fractions says, by the
+// selection's rule; with selection sample it is one policy sample. The deterministic action is
+// one candidate, tanh(mu), whatever the selection.
+TEST(ActingRules, EvaluationByCandidatesAndTheDeterministicAction) {
+  for (Selection sel : {Selection::kSample, Selection::kUcb, Selection::kMean, Selection::kCvar}) {
+    SCOPED_TRACE(selectionName(sel));
+    Configs c = smallConfigs(sel);
+    c.actor.fractions = Fractions::kSampled;
+    Actor actor(c.learner, c.actor);
+    Rng rng(6);
+    const Decision& e = actor.actCandidates(kObs, rng);
+    EXPECT_EQ(e.rule, ruleOf(sel));
+    EXPECT_EQ(e.candidates, sel == Selection::kSample ? 1 : 5);
+    for (int n = 0; n < e.quantiles; ++n)
+      EXPECT_FLOAT_EQ(e.fractions[n], (n + 0.5f) / e.quantiles) << n;
+    const Decision& d = actor.actDeterministic(kObs);
+    EXPECT_EQ(d.rule, Rule::kDeterministic);
+    EXPECT_EQ(d.candidates, 1);
+    EXPECT_EQ(d.lambda, 0.0);
+  }
+}
+
+// The variants' selections: ucb for iqn_ucb and e2dc, one sample for the others.
+TEST(ActingRules, EachVariantsSelection) {
+  const std::pair<Variant, Selection> want[] = {{Variant::kSac, Selection::kSample},
+                                                {Variant::kIqn, Selection::kSample},
+                                                {Variant::kIqnMtv, Selection::kSample},
+                                                {Variant::kIqnUcb, Selection::kUcb},
+                                                {Variant::kE2dc, Selection::kUcb}};
+  for (const auto& w : want) {
+    LearnerConfig lc;
+    ActorConfig ac;
+    ac.selection = Selection::kCvar;
+    applyVariant(w.first, &lc, &ac);
+    EXPECT_EQ(ac.selection, w.second) << variantName(w.first);
+  }
+}
+
+TEST(ActingRules, ChangesBetweenDecisionsAndRefusesWhatTheCriticCannotScore) {
   LearnerConfig lc;
   lc.obsDim = 3;
   lc.actDim = 2;
@@ -533,25 +550,32 @@ TEST(ActorSelection, ChangesBetweenDecisionsAndRefusesWhatTheCriticCannotScore) 
   const float obs[3] = {0.1f, -0.2f, 0.3f};
   EXPECT_EQ(actor.act(obs, rng).rule, Rule::kUcb);
   std::string error;
-  ASSERT_TRUE(actor.setSelection(true, Selection::kCvar, 50, 0.2, &error)) << error;
+  ASSERT_TRUE(actor.setSelection(Selection::kCvar, 50, 0.2, &error)) << error;
   const Decision& d = actor.act(obs, rng);
   EXPECT_EQ(d.rule, Rule::kCvar);
   EXPECT_EQ(d.riskLevel, 0.2);
   EXPECT_EQ(d.lambda, 0.0);
-  ASSERT_TRUE(actor.setSelection(false, Selection::kUcb, 50, 0.2, &error)) << error;
+  ASSERT_TRUE(actor.setSelection(Selection::kSample, 50, 0.2, &error)) << error;
   EXPECT_EQ(actor.act(obs, rng).candidates, 1);
-  ASSERT_TRUE(actor.setSelection(true, Selection::kUcb, 50, 0.2, &error)) << error;
+  ASSERT_TRUE(actor.setSelection(Selection::kUcb, 50, 0.2, &error)) << error;
   EXPECT_EQ(actor.act(obs, rng).candidates, 5);
+  EXPECT_FALSE(actor.setSelection(Selection::kUcb, 50, 0.0, &error));
+  EXPECT_NE(error.find("risk_level"), std::string::npos) << error;
+  EXPECT_EQ(actor.config().riskLevel, 0.2) << "a refused change changed something";
 
   lc.variant = Variant::kSac;
   lc.targetQuantiles = 1;
-  ac.ucb = false;
+  ac.selection = Selection::kSample;
   Actor scalar(lc, ac);
-  EXPECT_FALSE(scalar.setSelection(true, Selection::kCvar, 1, 0.5, &error));
-  EXPECT_NE(error.find("quantile critic"), std::string::npos) << error;
-  EXPECT_EQ(scalar.act(obs, rng).rule, Rule::kSample);  // unchanged
-  ASSERT_TRUE(scalar.setSelection(true, Selection::kMean, 1, 0.5, &error)) << error;
+  for (Selection needsQuantiles : {Selection::kUcb, Selection::kCvar}) {
+    EXPECT_FALSE(scalar.setSelection(needsQuantiles, 1, 0.5, &error));
+    EXPECT_NE(error.find("needs a quantile critic"), std::string::npos) << error;
+    EXPECT_EQ(scalar.act(obs, rng).rule, Rule::kSample);  // unchanged
+  }
+  ASSERT_TRUE(scalar.setSelection(Selection::kMean, 1, 0.5, &error)) << error;
   EXPECT_EQ(scalar.act(obs, rng).rule, Rule::kMean);
+  ac.selection = Selection::kCvar;
+  EXPECT_THROW(Actor(lc, ac), std::invalid_argument);
 }
 
 }  // namespace
