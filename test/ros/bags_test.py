@@ -25,14 +25,13 @@ import sys
 import tempfile
 import threading
 import time
-import unittest
 
 import rosbag
 import rospy
 import rostest
 from e2dc.msg import Action, LearnerStats, Progress
 
-from e2dc_rostest import Collector, read_key, sign_transition, wait_for
+from e2dc_rostest import Collector, StackTestCase, read_key, sign_transition, wait_for
 
 AGENT = "/actor_0"
 RECORD_UPDATES = 6000  # record until the learner has made this many updates
@@ -79,7 +78,7 @@ class ProgressWatch:
             return self.last
 
 
-class BagsTest(unittest.TestCase):
+class BagsTest(StackTestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("bags_test")
@@ -146,6 +145,10 @@ class BagsTest(unittest.TestCase):
         with rosbag.Bag(self.bag) as bag:
             return [m for _, m, _ in bag.read_messages(topics=["/learner/transitions"])]
 
+    def require_bag(self):
+        """The recording test_1 checks: the tests that play or plot it skip after its failure."""
+        self.require("the recorded bag", lambda: self.recorded and self.closed)
+
     def test_1_record(self):
         self.assertTrue(self.recorded, "no %d updates with weights at the agent in 60 s: %s" %
                         (RECORD_UPDATES, self.stats.last))
@@ -163,6 +166,7 @@ class BagsTest(unittest.TestCase):
                          "the recorder missed transitions")
 
     def test_2_prefill_fresh_learner(self):
+        self.require_bag()
         n = len(self.bag_transitions())
         self.assertTrue(wait_for(lambda: self.replay_stats.last is not None, 10))
         self.assertEqual(self.replay_stats.last.transitions, 0, "the fresh learner is not fresh")
@@ -182,6 +186,7 @@ class BagsTest(unittest.TestCase):
         self.assertEqual(s.agents, 1, "the bag's agent name is listed")
 
     def test_3_replay_into_live_learner(self):
+        self.require_bag()
         msgs = self.bag_transitions()
         n, bag_max = len(msgs), msgs[-1].seq
         self.assertTrue(wait_for(lambda: self.progress.latest() is not None, 10))
@@ -217,6 +222,7 @@ class BagsTest(unittest.TestCase):
         self.assertLessEqual(abs(ratio - 1.0), 0.1, "update-to-data ratio %.3f" % ratio)
 
     def test_4_replay_of_an_earlier_run(self):
+        self.require_bag()
         # A bag of an earlier run under the same agent name has seqs beyond the live agent's: the
         # learner's last_seq for /actor_0 jumps there, and the agent counts on from it, so the
         # learner acknowledges its transitions again (before, none until its seq passed the bag's).
@@ -229,6 +235,7 @@ class BagsTest(unittest.TestCase):
                 m.mac = sign_transition(key, m)  # an earlier run's genuine, signed transitions
                 bag.write("/learner/transitions", m, m.header.stamp)
         top = msgs[-1].seq
+        decreases = len(self.progress.decreases)  # test_3 reports its own
         self.play(bag=path)
         tracked = wait_for(lambda: self.progress.seq_of(self.progress.latest()) > top, 30)
         seq = self.progress.seq_of(self.progress.latest())
@@ -241,9 +248,10 @@ class BagsTest(unittest.TestCase):
         self.assertTrue(tracked, "the learner acknowledges none of %s's transitions: last_seq "
                         "%d <= the bag's %d" % (AGENT, seq, top))
         self.assertTrue(more, "the agent does not go on")
-        self.assertEqual(self.progress.decreases, [])
+        self.assertEqual(self.progress.decreases[decreases:], [])
 
     def test_5_plot_stats(self):
+        self.require_bag()
         out = os.path.join(self.dir, "run.png")
         p = subprocess.run(["/usr/bin/python3", SCRIPT, out, self.bag, "--losses"],
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=60)

@@ -1,5 +1,8 @@
 #!/usr/bin/python3
-"""kill -9 of each node and recovery (issue 13, findings 8 and 9)."""
+"""kill -9 of each node and recovery: the agent respawns and acts at once on the learner's current
+weights, the simulator respawns, the learner resumes from its checkpoint and the agent takes its
+lower version. Each test starts from a training stack (StackTestCase.require): one that does not
+recover is one failure, and the tests after it are skipped, naming it."""
 import os
 import shutil
 import signal
@@ -7,7 +10,6 @@ import subprocess
 import sys
 import tempfile
 import time
-import unittest
 import xmlrpc.client
 
 import rosgraph
@@ -15,7 +17,7 @@ import rospy
 import rostest
 from e2dc.msg import LearnerStats, QuantileSummary
 
-from e2dc_rostest import Collector, wait_for
+from e2dc_rostest import Collector, StackTestCase, wait_for
 
 
 def pid_of(node):
@@ -26,7 +28,7 @@ def pid_of(node):
         return None
 
 
-class CrashTest(unittest.TestCase):
+class CrashTest(StackTestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("crash_test")
@@ -56,6 +58,17 @@ class CrashTest(unittest.TestCase):
         rospy.set_param("/learner/resume", resume)
         cls.proc = subprocess.Popen(["rosrun", "e2dc", "learner_node", "__name:=learner"])
 
+    def require_training(self):
+        """The learner updates and the agent acts on pushed weights, now."""
+        def training():
+            s, n = self.stats.last, self.sums.count
+            if s is None or self.sums.last is None or self.sums.last.policy_version == 0:
+                return False
+            return wait_for(lambda: self.stats.last.updates > s.updates and
+                            self.sums.count > n + 10, 5)
+        self.require("a training stack (learner updating, the agent acting on pushed weights)",
+                     training, 30)
+
     def kill9(self, node):
         pid = pid_of(node)
         self.assertTrue(pid, node + " has no pid")
@@ -64,6 +77,7 @@ class CrashTest(unittest.TestCase):
                         node + " did not respawn")
 
     def test_1_agent(self):
+        self.require_training()
         self.kill9("/actor_0/agent")
         n = self.sums.count
         self.assertTrue(wait_for(lambda: self.sums.count > n + 50, 30), "the new agent does not act")
@@ -75,18 +89,28 @@ class CrashTest(unittest.TestCase):
                          "the restarted agent acted on its initial weights")
 
     def test_2_simulator(self):
+        self.require_training()
         self.kill9("/actor_0/sim")
         n = self.sums.count
         self.assertTrue(wait_for(lambda: self.sums.count > n + 50, 30),
                         "the agent does not act on the new simulator")
 
     def test_3_learner_kill9_and_resume(self):
-        self.assertTrue(wait_for(lambda: self.stats.last.checkpoint_updates >= 400, 60))
+        self.require_training()
+        # Kill when the agent acts on weights newer than the last checkpoint and the next one is
+        # far off: then the resumed learner has lost updates for certain (push_every 50,
+        # checkpoint_every_updates 400).
+        def lost_on_kill():
+            s, m = self.stats.last, self.sums.last
+            return (s.checkpoint_updates >= 400 and m.policy_version > s.checkpoint_updates and
+                    s.updates - s.checkpoint_updates < 300)
+        self.assertTrue(wait_for(lambda: lost_on_kill(), 60, period=0.01),
+                        "no moment with the agent past the last checkpoint: %s" % self.stats.last)
         os.kill(self.proc.pid, signal.SIGKILL)
         self.proc.wait()
         time.sleep(1.0)
         before = self.sums.last.policy_version
-        n = self.stats.count
+        n, decided = self.stats.count, self.sums.count
         self.start(True)
         self.assertTrue(wait_for(lambda: self.stats.count > n and self.stats.last.resumed, 30),
                         "the relaunched learner publishes no stats")
@@ -94,10 +118,15 @@ class CrashTest(unittest.TestCase):
         rospy.loginfo("crash_test: the agent was at version %d; the learner resumed at %d",
                       before, resumed)
         self.assertLess(resumed, before, "nothing was lost: the test proves nothing")
-        # The agent takes the resumed learner's weights at once, though their version is lower.
-        self.assertTrue(wait_for(lambda: self.sums.last.policy_version < before, 30),
+        # The agent takes the resumed learner's weights at once, though their version is lower:
+        # some decision after the relaunch was made with them (a fast learner pushes past
+        # `before` within a tenth of a second, so every decision is looked at, not the latest).
+        def took_lower():
+            return [m.policy_version for m in self.sums.snapshot()[decided:]
+                    if m.policy_version < before]
+        self.assertTrue(wait_for(took_lower, 30),
                         "the agent refused the resumed learner's weights (not newer)")
-        v = self.sums.last.policy_version
+        v = took_lower()[0]
         self.assertTrue(wait_for(lambda: self.sums.last.policy_version > v, 30))
 
 

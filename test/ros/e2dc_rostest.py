@@ -1,6 +1,8 @@
-"""Helpers shared by the e2dc rostests: collecting messages, waiting with a deadline, /rosout."""
+"""Helpers shared by the e2dc rostests: collecting messages, waiting with a deadline, /rosout,
+and a test case whose failures each name their own cause."""
 import threading
 import time
+import unittest
 
 import rospy
 from rosgraph_msgs.msg import Log
@@ -37,6 +39,35 @@ def wait_for(pred, timeout, period=0.05):
         time.sleep(period)
         value = pred()
     return value
+
+
+class StackTestCase(unittest.TestCase):
+    """Tests of one class that run in order on one live stack. Each test leaves the stack as it
+    found it (a killed node respawned, a knob put back) and states what it needs at its start
+    with require(): when that does not hold after an earlier test of the class failed, it is that
+    failure's consequence, and the test is skipped naming it; otherwise the test fails, naming
+    what does not hold. So one cause is one failure, not a cascade."""
+
+    first_failure = None  # the first test of the class that failed or erred
+
+    def run(self, result=None):
+        before = (len(result.failures), len(result.errors)) if result is not None else None
+        outcome = super().run(result)
+        if (result is not None and type(self).first_failure is None and
+                (len(result.failures), len(result.errors)) != before):
+            type(self).first_failure = self._testMethodName
+        return outcome
+
+    def require(self, what, pred, timeout=0.0):
+        """Waits up to timeout s for pred(); then skips (after an earlier failure) or fails."""
+        if wait_for(pred, timeout):
+            return
+        if type(self).first_failure is not None:
+            # rosunit's XML counts a skip as a pass: say why in the log as well.
+            why = "needs %s, which does not hold after %s failed" % (what, type(self).first_failure)
+            rospy.logwarn("%s skipped: %s", self._testMethodName, why)
+            self.skipTest(why)
+        self.fail("needs %s, which does not hold at the start of this test" % what)
 
 
 class RosoutWatch:

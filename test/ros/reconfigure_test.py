@@ -3,22 +3,23 @@
 between two decisions and every later QuantileSummary shows it (rule, lambda, risk_level,
 candidates); agent_mode eval acts deterministically and publishes no transitions, train brings
 them back; an impossible change is refused, logged, and the server keeps the current values.
+Each test after the first starts from the agent's initial settings (restore()), so it does not
+depend on what the tests before it changed.
 """
 import sys
 import time
-import unittest
 
 import rospy
 import rostest
 from dynamic_reconfigure.client import Client
 from e2dc.msg import QuantileSummary, Transition
 
-from e2dc_rostest import Collector, RosoutWatch, wait_for
+from e2dc_rostest import Collector, RosoutWatch, StackTestCase, wait_for
 
 AGENT, SAC_AGENT = "/actor_0/agent", "/sac_actor/agent"
 
 
-class ReconfigureTest(unittest.TestCase):
+class ReconfigureTest(StackTestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("reconfigure_test")
@@ -36,6 +37,16 @@ class ReconfigureTest(unittest.TestCase):
         config = self.client.update_configuration(values)
         return config, rospy.Time.now()
 
+    def restore(self):
+        """The agent's initial acting settings, and decisions made with them."""
+        keys = ("selection", "ucb_lambda", "risk_level", "agent_mode")
+        config, stamp = self.change(**{k: self.initial[k] for k in keys})
+        self.require("the initial settings back (%s)" % {k: self.initial[k] for k in keys},
+                     lambda: all(config[k] == self.initial[k] for k in keys))
+        self.require("decisions with the initial settings",
+                     lambda: len([m for m in self.sums.snapshot() if m.header.stamp > stamp and
+                                  m.rule == self.initial["selection"]]) >= 5, 20)
+
     def after(self, stamp, n=20, timeout=20.0):
         """The first n summaries of decisions made after stamp."""
         later = lambda: [m for m in self.sums.snapshot() if m.header.stamp > stamp]
@@ -45,16 +56,17 @@ class ReconfigureTest(unittest.TestCase):
 
     def test_1_the_server_starts_from_the_settings(self):
         c = self.initial
-        self.assertEqual((c["ucb"], c["selection"], c["agent_mode"]), (True, "ucb", "train"))
+        self.assertEqual((c["selection"], c["agent_mode"]), ("ucb", "train"))
         self.assertAlmostEqual(c["risk_level"], 0.25)
         last = self.sums.last
         self.assertEqual(last.rule, "ucb")
         self.assertAlmostEqual(c["ucb_lambda"], last.lambda_, places=5)  # cartpole.yaml's 1
-        # The sac variant's ucb: false, not the .cfg's default true.
+        # The sac variant's selection: sample, not the .cfg's default ucb.
         sac = Client(SAC_AGENT, timeout=30).get_configuration(timeout=10)
-        self.assertFalse(sac["ucb"])
+        self.assertEqual(sac["selection"], "sample")
 
     def test_2_cvar(self):
+        self.restore()
         config, stamp = self.change(selection="cvar", risk_level=0.3)
         self.assertEqual(config["selection"], "cvar")
         self.assertAlmostEqual(config["risk_level"], 0.3)
@@ -67,14 +79,16 @@ class ReconfigureTest(unittest.TestCase):
         self.assertEqual(rospy.get_param(AGENT + "/selection"), "cvar")
 
     def test_3_one_sample(self):
-        config, stamp = self.change(ucb=False)
-        self.assertFalse(config["ucb"])
+        self.restore()
+        config, stamp = self.change(selection="sample")
+        self.assertEqual(config["selection"], "sample")
         for m in self.after(stamp):
             self.assertEqual(m.rule, "sample")
             self.assertEqual(m.candidates, 1)
             self.assertEqual(m.lambda_, 0.0)
 
     def test_4_eval_and_back_to_train(self):
+        self.restore()
         config, stamp = self.change(agent_mode="eval")
         self.assertEqual(config["agent_mode"], "eval")
         for m in self.after(stamp):
@@ -86,8 +100,8 @@ class ReconfigureTest(unittest.TestCase):
         time.sleep(1.5)
         self.assertEqual(self.transitions.count, before, "eval published transitions")
         self.assertGreater(self.sums.count, decisions + 10, "eval stopped acting")
-        config, stamp = self.change(agent_mode="train", ucb=True, selection="ucb")
-        self.assertEqual((config["agent_mode"], config["ucb"]), ("train", True))
+        config, stamp = self.change(agent_mode="train", selection="ucb")
+        self.assertEqual((config["agent_mode"], config["selection"]), ("train", "ucb"))
         for m in self.after(stamp):
             self.assertEqual(m.rule, "ucb")
             self.assertAlmostEqual(m.lambda_, self.initial["ucb_lambda"], places=5)
@@ -95,14 +109,15 @@ class ReconfigureTest(unittest.TestCase):
                         "train mode publishes transitions again")
 
     def test_5_impossible_changes_are_refused(self):
+        self.restore()
         config, _ = self.change(selection="median")
         self.assertEqual(config["selection"], "ucb", "the server keeps the current value")
         self.assertTrue(self.rosout.wait(AGENT, "selection = 'median' is not one of"),
                         "no refusal logged")
         self.assertEqual(self.client.get_configuration(timeout=10)["selection"], "ucb")
         sac = Client(SAC_AGENT, timeout=30)
-        config = sac.update_configuration({"ucb": True, "ucb_lambda": 2.0})
-        self.assertFalse(config["ucb"], "a scalar critic cannot score by ucb")
+        config = sac.update_configuration({"selection": "ucb", "ucb_lambda": 2.0})
+        self.assertEqual(config["selection"], "sample", "a scalar critic cannot score by ucb")
         self.assertNotAlmostEqual(config["ucb_lambda"], 2.0, msg="refused whole")
         self.assertTrue(self.rosout.wait(SAC_AGENT, "needs a quantile critic"), "no refusal logged")
 

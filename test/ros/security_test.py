@@ -1,17 +1,19 @@
 #!/usr/bin/python3
-"""Trust nothing on the graph (issue 13): what a hostile node can no longer do to the stack."""
+"""Trust nothing on the graph: what a hostile node cannot do to the stack. Each test starts from a
+training stack (StackTestCase.require) and compares with what it found there (the agents the
+learner knows, its counters), so a test does not depend on what the ones before it left."""
 import os
 import sys
 import threading
 import time
-import unittest
 
 import rospy
 import rostest
 from e2dc.msg import LearnerStats, Progress, QuantileSummary, Transition
 from e2dc.srv import GetWeights, SetWeights, SetWeightsRequest, SetWeightsResponse
 
-from e2dc_rostest import Collector, RosoutWatch, read_key, sign_transition, wait_for
+from e2dc_rostest import (Collector, RosoutWatch, StackTestCase, read_key, sign_transition,
+                          wait_for)
 
 AGENT = "/actor_0"
 KEY_FILE = os.path.expanduser("~/.ros/e2dc.key")
@@ -33,7 +35,7 @@ def transition(agent, seq, stamp=None):
     return t
 
 
-class SecurityTest(unittest.TestCase):
+class SecurityTest(StackTestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("security_test")
@@ -54,6 +56,11 @@ class SecurityTest(unittest.TestCase):
 
     def version(self):
         return self.sums.last.policy_version
+
+    def setUp(self):
+        v = self.version()
+        self.require("a training stack (the agent taking new weights)",
+                     lambda: self.version() > v, 30)
 
     def update_rate(self, seconds):
         a = self.stats.last
@@ -92,7 +99,7 @@ class SecurityTest(unittest.TestCase):
                                  before.unauthenticated + 300, 20),
                         "unsigned transitions not refused: %s" % self.stats.last)
         s = self.stats.last
-        self.assertEqual(s.agents, 1, "a bogus name became an agent")
+        self.assertEqual(s.agents, before.agents, "a bogus name became an agent")
         self.assertLessEqual(abs(s.update_to_data - 1.0), 0.1)
 
     def test_3_an_unsigned_flood_changes_nothing(self):
@@ -109,7 +116,7 @@ class SecurityTest(unittest.TestCase):
                                  before.unauthenticated + sent * 0.9, 20))
         s = self.stats.last
         self.assertLessEqual(abs(s.update_to_data - 1.0), 0.1, str(s))
-        self.assertEqual(s.agents, 1)
+        self.assertEqual(s.agents, before.agents, "the flood's name became an agent")
         self.assertGreater(self.sums.count, acted + 100, "the real agent stopped acting")
         rospy.loginfo("security_test: %d flood transitions sent, %d refused as unauthenticated",
                       sent, s.unauthenticated - before.unauthenticated)

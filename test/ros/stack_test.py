@@ -1,12 +1,16 @@
 #!/usr/bin/python3
 """The whole stack: observations, actions, quantile summaries and transitions flow; the learner's
-weights reach every agent; the update-to-data ratio holds within 10%.
+weights reach every agent; the update-to-data ratio holds within 10%; the nodes advertise
+loopback; the simulators publish tf.
 
 Private parameters: namespaces (actor namespaces), candidates (L), quantiles (N), min_updates,
-timeout (s), tf (check the simulator's tf frame).
+timeout (s), tf (true: check the simulator's tf frame; a .test sets it, else the check is
+skipped, saying so).
+
+test_1 reports whether the run finished; the tests that need the finished run are skipped after
+its failure instead of failing on its consequences (e2dc_rostest.StackTestCase).
 """
 import sys
-import unittest
 
 import numpy as np
 import rospy
@@ -14,10 +18,10 @@ import rostest
 import tf2_ros
 from e2dc.msg import Action, LearnerStats, Observation, QuantileSummary, Transition
 
-from e2dc_rostest import Collector, wait_for
+from e2dc_rostest import Collector, StackTestCase, wait_for
 
 
-class StackTest(unittest.TestCase):
+class StackTest(StackTestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("stack_test")
@@ -26,7 +30,7 @@ class StackTest(unittest.TestCase):
         cls.N = int(rospy.get_param("~quantiles", 8))
         cls.min_updates = int(rospy.get_param("~min_updates", 800))
         cls.timeout = float(rospy.get_param("~timeout", 90.0))
-        cls.check_tf = bool(rospy.get_param("~tf", True))
+        cls.check_tf = bool(rospy.get_param("~tf", False))
         cls.obs, cls.act, cls.sums = {}, {}, {}
         for ns in cls.namespaces:
             cls.obs[ns] = Collector(ns + "/observation", Observation, keep=False)
@@ -45,12 +49,17 @@ class StackTest(unittest.TestCase):
                        for ns in cls.namespaces)
         cls.finished = wait_for(done, cls.timeout)
 
+    def require_run(self):
+        self.require("the finished run (%d updates, weights at every agent)" % self.min_updates,
+                     lambda: self.finished)
+
     def test_1_run_finished(self):
         s = self.stats.last
         self.assertTrue(self.finished, "no %d updates with weights at every agent in %.0f s (last "
                         "stats: %s)" % (self.min_updates, self.timeout, s))
 
     def test_2_messages_flow(self):
+        self.require_run()
         for ns in self.namespaces:
             self.assertGreater(self.obs[ns].count, 100, ns + ": observations")
             self.assertGreater(self.act[ns].count, 100, ns + ": actions")
@@ -59,6 +68,7 @@ class StackTest(unittest.TestCase):
         self.assertEqual(agents, set(self.namespaces), "transitions come from every agent")
 
     def test_3_quantile_summaries(self):
+        self.require_run()
         for ns in self.namespaces:
             msgs = self.sums[ns].snapshot()
             self.assertTrue(msgs, ns)
@@ -85,6 +95,7 @@ class StackTest(unittest.TestCase):
                 np.testing.assert_allclose(m.mean, values.mean(axis=1), rtol=1e-4, atol=1e-3)
 
     def test_4_weights_reach_agents(self):
+        self.require_run()
         for ns in self.namespaces:
             versions = [m.policy_version for m in self.sums[ns].snapshot()]
             self.assertGreater(versions[-1], versions[0], ns + ": the policy version never rose")
@@ -92,8 +103,8 @@ class StackTest(unittest.TestCase):
                             ns + ": policy version went down")
 
     def test_5_update_to_data_ratio(self):
+        self.require_run()
         s = self.stats.last
-        self.assertIsNotNone(s)
         measured = s.updates / float(s.transitions - s.learning_starts)
         rospy.loginfo("stack_test: %d updates, %d transitions, learning starts %d: "
                       "update-to-data ratio %.4f (target %.2f)", s.updates, s.transitions,
@@ -110,7 +121,8 @@ class StackTest(unittest.TestCase):
 
     def test_6_tf(self):
         if not self.check_tf:
-            return
+            rospy.logwarn("stack_test: ~tf is false: this simulator's tf is not checked")
+            self.skipTest("~tf is false: this simulator's tf is not checked")
         for ns in self.namespaces:
             frame = ns.strip("/") + "/base"
             t = self.tf_buffer.lookup_transform("world", frame, rospy.Time(0), rospy.Duration(5.0))

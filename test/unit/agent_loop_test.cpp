@@ -77,8 +77,18 @@ TEST(AgentLoop, NoWarmupOnceTheLearnerHasStarted) {
   LearnerProgress p;
   p.updates = 1000;  // a restarted agent joining a running learner
   a.onProgress(p);
+  EXPECT_FALSE(a.inWarmup());
   Sim sim;
-  for (bool random : run(&a, &sim, 3)) EXPECT_FALSE(random);
+  const std::vector<bool> r = run(&a, &sim, 3);
+  ASSERT_EQ(r.size(), 3u) << "the agent did not act on every observation";
+  for (size_t i = 0; i < r.size(); ++i) EXPECT_FALSE(r[i]) << "decision " << i << " was random";
+  EXPECT_EQ(a.decisions(), 3);
+  // The same agent before the learner has started does its warm-up: the flag is the learner's.
+  AgentLoop fresh(small({{"throttle", "false"}}));
+  Sim other;
+  const std::vector<bool> w = run(&fresh, &other, 3);
+  ASSERT_EQ(w.size(), 3u);
+  for (size_t i = 0; i < w.size(); ++i) EXPECT_TRUE(w[i]) << "decision " << i;
 }
 
 TEST(AgentLoop, EvalModeHasNoWarmupAndActsDeterministically) {
