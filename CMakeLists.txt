@@ -154,10 +154,20 @@ endif()
 # Unit tests: plain gtest for the core (one file per source), rostest for what crosses ROS.
 if(E2DC_WITH_ROS AND CATKIN_ENABLE_TESTING)
   file(GLOB E2DC_UNIT_TESTS CONFIGURE_DEPENDS test/unit/*_test.cpp)
+  # Tests that go through the nodes' message conversions (src/nodes/conversions.h) as the nodes
+  # do; messages are plain structs, so they need the node library but no ROS master.
+  set(E2DC_NODE_UNIT_TESTS authentication_test conversions_test)
   foreach(src ${E2DC_UNIT_TESTS})
     get_filename_component(name ${src} NAME_WE)
+    list(FIND E2DC_NODE_UNIT_TESTS ${name} through_nodes)
+    if(through_nodes GREATER -1 AND NOT TARGET e2dc_nodes)
+      continue()
+    endif()
     catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} TIMEOUT 900)
     target_link_libraries(${name} e2dc_core GTest::gtest_main)
+    if(through_nodes GREATER -1)
+      target_link_libraries(${name} e2dc_nodes)
+    endif()
     target_compile_definitions(${name} PRIVATE E2DC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()
   # Task libraries, loaded as the programs load a `task_library`: the downstream example's task
