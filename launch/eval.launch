@@ -18,8 +18,9 @@
   <arg name="overrides" default=""/>
   <arg name="output" default="screen"/>
   <!-- The stack's shared secret: weight pushes and transitions are signed with it (created, mode
-       0600, when absent; copy it to every machine of a multi-machine run). '' = unauthenticated. -->
-  <arg name="key_file" default="$(env HOME)/.ros/e2dc.key"/>
+       0600, when absent; copy it to every machine of a multi-machine run). auto =
+       $ROS_HOME/e2dc.key, else ~/.ros/e2dc.key; '' = unauthenticated. -->
+  <arg name="key_file" default="auto"/>
   <!-- Loopback unless the environment names an address: every node advertises 127.0.0.1 (see
        README, Security and failure model). -->
   <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>

@@ -80,7 +80,10 @@ bool loadKey(const train::Settings& settings, const std::string& node, Key* key,
         node.c_str());
     return true;
   }
-  if (!loadOrCreateKey(settings.keyFile, /*create=*/true, key, error)) return false;
+  std::string path;
+  if (!resolveKeyFile(settings.keyFile, &path, error) ||
+      !loadOrCreateKey(path, /*create=*/true, key, error))
+    return false;
   *have = true;
   return true;
 }

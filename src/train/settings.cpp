@@ -266,7 +266,8 @@ const std::vector<Entry>& table() {
            "at start, wait this long for the learner's current weights (0: do not ask)",
            E2DC_DBL(agent.pullTimeout)),
       textE("key_file", L | A,
-            "the stack's shared secret (created, mode 0600, when absent); empty: unauthenticated",
+            "the stack's shared secret (created, mode 0600, when absent); auto: "
+            "$ROS_HOME/e2dc.key, else ~/.ros/e2dc.key; empty: unauthenticated",
             E2DC_STR(keyFile)),
       // --- sim_node
       choiceE("sim_mode", kSimModeNames, S,

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "e2dc/util/ros_home.h"
+
 namespace e2dc {
 
 namespace {
@@ -215,6 +217,20 @@ bool loadOrCreateKey(const std::string& path, bool create, Key* key, std::string
     *error = "key file '" + path +
              "' cannot be read back after creating it (is it a dangling symbolic link?)";
   return false;
+}
+
+bool resolveKeyFile(const std::string& setting, std::string* path, std::string* error) {
+  if (setting != kAutoKeyFile) {
+    *path = setting;
+    return true;
+  }
+  std::string home, why;
+  if (!rosHome(&home, &why)) {
+    if (error) *error = "key file '" + setting + "': " + why;
+    return false;
+  }
+  *path = home + "/e2dc.key";
+  return true;
 }
 
 }  // namespace e2dc

@@ -32,14 +32,15 @@ import rospy
 import rostest
 from e2dc.msg import Action, LearnerStats, Progress
 
-from e2dc_rostest import Collector, read_key, sign_transition, wait_for
+from e2dc_rostest import (Collector, default_key_file, read_key, sign_transition,
+                          wait_for)
 
 AGENT = "/actor_0"
 RECORD_UPDATES = 6000  # record until the learner has made this many updates
 PLAY_RATE = 5          # rosbag play -r: 5x the recorded pace (see docs/bags_section.md)
 EARLIER = 1000         # transitions of the "earlier run" bag ...
 SEQ_SHIFT = 10 ** 6    # ... whose seqs are shifted beyond the live agent's (and signed again)
-KEY_FILE = os.path.expanduser("~/.ros/e2dc.key")  # train.launch's default key_file
+KEY_FILE = default_key_file()  # train.launch's default key_file
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts",
                       "plot_curves.py")
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"

@@ -1,4 +1,5 @@
 """Helpers shared by the e2dc rostests: collecting messages, waiting with a deadline, /rosout."""
+import os
 import threading
 import time
 
@@ -58,6 +59,11 @@ class RosoutWatch:
 
     def wait(self, node, text, timeout=5.0):
         return wait_for(lambda: self.find(node, text), timeout)
+
+
+def default_key_file():
+    """Where train.launch's key_file:=auto is: $ROS_HOME/e2dc.key, else ~/.ros/e2dc.key."""
+    return os.path.join(os.environ.get("ROS_HOME") or os.path.expanduser("~/.ros"), "e2dc.key")
 
 
 def read_key(path):

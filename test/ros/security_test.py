@@ -11,10 +11,11 @@ import rostest
 from e2dc.msg import LearnerStats, Progress, QuantileSummary, Transition
 from e2dc.srv import GetWeights, SetWeights, SetWeightsRequest, SetWeightsResponse
 
-from e2dc_rostest import Collector, RosoutWatch, read_key, sign_transition, wait_for
+from e2dc_rostest import (Collector, RosoutWatch, default_key_file, read_key,
+                          sign_transition, wait_for)
 
 AGENT = "/actor_0"
-KEY_FILE = os.path.expanduser("~/.ros/e2dc.key")
+KEY_FILE = default_key_file()
 
 
 def as_push(w, **changes):

@@ -258,5 +258,30 @@ TEST_F(KeyFileTest, ConcurrentCreatorsAgreeOnOneKey) {
   }
 }
 
+// key_file: auto is e2dc.key in the ROS home, whose folder a missing ~/.ros or $ROS_HOME does not
+// stop: it is made (the launch files' default failed on a HOME without .ros).
+TEST_F(KeyFileTest, AutoIsTheRosHomesKeyAndItsFolderIsMade) {
+  const char* before = std::getenv("ROS_HOME");
+  const std::string saved = before ? before : "";
+  const std::string home = dir_ + "/not/yet/ros";
+  ASSERT_EQ(::setenv("ROS_HOME", home.c_str(), 1), 0);
+  std::string path, error;
+  EXPECT_TRUE(resolveKeyFile(kAutoKeyFile, &path, &error)) << error;
+  EXPECT_EQ(path, home + "/e2dc.key");
+  Key key;
+  EXPECT_TRUE(loadOrCreateKey(path, /*create=*/true, &key, &error)) << error;
+  EXPECT_EQ(key.bytes.size(), kNewKeyBytes);
+  struct stat st;
+  ASSERT_EQ(::stat(home.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0700u);
+  // Any other value is the path itself.
+  EXPECT_TRUE(resolveKeyFile(path_, &path, &error));
+  EXPECT_EQ(path, path_);
+  if (before)
+    ::setenv("ROS_HOME", saved.c_str(), 1);
+  else
+    ::unsetenv("ROS_HOME");
+}
+
 }  // namespace
 }  // namespace e2dc

@@ -10,6 +10,9 @@
 // Creating writes a temporary file in the same directory (O_CREAT | O_EXCL, mode 0600 from the
 // start), fsyncs it and hard-links it to `path`, which never replaces an existing file: of two
 // processes creating at once, one wins and the other reads the winner's key.
+//
+// The default path (key_file: auto, as the launch files pass it) is e2dc.key in the ROS home,
+// $ROS_HOME else ~/.ros (util/ros_home.h), the folder created mode 0700 when missing.
 #pragma once
 
 #include <cstddef>
@@ -27,5 +30,11 @@ constexpr size_t kNewKeyBytes = 32;
 // with a new random key first. False with *error (naming the path and the problem) otherwise;
 // *key is then unchanged.
 bool loadOrCreateKey(const std::string& path, bool create, Key* key, std::string* error);
+
+// The word for the default path in the key_file setting.
+constexpr const char* kAutoKeyFile = "auto";
+// The path a key_file setting names: `auto` is <ROS home>/e2dc.key (its folder created when
+// missing), anything else is the path itself. False with *error when the ROS home cannot be made.
+bool resolveKeyFile(const std::string& setting, std::string* path, std::string* error);
 
 }  // namespace e2dc
