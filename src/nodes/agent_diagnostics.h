@@ -1,6 +1,7 @@
 // The agent's /diagnostics: status "<node>: acting" every diag_period s (default 1)
 // through diagnostic_updater, from train::AgentHealthTracker (train/health.h): decision rate and
-// wall time, policy version and age, and the throttle (held or acting, and for how long). On the
+// wall time, policy version and age, the throttle (held or acting, and for how long) and the
+// time since the last observation. On the
 // node's one spinner thread, like everything else in the agent.
 #pragma once
 
@@ -19,6 +20,8 @@ class AgentDiagnostics {
                    const train::HealthSettings& thresholds);
   // After every AgentLoop::act() that started at `start`: `acted` when it decided.
   void afterTry(bool acted, const ros::WallTime& start);
+  // On every observation message.
+  void onObservation() { tracker_.onObservation(ros::WallTime::now().toSec()); }
 
  private:
   void report(diagnostic_updater::DiagnosticStatusWrapper& status);

@@ -88,6 +88,7 @@ void AgentNode::loadInitialWeights(const std::string& checkpoint, const std::str
 }
 
 void AgentNode::onObservation(const Observation::ConstPtr& msg) {
+  diagnostics_->onObservation();
   train::ObservationView o;
   o.episode = msg->episode;
   o.step = msg->step;

@@ -198,11 +198,15 @@ Health agentHealth(const AgentHealthInput& in, const HealthSettings& t) {
   else if (in.held)
     h.message = "held by the throttle for " + num(in.heldFor, 1) + " s";
   else
-    h.message = "waiting for an observation (" + mode + ")";
+    h.message =
+        "waiting for an observation for " + num(in.sinceObservation, 1) + " s (" + mode + ")";
 
   if (s.throttled && in.held && t.heldWarn > 0 && in.heldFor >= t.heldWarn)
     h.raise(HealthLevel::kWarn,
             "held by the throttle for " + num(in.heldFor, 1) + " s (is the learner updating?)");
+  if (t.observationWarn > 0 && in.sinceObservation >= t.observationWarn)
+    h.raise(HealthLevel::kWarn,
+            "no observation for " + num(in.sinceObservation, 1) + " s (is the simulator running?)");
   // Before the learner's first push (warm-up) and in eval mode no new weights are expected.
   if (!s.eval && !s.warmup && t.policyAgeWarn > 0 && in.policyAge >= t.policyAgeWarn)
     h.raise(HealthLevel::kWarn, "policy version " + std::to_string(s.policyVersion) +
@@ -224,6 +228,7 @@ Health agentHealth(const AgentHealthInput& in, const HealthSettings& t) {
                                 : "acting"},
       {"held_for", num(in.heldFor, 1)},
       {"transitions_published", count(s.published)},
+      {"since_observation", num(in.sinceObservation, 1)},
   };
   return h;
 }
@@ -267,6 +272,7 @@ AgentHealthInput AgentHealthTracker::report(const AgentState& state, double now)
   in.policyAge = now - versionTime_;
   in.held = heldSince_ >= 0;
   in.heldFor = in.held ? now - heldSince_ : 0.0;
+  in.sinceObservation = now - (lastObservation_ < 0 ? start_ : lastObservation_);
   reportTime_ = now;
   decisions_ = 0;
   latencySum_ = latencyMax_ = 0;

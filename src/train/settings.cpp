@@ -314,6 +314,10 @@ struct Renamed {
   const char* now;
 };
 const Renamed kRenamed[] = {
+      dblE("diag_observation_warn", "s", 0, 1e7, A,
+           "diagnostics WARN: no observation from the simulator this long, counted from the "
+           "agent's start when it has had none (0: off)",
+           E2DC_DBL(health.observationWarn)),
     {"checkpoint_every",
      "checkpoint_every_updates (updates) or checkpoint_period (seconds); it counted steps in "
      "e2dc_train and updates in learner_node"},

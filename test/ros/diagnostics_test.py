@@ -29,7 +29,7 @@ KEYS = {
     "actor_0/agent: acting": [
         "mode", "rule", "warmup", "decisions", "decision_rate", "decision_latency_ms",
         "decision_latency_max_ms", "policy_version", "policy_age", "throttle", "held_for",
-        "transitions_published"],
+        "transitions_published", "since_observation"],
     "actor_0/sim: simulation": [
         "mode", "steps", "step_rate", "episodes", "divergences", "divergences_last_period",
         "last_divergence", "since_step"],

@@ -242,6 +242,7 @@ TEST(AgentHealth, HeldByTheThrottleLongerThanTheThresholdWarns) {
   AgentHealthTracker tr;
   tr.start(7, 0.0);
   tr.onTry(true, 0.002, false, 0.5);
+  tr.onObservation(1.0);
   tr.onTry(false, 0, true, 1.0);  // held from 1.0
   tr.onTry(false, 0, true, 1.1);
   AgentHealthInput in = tr.report(acting(), 5.0);
@@ -253,6 +254,7 @@ TEST(AgentHealth, HeldByTheThrottleLongerThanTheThresholdWarns) {
   h = agentHealth(tr.report(acting(), 11.0), t);
   EXPECT_EQ(h.level, HealthLevel::kWarn);
   EXPECT_TRUE(mentions(h, "held by the throttle for 10.0 s")) << h.message;
+  tr.onObservation(11.5);
   tr.onTry(true, 0.002, false, 11.5);  // released
   h = agentHealth(tr.report(acting(), 12.0), t);
   EXPECT_EQ(h.level, HealthLevel::kOk);
@@ -266,6 +268,7 @@ TEST(AgentHealth, HeldByTheThrottleLongerThanTheThresholdWarns) {
 TEST(AgentHealth, OldPolicyWarnsInTrainModeAfterWarmupOnly) {
   HealthSettings t;
   t.policyAgeWarn = 60;
+  t.observationWarn = 0;  // the simulator's silence is another test's
   AgentHealthTracker tr;
   tr.start(7, 0.0);
   AgentState s = acting();
@@ -310,12 +313,37 @@ TEST(AgentHealth, DecisionRateAndLatencyPerPeriodAndTheDocumentedKeys) {
                                          "policy_age",
                                          "throttle",
                                          "held_for",
-                                         "transitions_published"};
+                                         "transitions_published",
+                                         "since_observation"};
   EXPECT_EQ(keysOf(h), keys);
   EXPECT_EQ(h.value("decision_latency_ms"), "2.000");
   in = tr.report(acting(), 3.0);
   EXPECT_LT(in.latencyMean, 0) << "no decision in this period";
   EXPECT_EQ(agentHealth(in, HealthSettings()).value("decision_latency_ms"), "none");
+}
+
+TEST(AgentHealth, NoObservationForLongWarnsCountedFromTheStartOfARestartedAgent) {
+  HealthSettings t;
+  t.observationWarn = 10;
+  t.policyAgeWarn = 0;
+  AgentHealthTracker tr;
+  tr.start(7, 100.0);  // a restarted agent: weights pulled, its simulator gone
+  Health h = agentHealth(tr.report(acting(), 109.0), t);
+  EXPECT_EQ(h.level, HealthLevel::kOk) << h.message;
+  EXPECT_EQ(h.value("since_observation"), "9.0");
+  h = agentHealth(tr.report(acting(), 110.5), t);
+  EXPECT_EQ(h.level, HealthLevel::kWarn);
+  EXPECT_NE(h.message.find("no observation for 10.5 s (is the simulator running?)"),
+            std::string::npos)
+      << h.message;
+  tr.onObservation(111.0);  // the simulator is back
+  h = agentHealth(tr.report(acting(), 112.0), t);
+  EXPECT_EQ(h.level, HealthLevel::kOk) << h.message;
+  EXPECT_EQ(h.value("since_observation"), "1.0");
+  h = agentHealth(tr.report(acting(), 125.0), t);
+  EXPECT_EQ(h.level, HealthLevel::kWarn) << "gone again";
+  t.observationWarn = 0;
+  EXPECT_EQ(agentHealth(tr.report(acting(), 200.0), t).level, HealthLevel::kOk) << "off";
 }
 
 // ---- the simulator

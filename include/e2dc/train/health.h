@@ -10,7 +10,9 @@
 //                   (target * (utd_slack * agents + 1) + 1); a refused transition in the last
 //                   period
 //   agent    WARN   the throttle has held its action for diag_held_warn s; in train mode after
-//                   warm-up, its weights unchanged for diag_policy_age_warn s
+//                   warm-up, its weights unchanged for diag_policy_age_warn s; no observation
+//                   for diag_observation_warn s (since the agent started when it has had none:
+//                   a restarted agent whose simulator is gone says so too)
 //   sim      WARN   a divergence in the last period
 #pragma once
 
@@ -96,6 +98,7 @@ struct AgentHealthInput {
   double policyAge = 0;                      // s since the weights last changed (or the start)
   bool held = false;                         // an observation waits and the throttle holds it
   double heldFor = 0;                        // s the current hold has lasted
+  double sinceObservation = 0;               // s since the last observation (or the start)
 };
 Health agentHealth(const AgentHealthInput& in, const HealthSettings& t);
 
@@ -107,10 +110,12 @@ class AgentHealthTracker {
   void onTry(bool acted, double seconds, bool pending, double now);
   // The weights' version now (their age restarts when it changes).
   void noteVersion(uint64_t version, double now);
+  // An observation arrived (refused or not: the simulator is there).
+  void onObservation(double now) { lastObservation_ = now; }
   AgentHealthInput report(const AgentState& state, double now);
 
  private:
-  double start_ = 0, reportTime_ = -1, versionTime_ = 0, heldSince_ = -1;
+  double start_ = 0, reportTime_ = -1, versionTime_ = 0, heldSince_ = -1, lastObservation_ = -1;
   uint64_t version_ = 0;
   int64_t decisions_ = 0;  // in this period
   double latencySum_ = 0, latencyMax_ = 0;

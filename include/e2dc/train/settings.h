@@ -105,12 +105,13 @@ struct SimSettings {
 // The OK / WARN / ERROR thresholds of the nodes' /diagnostics (train/health.h). Times are
 // seconds; 0 turns a check off.
 struct HealthSettings {
-  double period = 1;           // s between two reports of a node
-  double stallWarn = 10;       // learner: no update this long while updates are due: WARN
-  double stallError = 60;      // ... this long: ERROR
-  double utdTolerance = 0.1;   // learner: update-to-data this fraction below target: WARN
-  double heldWarn = 10;        // agent: the throttle held its action this long: WARN
-  double policyAgeWarn = 600;  // agent, train mode: its weights unchanged this long: WARN
+  double period = 1;            // s between two reports of a node
+  double stallWarn = 10;        // learner: no update this long while updates are due: WARN
+  double stallError = 60;       // ... this long: ERROR
+  double utdTolerance = 0.1;    // learner: update-to-data this fraction below target: WARN
+  double heldWarn = 10;         // agent: the throttle held its action this long: WARN
+  double policyAgeWarn = 600;   // agent, train mode: its weights unchanged this long: WARN
+  double observationWarn = 10;  // agent: no observation this long: WARN
 };
 
 struct Settings {
