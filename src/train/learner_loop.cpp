@@ -130,6 +130,9 @@ bool LearnerLoop::add(const TransitionView& t, std::string* error) {
     a.lastSeq = std::max(a.lastSeq, t.seq);
     a.lastHeard = t.now;
     ++a.accepted;
+    // An episode's first transition: one cut off before its end (a simulator restarted) is
+    // dropped from the returns rather than added to this one.
+    if (t.step == 1) a.episodeReturn = 0;
     a.episodeReturn += t.reward;
     if (t.terminal || t.truncated) {
       if (recent_.size() < static_cast<size_t>(kRecentEpisodes))

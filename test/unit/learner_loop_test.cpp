@@ -138,6 +138,25 @@ TEST(LearnerLoop, AgentSeqNeverGoesBackAndEpisodesAreCounted) {
   EXPECT_DOUBLE_EQ(loop->stats().recentReturn, 5.0);
 }
 
+TEST(LearnerLoop, AnEpisodeCutOffByASimulatorRestartIsNotAddedToTheNext) {
+  auto loop = make(small());
+  Feed f;
+  TransitionView t = f.view(1.0);
+  t.step = 1;
+  loop->add(t, nullptr);
+  t = f.view(1.0);
+  t.step = 2;
+  loop->add(t, nullptr);                        // the simulator dies here, mid-episode
+  for (uint32_t step = 1; step <= 3; ++step) {  // the new simulator's first episode
+    t = f.view(10.0, /*terminal=*/step == 3);
+    t.step = step;
+    t.episode = 0;
+    loop->add(t, nullptr);
+  }
+  EXPECT_EQ(loop->stats().episodes, 1);
+  EXPECT_DOUBLE_EQ(loop->stats().recentReturn, 30.0);
+}
+
 TEST(LearnerLoop, CheckpointsByCountAndByTime) {
   Settings s = small();
   s.loop.checkpoint = ::testing::TempDir() + "/e2dc_loop_test.ckpt";
