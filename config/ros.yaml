@@ -3,7 +3,9 @@
 # learner_node
 push_every: 200           # push the weights to every agent's set_weights every this many updates
 checkpoint_every_updates: 0  # write the checkpoint every this many updates (0: not by count)
-checkpoint_period: 300    # ... and after this many seconds of training (0: not by time); always at shutdown
+checkpoint_period: 60     # ... and after this many seconds of training (0: not by time); always at shutdown
+checkpoint_first: 10      # the first save of a learner process this soon (0: after a full period)
+checkpoint_keep: 3        # checkpoint auto: the newest this many runs of a task/variant/seed are kept
 utd_slack: 10             # transitions the agents may run ahead of the update-to-data ratio
 stats_period: 1.0         # seconds between e2dc/LearnerStats messages on /learner/stats
 # agent_node

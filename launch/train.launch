@@ -1,7 +1,10 @@
 <!-- Train E2DC with ROS: `actors` simulator + agent pairs (namespaces actor_<i>) feeding one learner.
      roslaunch e2dc train.launch [task:=cartpole] [variant:=e2dc] [seed:=0] [actors:=1]
-         [sim:=mujoco|python] [mode:=lockstep|realtime] [checkpoint:=/path/learner.ckpt]
-         [resume:=false] [learner:=true] [first_actor:=0] [overrides:=/path/extra.yaml]
+         [sim:=mujoco|python] [mode:=lockstep|realtime] [checkpoint:=auto|/path/learner.ckpt|'']
+         [resume:=false|true|latest] [learner:=true] [first_actor:=0] [overrides:=/path/extra.yaml]
+     Checkpoints by default: $ROS_HOME/e2dc/checkpoints/<task>-<variant>-seed<seed>-<start>.ckpt
+     (else ~/.ros/...), the newest checkpoint_keep runs of each kept; resume:=latest continues the
+     newest. Every node respawns: a learner started again resumes this launch's newest checkpoint.
      Actors on another machine (same ROS_MASTER_URI): there run
          roslaunch e2dc train.launch learner:=false first_actor:=4 actors:=4 ...
      with the same task, variant and seed. -->
@@ -14,29 +17,38 @@
   <arg name="sim" default="mujoco"/>           <!-- mujoco: sim_node; python: cartpole_sim.py -->
   <arg name="mode" default="lockstep"/>        <!-- simulator mode: lockstep or realtime -->
   <arg name="learner" default="true"/>         <!-- start the learner here -->
-  <arg name="checkpoint" default=""/>          <!-- learner checkpoint path ('' = none) -->
-  <arg name="resume" default="false"/>         <!-- start the learner from checkpoint -->
+  <!-- learner checkpoint: auto = a new path per run under $ROS_HOME/e2dc/checkpoints; a path;
+       or '' = none -->
+  <arg name="checkpoint" default="auto"/>
+  <!-- start the learner from the checkpoint (latest = true: with checkpoint auto, the newest run
+       of this task, variant and seed) -->
+  <arg name="resume" default="false"/>
   <arg name="overwrite" default="false"/>      <!-- replace an existing checkpoint (resume:=false) -->
   <arg name="overrides" default=""/>           <!-- a flat YAML loaded last into every node -->
   <arg name="output" default="screen"/>        <!-- node output: screen or log -->
   <!-- The stack's shared secret: weight pushes and transitions are signed with it (created, mode
-       0600, when absent; copy it to every machine of a multi-machine run). '' = unauthenticated. -->
-  <arg name="key_file" default="$(env HOME)/.ros/e2dc.key"/>
+       0600, when absent; copy it to every machine of a multi-machine run). auto =
+       $ROS_HOME/e2dc.key, else ~/.ros/e2dc.key; '' = unauthenticated. -->
+  <arg name="key_file" default="auto"/>
   <!-- Loopback unless the environment names an address: every node advertises 127.0.0.1 (see
        README, Security and failure model). -->
   <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>
 
   <!-- The learner uses every core (threads: auto) at nice 10, so the simulators and agents on
-       this machine preempt it and stay responsive (make bench measures the decision latency). -->
+       this machine preempt it and stay responsive (make bench measures the decision latency).
+       It respawns like the other nodes: started again with this launch's launch_id, it resumes
+       the newest checkpoint this launch wrote; the agents keep their weights meanwhile (in
+       lockstep their throttle holds them until it is back) and take its weights at once. -->
   <node if="$(arg learner)" name="learner" pkg="e2dc" type="learner_node" output="$(arg output)"
-        required="true" launch-prefix="nice -n 10">
+        respawn="true" respawn_delay="2" launch-prefix="nice -n 10">
     <rosparam command="load" file="$(find e2dc)/config/variants/$(arg variant).yaml"/>
     <rosparam command="load" file="$(find e2dc)/config/tasks/$(arg task).yaml"/>
     <rosparam command="load" file="$(find e2dc)/config/ros.yaml"/>
     <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="checkpoint" value="$(arg checkpoint)"/>
-    <param name="resume" value="$(arg resume)"/>
+    <param name="resume" value="$(eval 'true' if resume == 'latest' else resume)"/>
+    <param name="launch_id" value="$(anon run)"/>
     <param name="overwrite" value="$(arg overwrite)"/>
     <param name="key_file" value="$(arg key_file)"/>
   </node>

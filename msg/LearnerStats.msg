@@ -37,3 +37,7 @@ uint64 checkpoint_updates       # updates in the last checkpoint written (0: non
 bool resumed                    # this learner started from a checkpoint
 uint64 resumed_updates          # updates restored from it
 uint64 resumed_replay_size      # replay transitions restored from it
+uint64 resumes                  # times this run has been resumed after a learner restart
+uint64 lost                     # transitions the agents sent that no replay holds because of those
+                                # restarts: accepted after the last save, in flight, or sent while
+                                # the learner was away (train/transition_ledger.h)

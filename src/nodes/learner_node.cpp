@@ -15,9 +15,14 @@ namespace nodes {
 LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   std::string error;
   require(loadSettings(pnh_, train::kLearnerNode, &settings_, &error), error);
-  std::vector<char> extra;  // the node keeps nothing of its own in the checkpoint
+  require(train::planCheckpoint(&settings_, &plan_, &error), error);
+  for (const std::string& note : plan_.notes) ROS_INFO("learner_node: %s", note.c_str());
+  std::vector<char> extra;  // the node's block in the checkpoint: the transition ledger
   loop_ = train::LearnerLoop::create(settings_, &extra, &error);
   require(loop_ != nullptr, settings_.loop.resume ? "cannot resume: " + error : error);
+  if (settings_.loop.resume)
+    require(ledger_.resume(extra, &error),
+            "cannot resume: '" + settings_.loop.checkpoint + "': " + error);
   Key key;
   bool haveKey = false;
   require(loadKey(settings_, "learner_node", &key, &haveKey, &error), error);
@@ -54,6 +59,7 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
       static_cast<long>(ls.checkpointEveryUpdates), ls.checkpointPeriod, threads(),
       static_cast<unsigned long>(loop_->runId()),
       loop_->authenticated() ? "authenticated" : "UNAUTHENTICATED");
+  describeCheckpoint();
   diagnostics_ = std::make_unique<LearnerDiagnostics>(nh_, pnh_, *loop_);
 }
 
@@ -104,7 +110,21 @@ void LearnerNode::onTransition(const Transition::ConstPtr& m) {
   t.macSize = m->mac.size();
   progressDirty_ = true;
   std::string why;
-  if (loop_->add(t, &why)) return;
+  if (loop_->add(t, &why)) {
+    if (ledger_.awaited() > 0) {
+      const int64_t lost = ledger_.lost();
+      ledger_.accepted(m->agent, m->seq);
+      if (ledger_.lost() > lost)
+        ROS_INFO(
+            "learner_node: %s is back at seq %lu: %ld of its transitions were lost in the "
+            "restart (%ld lost in restarts so far)",
+            m->agent.c_str(), static_cast<unsigned long>(m->seq),
+            static_cast<long>(ledger_.lost() - lost), static_cast<long>(ledger_.lost()));
+    } else {
+      ledger_.accepted(m->agent, m->seq);
+    }
+    return;
+  }
   if (refusals_.count())
     ROS_WARN("learner_node: refusing transition %lu from %s: %s (%ld refused so far)",
              static_cast<unsigned long>(m->seq), m->agent.c_str(), why.c_str(),
@@ -183,6 +203,7 @@ void LearnerNode::housekeeping(const ros::WallTime& now) {
   progressDirty_ = true;
   for (const std::string& gone : loop_->forgetSilent(now.toSec())) {
     pusher_->forget(gone);
+    ledger_.forget(gone);
     ROS_INFO("learner_node: forgetting agent %s (silent for %g s)", gone.c_str(),
              settings_.loop.agentTimeout);
     progressDirty_ = true;

@@ -23,6 +23,8 @@
 #include "e2dc/SetWeights.h"
 #include "e2dc/Transition.h"
 #include "e2dc/train/learner_loop.h"
+#include "e2dc/train/run_checkpoints.h"
+#include "e2dc/train/transition_ledger.h"
 #include "e2dc/util/byte_bounded_queue.h"
 #include "learner_diagnostics.h"
 #include "params.h"
@@ -58,9 +60,16 @@ class LearnerNode {
   void pollCheckpoint(const ros::WallTime& now);
   // At shutdown: the checkpoint in progress finished, then the final one written (blocking).
   bool finalCheckpoint();
+  // learner_node_io.cpp: where the checkpoint goes and how to resume it, at the start; after
+  // the run's first save, the older runs' checkpoints beyond checkpoint_keep removed.
+  void describeCheckpoint();
+  void pruneOlderRuns();
 
   ros::NodeHandle nh_, pnh_;
   train::Settings settings_;
+  train::CheckpointPlan plan_;  // where the checkpoint goes (run_checkpoints.h)
+  bool pruned_ = false;
+  train::TransitionLedger ledger_;  // kept in the checkpoint: what a restart lost
   std::unique_ptr<train::LearnerLoop> loop_;
   std::unique_ptr<WeightPusher> pusher_;
 

@@ -61,6 +61,8 @@ void LearnerNode::publishStats() {
   s.resumed = st.resumed;
   s.resumed_updates = static_cast<uint64_t>(st.resumedUpdates);
   s.resumed_replay_size = static_cast<uint64_t>(st.resumedReplaySize);
+  s.resumes = static_cast<uint64_t>(ledger_.resumes());
+  s.lost = static_cast<uint64_t>(ledger_.lost());
   statsPub_.publish(s);
   lastStats_ = now;
   statsUpdates_ = st.updates;
@@ -124,10 +126,53 @@ void LearnerNode::pollCheckpoint(const ros::WallTime& now) {
              settings_.loop.checkpoint.c_str(), static_cast<long>(st.checkpointUpdates),
              st.checkpointSeconds);
     publishStats();
+    pruneOlderRuns();
     return;
   }
-  if (loop_->checkpointDue(now.toSec()) && !loop_->startCheckpoint({}, now.toSec(), &error))
+  if (loop_->checkpointDue(now.toSec()) &&
+      !loop_->startCheckpoint(ledger_.encode(), now.toSec(), &error))
     ROS_ERROR("learner_node: checkpoint not started: %s", error.c_str());
+}
+
+void LearnerNode::describeCheckpoint() {
+  const train::LoopSettings& ls = settings_.loop;
+  if (ls.checkpoint.empty()) {
+    ROS_WARN("learner_node: no checkpoint: a crash of this learner loses the whole run");
+    return;
+  }
+  if (ls.resume && !ledger_.counted())
+    ROS_WARN(
+        "learner_node: '%s' has no transition ledger (e2dc_train's, or an older "
+        "learner_node's): the transitions lost in this restart are not counted",
+        ls.checkpoint.c_str());
+  const std::string byCount =
+      ls.checkpointEveryUpdates > 0
+          ? " and every " + std::to_string(ls.checkpointEveryUpdates) + " updates"
+          : "";
+  ROS_INFO("learner_node: checkpoint %s: the first save %g s after the start, then every %g s%s",
+           ls.checkpoint.c_str(), ls.checkpointFirst, ls.checkpointPeriod, byCount.c_str());
+  const std::string again = plan_.automatic
+                                ? "resume:=latest task:=" + settings_.task.task +
+                                      " variant:=" + rl::variantName(settings_.learner.variant) +
+                                      " seed:=" + std::to_string(settings_.learner.seed)
+                                : "resume:=true checkpoint:=" + ls.checkpoint;
+  ROS_INFO(
+      "learner_node: a learner started again by this launch resumes it; to continue it "
+      "later: roslaunch e2dc train.launch %s",
+      again.c_str());
+}
+
+void LearnerNode::pruneOlderRuns() {
+  if (!plan_.automatic || pruned_) return;
+  pruned_ = true;
+  std::vector<std::string> removed;
+  std::string error;
+  if (!train::pruneRuns(plan_.folder, plan_.stem, settings_.loop.checkpointKeep,
+                        settings_.loop.checkpoint, &removed, &error))
+    ROS_ERROR("learner_node: removing older runs' checkpoints: %s", error.c_str());
+  for (const std::string& f : removed)
+    ROS_INFO("learner_node: removed %s (checkpoint_keep %ld runs of %s)", f.c_str(),
+             static_cast<long>(settings_.loop.checkpointKeep), plan_.stem.c_str());
 }
 
 namespace {
@@ -216,7 +261,7 @@ bool LearnerNode::finalCheckpoint() {
           : "no checkpoint of this run is on disk";
   note.say("learner_node: SIGTERM while writing the final checkpoint " + path +
            "; still writing. If it is killed, " + kept + "\n");
-  if (!loop_->saveCheckpoint({}, ros::WallTime::now().toSec(), &error)) {
+  if (!loop_->saveCheckpoint(ledger_.encode(), ros::WallTime::now().toSec(), &error)) {
     shutdownLog("ERROR", "learner_node: final checkpoint not written: %s", error.c_str());
     return false;
   }

@@ -26,13 +26,9 @@ std::string probePath(const std::string& path) {
 
 // The `updates:` of a summary file; -1 if it has none.
 long long summaryUpdates(const std::string& yamlPath) {
-  std::vector<KeyValue> kv;
+  CheckpointSummary s;
   std::string why;
-  long long updates = -1;
-  if (!readFlatYaml(yamlPath, &kv, &why)) return -1;
-  for (const KeyValue& e : kv)
-    if (e.key == "updates" && !parseInt(e.key, e.value, &updates, &why)) return -1;
-  return updates;
+  return readCheckpointSummary(yamlPath, &s, &why) ? s.updates : -1;
 }
 
 void removeTemporaries(const std::string& path) {
@@ -51,7 +47,39 @@ std::string checkpointYaml(const std::string& path, const CheckpointSummary& s) 
        << "transitions: " << s.transitions << "\n"
        << "replay_size: " << s.replaySize << "\n"
        << "refused: " << s.refused << "\n";
+  if (!s.launchId.empty()) info << "launch_id: " << s.launchId << "\n";
   return info.str();
+}
+
+bool readCheckpointSummary(const std::string& yamlPath, CheckpointSummary* out,
+                           std::string* error) {
+  std::vector<KeyValue> kv;
+  if (!readFlatYaml(yamlPath, &kv, error)) return false;
+  CheckpointSummary s;
+  bool haveUpdates = false;
+  for (const KeyValue& e : kv) {
+    long long n = 0;
+    int64_t* field = e.key == "updates"       ? &s.updates
+                     : e.key == "transitions" ? &s.transitions
+                     : e.key == "replay_size" ? &s.replaySize
+                     : e.key == "refused"     ? &s.refused
+                                              : nullptr;
+    if (field) {
+      if (!parseInt(yamlPath + ": " + e.key, e.value, &n, error)) return false;
+      *field = n;
+      haveUpdates = haveUpdates || field == &s.updates;
+    } else if (e.key == "variant") {
+      s.variant = e.value;
+    } else if (e.key == "launch_id") {
+      s.launchId = e.value;
+    }
+  }
+  if (!haveUpdates) {
+    if (error) *error = "checkpoint summary '" + yamlPath + "' has no updates line";
+    return false;
+  }
+  *out = s;
+  return true;
 }
 
 bool prepareCheckpointPath(const std::string& path, bool resume, bool overwrite,

@@ -246,8 +246,11 @@ bool LearnerLoop::checkpointDue(double now) const {
   if (since <= 0) return false;
   const int64_t every = settings_.loop.checkpointEveryUpdates;
   if (every > 0 && since >= every) return true;
-  const double period = settings_.loop.checkpointPeriod;
-  return period > 0 && checkpointTime_ >= 0 && now - checkpointTime_ >= period;
+  // With saves by time, the first of a process comes checkpoint_first after its start (at the
+  // first update if that is later), so that a crash soon after learning starts loses little.
+  const double period = settings_.loop.checkpointPeriod, first = settings_.loop.checkpointFirst;
+  const double wait = !attempted_ && first > 0 ? std::min(first, period) : period;
+  return period > 0 && checkpointTime_ >= 0 && now - checkpointTime_ >= wait;
 }
 
 void LearnerLoop::captureCheckpoint(const std::vector<char>& extra, double now) {
@@ -262,6 +265,7 @@ void LearnerLoop::captureCheckpoint(const std::vector<char>& extra, double now) 
   jobStarted_ = steadySeconds();
   attemptUpdates_ = learner_->updates();
   checkpointTime_ = now;
+  attempted_ = true;
 }
 
 CheckpointSummary LearnerLoop::summary() const {
@@ -271,6 +275,7 @@ CheckpointSummary LearnerLoop::summary() const {
   s.transitions = replay_->added();
   s.replaySize = replay_->size();
   s.refused = refused_;
+  s.launchId = settings_.loop.launchId;
   return s;
 }
 

@@ -191,7 +191,9 @@ const std::vector<Entry>& table() {
       intE("replay_capacity", "transitions", 1, 1e10, T | L, "transitions the replay buffer holds",
            E2DC_INT(loop.replayCapacity)),
       textE("checkpoint", T | L | A,
-            "checkpoint path (learner: written and resumed; agent: its weights are read)",
+            "checkpoint path (learner: written and resumed; agent: its weights are read); "
+            "learner_node: auto = a new file per run in $ROS_HOME/e2dc/checkpoints (with resume: "
+            "the newest of this task, variant and seed)",
             E2DC_STR(loop.checkpoint)),
       intE("checkpoint_every_updates", "updates", 0, kBig, T | L,
            "write the checkpoint every this many updates (0: not by count)",
@@ -199,11 +201,23 @@ const std::vector<Entry>& table() {
       dblE("checkpoint_period", "s", 0, 1e7, T | L,
            "write the checkpoint after this much training time (0: not by time)",
            E2DC_DBL(loop.checkpointPeriod)),
+      dblE("checkpoint_first", "s", 0, 1e7, T | L,
+           "with checkpoint_period, the first save of a (fresh or resumed) process after this "
+           "much training time, then every checkpoint_period (0: a full period)",
+           E2DC_DBL(loop.checkpointFirst)),
+      intE("checkpoint_keep", "runs", 0, 1e6, L,
+           "checkpoint: auto keeps the newest this many runs of each task, variant and seed, "
+           "removing older ones after a save (0: all)",
+           E2DC_INT(loop.checkpointKeep)),
       boolE("resume", T | L, "start from the checkpoint", E2DC_INT(loop.resume)),
       boolE("overwrite", T | L,
             "with resume false, replace an existing checkpoint (at the first save); without it "
             "such a start is refused",
             E2DC_INT(loop.overwrite)),
+      textE("launch_id", L,
+            "one per roslaunch (train.launch sets it): a learner started again under the same id "
+            "(a respawn) resumes the newest checkpoint of that launch",
+            E2DC_STR(loop.launchId)),
       intE("max_agents", "agents", 1, 1 << 16, L,
            "agents the learner keeps at once; transitions from more are refused",
            E2DC_INT(loop.maxAgents)),
@@ -300,6 +314,10 @@ const std::vector<Entry>& table() {
       dblE("diag_policy_age_warn", "s", 0, 1e7, A,
            "diagnostics WARN in train mode after warm-up: weights unchanged this long (0: off)",
            E2DC_DBL(health.policyAgeWarn)),
+      dblE("diag_observation_warn", "s", 0, 1e7, A,
+           "diagnostics WARN: no observation from the simulator this long, counted from the "
+           "agent's start when it has had none (0: off)",
+           E2DC_DBL(health.observationWarn)),
   };
   return t;
 }
@@ -314,10 +332,6 @@ struct Renamed {
   const char* now;
 };
 const Renamed kRenamed[] = {
-      dblE("diag_observation_warn", "s", 0, 1e7, A,
-           "diagnostics WARN: no observation from the simulator this long, counted from the "
-           "agent's start when it has had none (0: off)",
-           E2DC_DBL(health.observationWarn)),
     {"checkpoint_every",
      "checkpoint_every_updates (updates) or checkpoint_period (seconds); it counted steps in "
      "e2dc_train and updates in learner_node"},
@@ -670,6 +684,8 @@ bool validate(const Settings& s, unsigned programs, std::string* error) {
   if (acting && !rl::validate(s.learner, s.actor, error)) return false;
   if (learning && s.loop.resume && s.loop.checkpoint.empty())
     return fail("resume: true needs a checkpoint path");
+  if ((programs & kTrainer) && s.loop.checkpoint == "auto")
+    return fail("checkpoint = 'auto' is learner_node's (a path per run); give e2dc_train a path");
   if ((programs & kLearnerNode) && s.health.stallWarn > 0 && s.health.stallError > 0 &&
       s.health.stallError < s.health.stallWarn)
     return fail("diag_stall_error = " + fmt(s.health.stallError) +

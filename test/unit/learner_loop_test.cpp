@@ -157,6 +157,58 @@ TEST(LearnerLoop, AnEpisodeCutOffByASimulatorRestartIsNotAddedToTheNext) {
   EXPECT_DOUBLE_EQ(loop->stats().recentReturn, 30.0);
 }
 
+TEST(LearnerLoop, TheFirstSaveOfAProcessComesSoonThenEveryPeriod) {
+  Settings s = small();
+  s.loop.checkpoint = ::testing::TempDir() + "/e2dc_loop_first_test.ckpt";
+  s.loop.overwrite = true;  // the previous run's
+  s.loop.checkpointPeriod = 100;
+  s.loop.checkpointFirst = 10;
+  s.loop.launchId = "run_host_12_34";
+  auto loop = make(s);
+  loop->startClock(0);
+  Feed f;
+  EXPECT_FALSE(loop->checkpointDue(50));  // nothing to save before the first update
+  for (int i = 0; i < 16; ++i) {
+    loop->add(f.view(), nullptr);
+    while (loop->updateDue()) loop->update();
+  }
+  EXPECT_FALSE(loop->checkpointDue(9));
+  EXPECT_TRUE(loop->checkpointDue(50));  // learning started after checkpoint_first: at once
+  std::string error;
+  ASSERT_TRUE(loop->saveCheckpoint({}, 50, &error)) << error;
+  CheckpointSummary summary;  // the launch that wrote it, for a respawned learner to find
+  ASSERT_TRUE(readCheckpointSummary(s.loop.checkpoint + ".yaml", &summary, &error)) << error;
+  EXPECT_EQ(summary.launchId, "run_host_12_34");
+  EXPECT_EQ(summary.updates, loop->learner().updates());
+  EXPECT_EQ(summary.transitions, 16);
+  loop->add(f.view(), nullptr);
+  loop->update();
+  EXPECT_FALSE(loop->checkpointDue(140));
+  EXPECT_TRUE(loop->checkpointDue(150));
+  // checkpoint_first 0: the first save after a full period.
+  s.loop.checkpointFirst = 0;
+  auto plain = make(s);
+  plain->startClock(0);
+  Feed g;
+  for (int i = 0; i < 16; ++i) {
+    plain->add(g.view(), nullptr);
+    while (plain->updateDue()) plain->update();
+  }
+  EXPECT_FALSE(plain->checkpointDue(50));
+  EXPECT_TRUE(plain->checkpointDue(100));
+  // Without saves by time (checkpoint_period 0), none by checkpoint_first either.
+  s.loop.checkpointFirst = 10;
+  s.loop.checkpointPeriod = 0;
+  auto byCount = make(s);
+  byCount->startClock(0);
+  Feed h;
+  for (int i = 0; i < 16; ++i) {
+    byCount->add(h.view(), nullptr);
+    while (byCount->updateDue()) byCount->update();
+  }
+  EXPECT_FALSE(byCount->checkpointDue(1e9));
+}
+
 TEST(LearnerLoop, CheckpointsByCountAndByTime) {
   Settings s = small();
   s.loop.checkpoint = ::testing::TempDir() + "/e2dc_loop_test.ckpt";

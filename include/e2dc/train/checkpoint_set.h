@@ -1,7 +1,8 @@
 // The learner's checkpoint and its two companions, replaced as one set:
 //   <path>          the checkpoint (rl/checkpoint.h): what a resume reads
 //   <path>.weights  the agent's weights, the same bytes as the checkpoint's first section
-//   <path>.yaml     a summary to read (updates, transitions, replay size, refused)
+//   <path>.yaml     a summary to read (updates, transitions, replay size, refused, and the
+//                   launch that wrote it: how a respawned learner knows its own run)
 // All three carry the learner's update count (the checkpoint's learner section, the weights'
 // version, the summary's `updates`), so a set that does not belong together is detectable.
 //
@@ -31,8 +32,12 @@ namespace train {
 struct CheckpointSummary {
   std::string variant;
   int64_t updates = 0, transitions = 0, replaySize = 0, refused = 0;
+  std::string launchId;  // the launch_id setting of the run that wrote it ('' : none)
 };
 std::string checkpointYaml(const std::string& path, const CheckpointSummary& s);
+// Reads a summary file (<path>.yaml); false with *error when it is missing or unreadable. A
+// file without an `updates` line is refused; other missing keys keep their defaults.
+bool readCheckpointSummary(const std::string& yamlPath, CheckpointSummary* out, std::string* error);
 
 // The checks before a run starts, so that a run that cannot save does not train for hours and a
 // new run does not silently replace an old one at its first save:

@@ -131,8 +131,9 @@ class LearnerLoop {
 
   // Starts the checkpoint clock (seconds on any steady clock; the same clock as later `now`s).
   void startClock(double now) { checkpointTime_ = now; }
-  // By count (checkpoint_every_updates) or by training time since the last attempt (seconds);
-  // never while a checkpoint is being written. A failed save is retried after as long again.
+  // By count (checkpoint_every_updates) or by training time since the last attempt (seconds;
+  // the first attempt of this process checkpoint_first after startClock); never while a
+  // checkpoint is being written. A failed save is retried after as long again.
   bool checkpointDue(double now) const;
   // The checkpoint, `<path>.weights` and a `<path>.yaml` summary; `extra` is the caller's block.
   // Blocking; a background save still pending is finished first (call finishCheckpoint before to
@@ -187,6 +188,7 @@ class LearnerLoop {
   int64_t checkpointUpdates_ = 0;  // of the last checkpoint written
   int64_t attemptUpdates_ = 0;     // of the last one tried
   double checkpointTime_ = -1;     // when the last attempt (or the start) happened; -1: not yet
+  bool attempted_ = false;         // a save was tried by this process
   int64_t checkpointFailures_ = 0, checkpointWaits_ = 0;
   double checkpointSeconds_ = 0;
   std::vector<std::string> notes_;

@@ -38,11 +38,14 @@ struct LoopSettings {
   double updatesPerStep = 1.0;         // updates per transition after learningStarts
   int64_t utdSlack = 10;               // transitions the agents may run ahead of the ratio
   int64_t pushEvery = 1000;            // updates between weight pushes (learner_node)
-  std::string checkpoint;              // path; empty: none
+  std::string checkpoint;              // path; empty: none; auto: run_checkpoints.h
   int64_t checkpointEveryUpdates = 0;  // updates; 0: not by count
-  double checkpointPeriod = 300;       // seconds of training; 0: not by time
+  double checkpointPeriod = 60;        // seconds of training; 0: not by time
+  double checkpointFirst = 10;         // s: the first save of a process (0: after a period)
+  int64_t checkpointKeep = 3;          // runs of a task/variant/seed kept in the default folder
   bool resume = false;
   bool overwrite = false;  // with resume false: replace an existing checkpoint instead of refusing
+  std::string launchId;    // learner_node: one per roslaunch (train.launch); empty: none
   int64_t maxAgents = 64;  // agents the learner keeps at once
   double agentTimeout = 60;  // s: agents silent this long are forgotten (0: never)
   bool fairShare = true;     // no agent runs more than shareSlack ahead of the slowest live one
