@@ -15,7 +15,10 @@
 #   train        a tiny e2dc_train run of the hopper (MuJoCo) from a folder outside the tree
 #   dist_match   e2dc_dist_match on its checkpoint draws the PNG with the installed plotting script
 #   roslaunch    roslaunch e2dc train.launch on a fresh master: the three nodes start, none dies,
-#                and the learner makes updates (stopped with SIGINT as soon as it has, 90 s at most)
+#                and the learner makes updates (stopped with SIGINT as soon as it has, 90 s at
+#                most); with a HOME that has no .ros and ROS_HOME elsewhere (not yet made), the
+#                key file (mode 0600) and the run's checkpoint (its folder mode 0700) are in
+#                ROS_HOME, where e2dc_checkpoint_info --runs finds it, and HOME is left alone
 #   downstream   test/downstream/e2dc_downstream_test, copied into a fresh catkin workspace and
 #                built against the install space, runs: it links e2dc_core through
 #                find_package(catkin COMPONENTS e2dc), makes the hopper and fills a replay buffer
@@ -53,8 +56,10 @@ reap() {
 }
 trap 'reap; rm -rf "$TMP"' EXIT
 
-# The clean environment: nothing but a minimal PATH, a scratch HOME and the install space.
-CLEAN=(env -i HOME="$TMP/home" ROS_HOME="$TMP/home/.ros" PATH=/usr/bin:/bin LANG=C.UTF-8
+# The clean environment: nothing but a minimal PATH, a scratch HOME (without a .ros folder), a
+# ROS_HOME elsewhere that does not exist yet, and the install space.
+ROS_HOME_DIR="$TMP/elsewhere/ros_home"
+CLEAN=(env -i HOME="$TMP/home" ROS_HOME="$ROS_HOME_DIR" PATH=/usr/bin:/bin LANG=C.UTF-8
        /bin/bash --noprofile --norc -c)
 in_install() { "${CLEAN[@]}" "source '$INSTALL/setup.bash' && cd '$TMP/run' && $1"; }
 
@@ -120,8 +125,8 @@ if [[ $INSTALLED == 1 ]]; then
            "$ROOT"/launch/*/*.launch; do
     want+=("share/e2dc/${f#"$ROOT"/}")
   done
-  programs=(e2dc_train e2dc_task_info e2dc_dist_match sim_node agent_node learner_node
-            cartpole_sim.py plot_quantiles.py plot_dist_match.py)
+  programs=(e2dc_train e2dc_task_info e2dc_dist_match e2dc_checkpoint_info sim_node agent_node
+            learner_node cartpole_sim.py plot_quantiles.py plot_dist_match.py)
   shopt -u nullglob
   missing=0
   for f in "${want[@]}"; do
@@ -279,6 +284,18 @@ EOF
   done
   grep -Eq "process has died|\[FATAL\]" "$log" && msg="${msg:+$msg; }a node died"
   [[ $early == 0 ]] || msg="${msg:+$msg; }roslaunch ended by itself"
+  # The ROS home: the key and the checkpoint there, HOME untouched.
+  key="$ROS_HOME_DIR/e2dc.key"
+  [[ "$(stat -c %a "$key" 2>/dev/null)" == 600 ]] || msg="${msg:+$msg; }no key file $key, mode 600"
+  folder="$ROS_HOME_DIR/e2dc/checkpoints"
+  [[ "$(stat -c %a "$folder" 2>/dev/null)" == 700 ]] ||
+    msg="${msg:+$msg; }no checkpoint folder $folder, mode 700"
+  in_install "'$INSTALL/lib/e2dc/e2dc_checkpoint_info' --runs" >> "$log" 2>&1
+  ckpt="$(in_install "'$INSTALL/lib/e2dc/e2dc_checkpoint_info' --runs --latest" 2>> "$log")"
+  [[ "$ckpt" == "$folder"/cartpole-e2dc-seed0-*.ckpt && -f "$ckpt" ]] ||
+    msg="${msg:+$msg; }no checkpoint of the run in $folder (e2dc_checkpoint_info: '$ckpt')"
+  [[ ! -e "$TMP/home/.ros" ]] || msg="${msg:+$msg; }$TMP/home/.ros was created (HOME, not ROS_HOME)"
+  ls -laR "$ROS_HOME_DIR" >> "$log" 2>&1
   record roslaunch "$msg" "$log" $t
 else
   not_run roslaunch
