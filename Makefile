@@ -7,8 +7,10 @@ CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -
 BIN := $(WS)/devel/lib/e2dc
 RUN_ARGS ?=
 FUZZ_SECONDS ?= 60
+SOAK_SECONDS ?= 1800
+SOAK_SEED ?= 21
 
-.PHONY: deps build run train test unit bench study fuzz format format-check clean settings-table
+.PHONY: deps build run train test unit bench study fuzz soak format format-check clean settings-table
 
 deps:
 	@bash scripts/install_deps.sh
@@ -41,6 +43,11 @@ test: build
 # conversions, FUZZ_SECONDS per target (fuzz/, scripts/fuzz.sh).
 fuzz: build
 	bash scripts/fuzz.sh $(FUZZ_SECONDS)
+
+# The chaos soak for SOAK_SECONDS (default 30 minutes) of random kill -9 of the stack's nodes,
+# with the checks of make test's bounded version after each, and a report (scripts/soak.sh).
+soak: build
+	bash scripts/soak.sh $(SOAK_SECONDS) $(SOAK_SEED)
 
 bench: build
 	$(BIN)/e2dc_bench --benchmark_counters_tabular=true $(BENCH_ARGS)

@@ -1,11 +1,12 @@
 # rostests of what crosses ROS: the whole stack, a swapped-in simulator, two actors, bad input, a
 # learner relaunched from its checkpoint and its exit status when a checkpoint cannot be kept,
-# /diagnostics and the agent's dynamic_reconfigure knobs, and the security and crash checks.
+# /diagnostics and the agent's dynamic_reconfigure knobs, the security and crash checks, and the
+# chaos soak (nodes of train.launch killed on a seeded schedule; a few minutes).
 # Headless; each has a time limit in its .test file.
 find_package(rostest REQUIRED)
 set(E2DC_ROSTEST_DEPS sim_node agent_node learner_node ${PROJECT_NAME}_generate_messages_py)
 foreach(t stack stack_python two_actors bad_input resume checkpoint_failure quantile_image
-          plot_curves bags security hosts diagnostics reconfigure crash)
+          plot_curves bags security hosts diagnostics reconfigure crash chaos)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.test)
     add_rostest(${t}.test DEPENDENCIES ${E2DC_ROSTEST_DEPS})
   endif()
