@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "e2dc/GetWeights.h"
 #include "e2dc/SetWeights.h"
@@ -61,9 +62,10 @@ class LearnerNode {
   // At shutdown: the checkpoint in progress finished, then the final one written (blocking).
   bool finalCheckpoint();
   // learner_node_io.cpp: where the checkpoint goes and how to resume it, at the start; after
-  // the run's first save, the older runs' checkpoints beyond checkpoint_keep removed.
+  // the run's first save (periodic or final), the older runs' checkpoints beyond
+  // checkpoint_keep removed, each in *removed (false with *error for one that could not be).
   void describeCheckpoint();
-  void pruneOlderRuns();
+  bool pruneOlderRuns(std::vector<std::string>* removed, std::string* error);
 
   ros::NodeHandle nh_, pnh_;
   train::Settings settings_;

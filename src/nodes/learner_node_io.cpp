@@ -126,7 +126,12 @@ void LearnerNode::pollCheckpoint(const ros::WallTime& now) {
              settings_.loop.checkpoint.c_str(), static_cast<long>(st.checkpointUpdates),
              st.checkpointSeconds);
     publishStats();
-    pruneOlderRuns();
+    std::vector<std::string> removed;
+    if (!pruneOlderRuns(&removed, &error))
+      ROS_ERROR("learner_node: removing older runs' checkpoints: %s", error.c_str());
+    for (const std::string& f : removed)
+      ROS_INFO("learner_node: removed %s (checkpoint_keep: the newest %ld runs of %s stay)",
+               f.c_str(), static_cast<long>(settings_.loop.checkpointKeep), plan_.stem.c_str());
     return;
   }
   if (loop_->checkpointDue(now.toSec()) &&
@@ -162,17 +167,11 @@ void LearnerNode::describeCheckpoint() {
       again.c_str());
 }
 
-void LearnerNode::pruneOlderRuns() {
-  if (!plan_.automatic || pruned_) return;
+bool LearnerNode::pruneOlderRuns(std::vector<std::string>* removed, std::string* error) {
+  if (!plan_.automatic || pruned_) return true;
   pruned_ = true;
-  std::vector<std::string> removed;
-  std::string error;
-  if (!train::pruneRuns(plan_.folder, plan_.stem, settings_.loop.checkpointKeep,
-                        settings_.loop.checkpoint, &removed, &error))
-    ROS_ERROR("learner_node: removing older runs' checkpoints: %s", error.c_str());
-  for (const std::string& f : removed)
-    ROS_INFO("learner_node: removed %s (checkpoint_keep %ld runs of %s)", f.c_str(),
-             static_cast<long>(settings_.loop.checkpointKeep), plan_.stem.c_str());
+  return train::pruneRuns(plan_.folder, plan_.stem, settings_.loop.checkpointKeep,
+                          settings_.loop.checkpoint, removed, error);
 }
 
 namespace {
@@ -267,6 +266,12 @@ bool LearnerNode::finalCheckpoint() {
   }
   shutdownLog(" INFO", "learner_node: final checkpoint %s at %ld updates, written in %.2f s",
               path.c_str(), static_cast<long>(st.updates), loop_->stats().checkpointSeconds);
+  std::vector<std::string> removed;
+  if (!pruneOlderRuns(&removed, &error))
+    shutdownLog("ERROR", "learner_node: removing older runs' checkpoints: %s", error.c_str());
+  for (const std::string& f : removed)
+    shutdownLog(" INFO", "learner_node: removed %s (checkpoint_keep: the newest %ld runs stay)",
+                f.c_str(), static_cast<long>(settings_.loop.checkpointKeep));
   return true;
 }
 
