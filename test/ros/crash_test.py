@@ -81,7 +81,11 @@ class CrashTest(unittest.TestCase):
                         "the agent does not act on the new simulator")
 
     def test_3_learner_kill9_and_resume(self):
-        self.assertTrue(wait_for(lambda: self.stats.last.checkpoint_updates >= 400, 60))
+        # Killed between two saves, with the agent's weights newer than the last one: the resumed
+        # learner's weights are then older than the agent's.
+        self.assertTrue(wait_for(lambda: self.stats.last.checkpoint_updates >= 400 and
+                                 self.sums.last.policy_version >=
+                                 self.stats.last.checkpoint_updates + 100, 60))
         os.kill(self.proc.pid, signal.SIGKILL)
         self.proc.wait()
         time.sleep(1.0)
