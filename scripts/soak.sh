@@ -5,7 +5,7 @@
 # (updates since the last save, transitions lost) and how long recovery took, and the run's end.
 #   bash scripts/soak.sh [SECONDS] [SEED]     (make soak SOAK_SECONDS=600 SOAK_SEED=3)
 # The report is also kept in <workspace>/build/test_results/e2dc/soak_report.txt.
-set -uo pipefail
+set -o pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 WS="${E2DC_WS:-$ROOT/.ws}"
 SECONDS_OF_FAULTS="${1:-1800}"

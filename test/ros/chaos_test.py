@@ -405,7 +405,8 @@ class ChaosTest(unittest.TestCase):
         aim = ("as the checkpoint's temporary was created" if name.endswith(".ckpt.tmp") else
                "as the companions' temporaries were written" if name.endswith(".tmp") else
                "between the companions' renames and the checkpoint's")
-        landed = ("before the checkpoint's rename (left %s)" % ", ".join(f["interrupted"])
+        left = [n[n.index(".ckpt"):] for n in f["interrupted"]]
+        landed = ("before the checkpoint's rename (left *%s)" % ", *".join(left)
                   if f["interrupted"] else
                   "after the companions' renames, before the checkpoint's" if f["inside"] else
                   "after the save (not counted)")
@@ -416,18 +417,34 @@ class ChaosTest(unittest.TestCase):
         for f in self.faults:
             by.setdefault(f["kind"], []).append(f)
         learners = by.get("learner", [])
+        moments = {}
+        for f in learners:
+            if f["during_write"]:
+                moments[self.moment(f)] = moments.get(self.moment(f), 0) + 1
+
+        def spread(values, unit=""):
+            text = (lambda v: "%.1f" % v) if unit else (lambda v: "%d" % round(v))
+            return "%s-%s%s (mean %s)" % (text(min(values)), text(max(values)), unit,
+                                          text(sum(values) / len(values)))
         lines = [
             "e2dc chaos soak: seed %d, %.0f s, cart-pole, train.launch with %s" %
             (self.seed, time.time() - self.t0, os.path.basename(self.info_args[-1])),
             "faults injected %d, survived %d: %s" % (
                 len(self.faults), len(self.faults),
                 ", ".join("%s %d" % (k, len(v)) for k, v in sorted(by.items()))),
-            "learner kills inside a checkpoint write: %d of %d tried (%s)" % (
+            "learner kills inside a checkpoint write: %d of %d tried" % (
                 sum(1 for f in learners if f["inside"]),
-                sum(1 for f in learners if f["during_write"]),
-                "; ".join(self.moment(f) for f in learners if f["during_write"])),
+                sum(1 for f in learners if f["during_write"])),
         ]
-        for f in learners:
+        lines += ["  %d x %s" % (n, m) for m, n in sorted(moments.items())]
+        if learners:
+            lines.append("learner restarts: updates lost %s, transitions lost %s (of them "
+                         "accepted after the save %s), updating again %s after the kill" % (
+                             spread([f["updates_before"] - f["updates_resumed"] for f in learners]),
+                             spread([f["transitions_lost"] for f in learners]),
+                             spread([f["accepted_then_lost"] for f in learners]),
+                             spread([f["recovered_s"] for f in learners], " s")))
+        for f in learners if len(learners) <= 10 else []:
             lines.append(
                 "  learner at %d updates: resumed at %d (%d updates lost), %d transitions lost "
                 "(%d of them accepted after the save), updating again %.1f s after the kill" % (
@@ -436,9 +453,8 @@ class ChaosTest(unittest.TestCase):
                     f["accepted_then_lost"], f["recovered_s"]))
         for kind in ("agent", "simulator"):
             if kind in by:
-                r = [f["recovered_s"] for f in by[kind]]
-                lines.append("  %s: acting again %.1f-%.1f s after the kill" %
-                             (kind, min(r), max(r)))
+                lines.append("%s restarts: acting again %s after the kill" %
+                             (kind, spread([f["recovered_s"] for f in by[kind]], " s")))
         lines.append("end: return %.1f (mean of the last 20 episodes; threshold %.0f) reached at "
                      "%d transitions (budget %d); %d updates; %d transitions in the replay, none "
                      "twice (duplicates %d); %d transitions lost in %d restarts "
