@@ -150,12 +150,20 @@ void LearnerNode::describeCheckpoint() {
         "learner_node: '%s' has no transition ledger (e2dc_train's, or an older "
         "learner_node's): the transitions lost in this restart are not counted",
         ls.checkpoint.c_str());
-  const std::string byCount =
-      ls.checkpointEveryUpdates > 0
-          ? " and every " + std::to_string(ls.checkpointEveryUpdates) + " updates"
-          : "";
-  ROS_INFO("learner_node: checkpoint %s: the first save %g s after the start, then every %g s%s",
-           ls.checkpoint.c_str(), ls.checkpointFirst, ls.checkpointPeriod, byCount.c_str());
+  std::string when;
+  if (ls.checkpointPeriod > 0) {
+    const double first = ls.checkpointFirst > 0 ? std::min(ls.checkpointFirst, ls.checkpointPeriod)
+                                                : ls.checkpointPeriod;
+    char text[128];
+    std::snprintf(text, sizeof text, "the first save %g s after the start, then every %g s", first,
+                  ls.checkpointPeriod);
+    when = text;
+  }
+  if (ls.checkpointEveryUpdates > 0)
+    when += (when.empty() ? "every " : " and every ") + std::to_string(ls.checkpointEveryUpdates) +
+            " updates";
+  when = when.empty() ? "saved only at shutdown" : when + ", and at shutdown";
+  ROS_INFO("learner_node: checkpoint %s: %s", ls.checkpoint.c_str(), when.c_str());
   const std::string again = plan_.automatic
                                 ? "resume:=latest task:=" + settings_.task.task +
                                       " variant:=" + rl::variantName(settings_.learner.variant) +

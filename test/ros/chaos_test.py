@@ -4,7 +4,8 @@ seeded schedule, the learner several times and once (at least) in the middle of 
 write, found with inotify. After every fault the stack must heal by itself:
   learner    roslaunch starts it again and it resumes the newest complete checkpoint: update count,
              replay size and transitions exactly the checkpoint's, which is the newest complete
-             save (never lower than one seen before the kill); the transitions the crash cost
+             save (never lower than one seen before the kill) and ended at most one checkpoint
+             period (+2 s) before the kill; the transitions the crash cost
              are counted in LearnerStats.lost (at least those accepted after the save); the agent
              takes the resumed learner's weights; it saves again;
   agent      respawns, takes the current weights, acts without a warm-up;
@@ -72,10 +73,13 @@ class Stats:
         self.at = 0.0
         self.count = 0
         self.max_return = 0.0
+        self.saved_at = 0.0  # when a save was last seen done (a new checkpoint_updates)
         self.sub = rospy.Subscriber(LEARNER + "/stats", LearnerStats, self._cb, queue_size=100)
 
     def _cb(self, m):
         with self.lock:
+            if self.last is None or m.checkpoint_updates != self.last.checkpoint_updates:
+                self.saved_at = time.time()
             self.last, self.at = m, time.time()
             self.count += 1
             self.max_return = max(self.max_return, m.recent_return)
@@ -156,6 +160,7 @@ class ChaosTest(unittest.TestCase):
         cls.ros_home = rospy.get_param("~ros_home")
         cls.threshold = float(rospy.get_param("~threshold", 950))
         cls.budget = int(rospy.get_param("~budget", 60000))
+        cls.period = float(rospy.get_param(LEARNER + "/checkpoint_period"))
         share = rospkg.RosPack().get_path("e2dc")
         cls.info_args = [
             roslib.packages.find_node("e2dc", "e2dc_checkpoint_info")[0],
@@ -255,6 +260,12 @@ class ChaosTest(unittest.TestCase):
         else:
             pid, t_kill = self.kill9(LEARNER)
         last, last_at = self.stats.get()  # the learner's last word before it died
+        # At most one checkpoint period of work is lost: the last save ended no longer ago than
+        # that (and the one after it, if begun, was cut off).
+        since_save = t_kill - self.stats.saved_at
+        self.assertLessEqual(since_save, self.period + 2.0,
+                             "the last save ended %.1f s before the kill (period %.1f s)" %
+                             (since_save, self.period))
         old_version = self.decisions.since(0)[-1].policy_version  # the agent's weights then
         self.kills["learner"] += 1
         interrupted = [f for f in (name + ".tmp", name + ".weights.tmp", name + ".yaml.tmp")
@@ -317,7 +328,7 @@ class ChaosTest(unittest.TestCase):
         inside = event is not None and bool(interrupted or
                                             saved["summary_updates"] != saved["updates"])
         self.faults.append({
-            "kind": "learner", "during_write": event, "inside": inside,
+            "kind": "learner", "during_write": event, "inside": inside, "since_save": since_save,
             "interrupted": interrupted,
             "updates_before": last.updates, "updates_resumed": first.resumed_updates,
             "transitions_lost": lost, "accepted_then_lost": accepted_then_lost,
@@ -438,8 +449,10 @@ class ChaosTest(unittest.TestCase):
         ]
         lines += ["  %d x %s" % (n, m) for m, n in sorted(moments.items())]
         if learners:
-            lines.append("learner restarts: updates lost %s, transitions lost %s (of them "
-                         "accepted after the save %s), updating again %s after the kill" % (
+            lines.append("learner restarts: killed %s after the last save ended (checkpoint_period"
+                         " %.0f s); updates lost %s, transitions lost %s (of them accepted after "
+                         "the save %s), updating again %s after the kill" % (
+                             spread([f["since_save"] for f in learners], " s"), self.period,
                              spread([f["updates_before"] - f["updates_resumed"] for f in learners]),
                              spread([f["transitions_lost"] for f in learners]),
                              spread([f["accepted_then_lost"] for f in learners]),
