@@ -32,27 +32,17 @@ import sys
 import threading
 import time
 import unittest
-import xmlrpc.client
 
-import rosgraph
 import roslib.packages
 import rospkg
 import rospy
 import rostest
 from e2dc.msg import LearnerStats, QuantileSummary
 
-from e2dc_rostest import RosoutWatch, wait_for
+from e2dc_rostest import RosoutWatch, pid_of, wait_for
 
 LEARNER, AGENT, SIM = "/learner", "/actor_0/agent", "/actor_0/sim"
 IN_CREATE, IN_MOVED_TO = 0x100, 0x80
-
-
-def pid_of(node):
-    try:
-        uri = rosgraph.Master("/chaos_test").lookupNode(node)
-        return xmlrpc.client.ServerProxy(uri).getPid("/chaos_test")[2]
-    except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
-        return None
 
 
 def dead(pid):

@@ -8,22 +8,12 @@ import sys
 import tempfile
 import time
 import unittest
-import xmlrpc.client
 
-import rosgraph
 import rospy
 import rostest
 from e2dc.msg import LearnerStats, QuantileSummary
 
-from e2dc_rostest import Collector, wait_for
-
-
-def pid_of(node):
-    try:
-        uri = rosgraph.Master("/crash_test").lookupNode(node)
-        return xmlrpc.client.ServerProxy(uri).getPid("/crash_test")[2]
-    except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
-        return None
+from e2dc_rostest import Collector, pid_of, wait_for
 
 
 class CrashTest(unittest.TestCase):

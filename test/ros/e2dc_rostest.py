@@ -2,7 +2,9 @@
 import os
 import threading
 import time
+import xmlrpc.client
 
+import rosgraph
 import rospy
 from rosgraph_msgs.msg import Log
 
@@ -59,6 +61,15 @@ class RosoutWatch:
 
     def wait(self, node, text, timeout=5.0):
         return wait_for(lambda: self.find(node, text), timeout)
+
+
+def pid_of(node, caller="/e2dc_rostest"):
+    """The process id of a ROS node, from the node itself (None when it does not answer)."""
+    try:
+        uri = rosgraph.Master(caller).lookupNode(node)
+        return xmlrpc.client.ServerProxy(uri).getPid(caller)[2]
+    except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
+        return None
 
 
 def default_key_file():

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "scoped_env.h"
+
 namespace e2dc {
 namespace {
 
@@ -261,10 +263,8 @@ TEST_F(KeyFileTest, ConcurrentCreatorsAgreeOnOneKey) {
 // key_file: auto is e2dc.key in the ROS home, whose folder a missing ~/.ros or $ROS_HOME does not
 // stop: it is made (the launch files' default failed on a HOME without .ros).
 TEST_F(KeyFileTest, AutoIsTheRosHomesKeyAndItsFolderIsMade) {
-  const char* before = std::getenv("ROS_HOME");
-  const std::string saved = before ? before : "";
   const std::string home = dir_ + "/not/yet/ros";
-  ASSERT_EQ(::setenv("ROS_HOME", home.c_str(), 1), 0);
+  const ScopedEnv rosHomeVar("ROS_HOME", home);
   std::string path, error;
   EXPECT_TRUE(resolveKeyFile(kAutoKeyFile, &path, &error)) << error;
   EXPECT_EQ(path, home + "/e2dc.key");
@@ -277,10 +277,6 @@ TEST_F(KeyFileTest, AutoIsTheRosHomesKeyAndItsFolderIsMade) {
   // Any other value is the path itself.
   EXPECT_TRUE(resolveKeyFile(path_, &path, &error));
   EXPECT_EQ(path, path_);
-  if (before)
-    ::setenv("ROS_HOME", saved.c_str(), 1);
-  else
-    ::unsetenv("ROS_HOME");
 }
 
 }  // namespace

@@ -157,6 +157,17 @@ TEST(LearnerLoop, AnEpisodeCutOffByASimulatorRestartIsNotAddedToTheNext) {
   EXPECT_DOUBLE_EQ(loop->stats().recentReturn, 30.0);
 }
 
+// A loop started at time 0 that has taken 16 transitions and made the updates due.
+std::unique_ptr<LearnerLoop> startedAndFed(const Settings& s, Feed* f) {
+  auto loop = make(s);
+  loop->startClock(0);
+  for (int i = 0; i < 16; ++i) {
+    loop->add(f->view(), nullptr);
+    while (loop->updateDue()) loop->update();
+  }
+  return loop;
+}
+
 TEST(LearnerLoop, TheFirstSaveOfAProcessComesSoonThenEveryPeriod) {
   Settings s = small();
   s.loop.checkpoint = ::testing::TempDir() + "/e2dc_loop_first_test.ckpt";
@@ -164,14 +175,11 @@ TEST(LearnerLoop, TheFirstSaveOfAProcessComesSoonThenEveryPeriod) {
   s.loop.checkpointPeriod = 100;
   s.loop.checkpointFirst = 10;
   s.loop.launchId = "run_host_12_34";
-  auto loop = make(s);
-  loop->startClock(0);
+  auto idle = make(s);
+  idle->startClock(0);
+  EXPECT_FALSE(idle->checkpointDue(50));  // nothing to save before the first update
   Feed f;
-  EXPECT_FALSE(loop->checkpointDue(50));  // nothing to save before the first update
-  for (int i = 0; i < 16; ++i) {
-    loop->add(f.view(), nullptr);
-    while (loop->updateDue()) loop->update();
-  }
+  auto loop = startedAndFed(s, &f);
   EXPECT_FALSE(loop->checkpointDue(9));
   EXPECT_TRUE(loop->checkpointDue(50));  // learning started after checkpoint_first: at once
   std::string error;
@@ -187,26 +195,15 @@ TEST(LearnerLoop, TheFirstSaveOfAProcessComesSoonThenEveryPeriod) {
   EXPECT_TRUE(loop->checkpointDue(150));
   // checkpoint_first 0: the first save after a full period.
   s.loop.checkpointFirst = 0;
-  auto plain = make(s);
-  plain->startClock(0);
   Feed g;
-  for (int i = 0; i < 16; ++i) {
-    plain->add(g.view(), nullptr);
-    while (plain->updateDue()) plain->update();
-  }
+  auto plain = startedAndFed(s, &g);
   EXPECT_FALSE(plain->checkpointDue(50));
   EXPECT_TRUE(plain->checkpointDue(100));
   // Without saves by time (checkpoint_period 0), none by checkpoint_first either.
   s.loop.checkpointFirst = 10;
   s.loop.checkpointPeriod = 0;
-  auto byCount = make(s);
-  byCount->startClock(0);
   Feed h;
-  for (int i = 0; i < 16; ++i) {
-    byCount->add(h.view(), nullptr);
-    while (byCount->updateDue()) byCount->update();
-  }
-  EXPECT_FALSE(byCount->checkpointDue(1e9));
+  EXPECT_FALSE(startedAndFed(s, &h)->checkpointDue(1e9));
 }
 
 TEST(LearnerLoop, CheckpointsByCountAndByTime) {

@@ -11,6 +11,8 @@
 #include <fstream>
 #include <string>
 
+#include "scoped_env.h"
+
 namespace e2dc {
 namespace {
 
@@ -83,18 +85,12 @@ TEST_F(RosHomeTest, AFolderThatCannotBeMadeIsNamed) {
 }
 
 TEST_F(RosHomeTest, FoldersUnderTheHomeOfThisProcess) {
-  const char* before = std::getenv("ROS_HOME");
-  const std::string saved = before ? before : "";
-  ASSERT_EQ(::setenv("ROS_HOME", (dir_ + "/rh").c_str(), 1), 0);
+  const ScopedEnv rosHomeVar("ROS_HOME", dir_ + "/rh");
   std::string path, error;
   EXPECT_TRUE(rosHomeFolder("e2dc/checkpoints", &path, &error)) << error;
   EXPECT_EQ(path, dir_ + "/rh/e2dc/checkpoints");
   EXPECT_EQ(mode(dir_ + "/rh/e2dc"), 0700);
   EXPECT_EQ(mode(path), 0700);
-  if (before)
-    ::setenv("ROS_HOME", saved.c_str(), 1);
-  else
-    ::unsetenv("ROS_HOME");
 }
 
 }  // namespace

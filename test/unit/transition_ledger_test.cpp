@@ -11,6 +11,14 @@ namespace e2dc {
 namespace train {
 namespace {
 
+// A learner resumed from a checkpoint whose ledger is `saved`.
+TransitionLedger resumedFrom(const std::vector<char>& saved) {
+  TransitionLedger l;
+  std::string error;
+  EXPECT_TRUE(l.resume(saved, &error)) << error;
+  return l;
+}
+
 TEST(TransitionLedger, CountsTheSeqsBetweenTheSaveAndTheFirstTransitionAfterAResume) {
   TransitionLedger before;
   for (uint64_t seq = 1; seq <= 100; ++seq) before.accepted("/a", seq);
@@ -19,9 +27,7 @@ TEST(TransitionLedger, CountsTheSeqsBetweenTheSaveAndTheFirstTransitionAfterARes
   before.accepted("/a", 101);  // after the save: lost with the learner
   EXPECT_EQ(before.lost(), 0);
 
-  TransitionLedger after;
-  std::string error;
-  ASSERT_TRUE(after.resume(saved, &error)) << error;
+  TransitionLedger after = resumedFrom(saved);
   EXPECT_TRUE(after.counted());
   EXPECT_EQ(after.resumes(), 1);
   EXPECT_EQ(after.awaited(), 2u);
@@ -39,21 +45,17 @@ TEST(TransitionLedger, TotalsCarryOverAndASecondCrashBeforeASaveCountsFromTheSam
   TransitionLedger first;
   first.accepted("/a", 10);
   const std::vector<char> save1 = first.encode();
-  TransitionLedger second;
-  std::string error;
-  ASSERT_TRUE(second.resume(save1, &error)) << error;
+  TransitionLedger second = resumedFrom(save1);
   second.accepted("/a", 15);  // 11..14 lost
   const std::vector<char> save2 = second.encode();
   second.accepted("/a", 20);
   // A crash now resumes from save2 (lost 4, one resume): 16..24 are lost next.
-  TransitionLedger third;
-  ASSERT_TRUE(third.resume(save2, &error)) << error;
+  TransitionLedger third = resumedFrom(save2);
   third.accepted("/a", 25);
   EXPECT_EQ(third.lost(), 4 + 9);
   EXPECT_EQ(third.resumes(), 2);
   // Had it crashed before save2, the resume from save1 would count 11..24 at once.
-  TransitionLedger again;
-  ASSERT_TRUE(again.resume(save1, &error)) << error;
+  TransitionLedger again = resumedFrom(save1);
   again.accepted("/a", 25);
   EXPECT_EQ(again.lost(), 14);
 }
@@ -62,12 +64,9 @@ TEST(TransitionLedger, AnAgentNotHeardSinceTheResumeKeepsItsSeqInTheNextSave) {
   TransitionLedger a;
   a.accepted("/a", 10);
   a.accepted("/b", 20);
-  TransitionLedger b;
-  std::string error;
-  ASSERT_TRUE(b.resume(a.encode(), &error)) << error;
+  TransitionLedger b = resumedFrom(a.encode());
   b.accepted("/a", 11);
-  TransitionLedger c;
-  ASSERT_TRUE(c.resume(b.encode(), &error)) << error;
+  TransitionLedger c = resumedFrom(b.encode());
   c.accepted("/b", 25);
   EXPECT_EQ(c.lost(), 4);
 }
@@ -76,9 +75,7 @@ TEST(TransitionLedger, SeqsThatGoBackAndForgottenAgentsCountNothing) {
   TransitionLedger a;
   a.accepted("/a", 50);
   a.accepted("/b", 50);
-  TransitionLedger b;
-  std::string error;
-  ASSERT_TRUE(b.resume(a.encode(), &error)) << error;
+  TransitionLedger b = resumedFrom(a.encode());
   b.accepted("/a", 3);  // restarted too: its numbering began again
   b.forget("/b");
   b.accepted("/b", 90);
