@@ -111,18 +111,13 @@ void LearnerNode::onTransition(const Transition::ConstPtr& m) {
   progressDirty_ = true;
   std::string why;
   if (loop_->add(t, &why)) {
-    if (ledger_.awaited() > 0) {
-      const int64_t lost = ledger_.lost();
-      ledger_.accepted(m->agent, m->seq);
-      if (ledger_.lost() > lost)
-        ROS_INFO(
-            "learner_node: %s is back at seq %lu: %ld of its transitions were lost in the "
-            "restart (%ld lost in restarts so far)",
-            m->agent.c_str(), static_cast<unsigned long>(m->seq),
-            static_cast<long>(ledger_.lost() - lost), static_cast<long>(ledger_.lost()));
-    } else {
-      ledger_.accepted(m->agent, m->seq);
-    }
+    const int64_t lost = ledger_.accepted(m->agent, m->seq);
+    if (lost > 0)
+      ROS_INFO(
+          "learner_node: %s is back at seq %lu: %ld of its transitions were lost in the restart "
+          "(%ld lost in restarts so far)",
+          m->agent.c_str(), static_cast<unsigned long>(m->seq), static_cast<long>(lost),
+          static_cast<long>(ledger_.lost()));
     return;
   }
   if (refusals_.count())

@@ -11,15 +11,18 @@ constexpr uint64_t kMaxAgents = 1 << 20;
 constexpr size_t kMaxName = 4096;
 }  // namespace
 
-void TransitionLedger::accepted(const std::string& agent, uint64_t seq) {
+int64_t TransitionLedger::accepted(const std::string& agent, uint64_t seq) {
+  int64_t lost = 0;
   if (!awaited_.empty()) {
     auto it = awaited_.find(agent);
     if (it != awaited_.end()) {
-      if (seq > it->second) lost_ += static_cast<int64_t>(seq - it->second - 1);
+      if (seq > it->second) lost = static_cast<int64_t>(seq - it->second - 1);
       awaited_.erase(it);
     }
   }
+  lost_ += lost;
   last_[agent] = seq;
+  return lost;
 }
 
 void TransitionLedger::forget(const std::string& agent) {

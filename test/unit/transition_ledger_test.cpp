@@ -31,11 +31,11 @@ TEST(TransitionLedger, CountsTheSeqsBetweenTheSaveAndTheFirstTransitionAfterARes
   EXPECT_TRUE(after.counted());
   EXPECT_EQ(after.resumes(), 1);
   EXPECT_EQ(after.awaited(), 2u);
-  after.accepted("/a", 131);  // 101..130 never reached the replay
+  EXPECT_EQ(after.accepted("/a", 131), 30);  // 101..130 never reached the replay
   EXPECT_EQ(after.lost(), 30);
-  after.accepted("/a", 132);  // counted once
-  after.accepted("/b", 41);   // nothing lost
-  after.accepted("/c", 7);    // a new agent: nothing known, nothing counted
+  EXPECT_EQ(after.accepted("/a", 132), 0);  // counted once
+  after.accepted("/b", 41);                 // nothing lost
+  after.accepted("/c", 7);                  // a new agent: nothing known, nothing counted
   EXPECT_EQ(after.lost(), 30);
   EXPECT_EQ(after.awaited(), 0u);
   EXPECT_EQ(after.agents(), 3u);

@@ -20,8 +20,9 @@ namespace train {
 
 class TransitionLedger {
  public:
-  // After every accepted transition of `agent`.
-  void accepted(const std::string& agent, uint64_t seq);
+  // After every accepted transition of `agent`; returns how many of its transitions this one
+  // shows lost in a restart (0 but for an awaited agent's first after a resume).
+  int64_t accepted(const std::string& agent, uint64_t seq);
   // An agent the learner forgot (silent for agent_timeout): nothing more is expected of it.
   void forget(const std::string& agent);
 
