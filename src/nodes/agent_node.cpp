@@ -71,6 +71,7 @@ void AgentNode::connectLearner() {
 }
 
 void AgentNode::onObservation(const Observation::ConstPtr& msg) {
+  diagnostics_->onObservation();
   train::ObservationView o;
   o.episode = msg->episode;
   o.step = msg->step;

@@ -108,6 +108,9 @@ bool LearnerLoop::store(const TransitionView& t, std::string* why) {
 }
 
 void LearnerLoop::countEpisode(AgentRecord* a, const TransitionView& t) {
+  // An episode's first transition: one cut off before its end (a simulator restarted) is
+  // dropped from the returns rather than added to this one.
+  if (t.step == 1) a->episodeReturn = 0;
   a->episodeReturn += t.reward;
   if (!t.terminal && !t.truncated) return;
   if (recent_.size() < static_cast<size_t>(kRecentEpisodes))
@@ -178,6 +181,7 @@ CheckpointSummary LearnerLoop::summary() const {
   s.transitions = replay_->added();
   s.replaySize = replay_->size();
   s.refused = refused_;
+  s.launchId = settings_.loop.launchId;
   return s;
 }
 

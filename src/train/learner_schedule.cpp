@@ -1,5 +1,6 @@
 #include "e2dc/train/learner_schedule.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,7 +14,8 @@ LearnerSchedule::LearnerSchedule(const LoopSettings& loop, int batchSize)
       utdSlack_(loop.utdSlack),
       pushEvery_(loop.pushEvery),
       checkpointEvery_(loop.checkpointEveryUpdates),
-      checkpointPeriod_(loop.checkpointPeriod) {}
+      checkpointPeriod_(loop.checkpointPeriod),
+      checkpointFirst_(loop.checkpointFirst) {}
 
 bool LearnerSchedule::updateDue(int64_t transitions, int64_t replaySize, int64_t updates) const {
   if (transitions < learningStarts_ || replaySize < batchSize_) return false;
@@ -45,14 +47,17 @@ void LearnerSchedule::resumedAt(int64_t updates) {
 void LearnerSchedule::markCheckpoint(int64_t updates, double now) {
   attemptUpdates_ = updates;
   checkpointTime_ = now;
+  attempted_ = true;
 }
 
 bool LearnerSchedule::checkpointDue(int64_t updates, double now) const {
   const int64_t since = updates - attemptUpdates_;
   if (since <= 0) return false;
   if (checkpointEvery_ > 0 && since >= checkpointEvery_) return true;
-  return checkpointPeriod_ > 0 && checkpointTime_ >= 0 &&
-         now - checkpointTime_ >= checkpointPeriod_;
+  const double wait = !attempted_ && checkpointFirst_ > 0
+                          ? std::min(checkpointFirst_, checkpointPeriod_)
+                          : checkpointPeriod_;
+  return checkpointPeriod_ > 0 && checkpointTime_ >= 0 && now - checkpointTime_ >= wait;
 }
 
 }  // namespace train

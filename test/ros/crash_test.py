@@ -11,22 +11,12 @@ import subprocess
 import sys
 import tempfile
 import time
-import xmlrpc.client
 
-import rosgraph
 import rospy
 import rostest
 from e2dc.msg import LearnerStats, QuantileSummary
 
-from e2dc_rostest import Collector, StackTestCase, wait_for
-
-
-def pid_of(node):
-    try:
-        uri = rosgraph.Master("/crash_test").lookupNode(node)
-        return xmlrpc.client.ServerProxy(uri).getPid("/crash_test")[2]
-    except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
-        return None
+from e2dc_rostest import Collector, StackTestCase, pid_of, wait_for
 
 
 class CrashTest(StackTestCase):

@@ -1,9 +1,12 @@
 """Helpers shared by the e2dc rostests: collecting messages, waiting with a deadline, /rosout,
-and a test case whose failures each name their own cause."""
+the stack's default key file, and a test case whose failures each name their own cause."""
+import os
 import threading
 import time
 import unittest
+import xmlrpc.client
 
+import rosgraph
 import rospy
 from rosgraph_msgs.msg import Log
 
@@ -89,6 +92,20 @@ class RosoutWatch:
 
     def wait(self, node, text, timeout=5.0):
         return wait_for(lambda: self.find(node, text), timeout)
+
+
+def pid_of(node, caller="/e2dc_rostest"):
+    """The process id of a ROS node, from the node itself (None when it does not answer)."""
+    try:
+        uri = rosgraph.Master(caller).lookupNode(node)
+        return xmlrpc.client.ServerProxy(uri).getPid(caller)[2]
+    except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
+        return None
+
+
+def default_key_file():
+    """Where train.launch's key_file:=auto is: $ROS_HOME/e2dc.key, else ~/.ros/e2dc.key."""
+    return os.path.join(os.environ.get("ROS_HOME") or os.path.expanduser("~/.ros"), "e2dc.key")
 
 
 def read_key(path):

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "scoped_env.h"
+
 namespace e2dc {
 namespace {
 
@@ -256,6 +258,25 @@ TEST_F(KeyFileTest, ConcurrentCreatorsAgreeOnOneKey) {
       EXPECT_EQ(replies[i], expected) << "process " << i << " of trial " << trial;
     EXPECT_EQ(entries(), std::vector<std::string>{"key"}) << "trial " << trial;
   }
+}
+
+// key_file: auto is e2dc.key in the ROS home, whose folder a missing ~/.ros or $ROS_HOME does not
+// stop: it is made (the launch files' default failed on a HOME without .ros).
+TEST_F(KeyFileTest, AutoIsTheRosHomesKeyAndItsFolderIsMade) {
+  const std::string home = dir_ + "/not/yet/ros";
+  const ScopedEnv rosHomeVar("ROS_HOME", home);
+  std::string path, error;
+  EXPECT_TRUE(resolveKeyFile(kAutoKeyFile, &path, &error)) << error;
+  EXPECT_EQ(path, home + "/e2dc.key");
+  Key key;
+  EXPECT_TRUE(loadOrCreateKey(path, /*create=*/true, &key, &error)) << error;
+  EXPECT_EQ(key.bytes.size(), kNewKeyBytes);
+  struct stat st;
+  ASSERT_EQ(::stat(home.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0700u);
+  // Any other value is the path itself.
+  EXPECT_TRUE(resolveKeyFile(path_, &path, &error));
+  EXPECT_EQ(path, path_);
 }
 
 }  // namespace

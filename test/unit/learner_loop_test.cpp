@@ -163,6 +163,74 @@ TEST(LearnerLoop, AgentSeqNeverGoesBackAndEpisodesAreCounted) {
   EXPECT_DOUBLE_EQ(loop->stats().recentReturn, 5.0);
 }
 
+TEST(LearnerLoop, AnEpisodeCutOffByASimulatorRestartIsNotAddedToTheNext) {
+  auto loop = make(small());
+  Feed f;
+  TransitionView t = f.view(1.0);
+  t.step = 1;
+  loop->add(t, nullptr);
+  t = f.view(1.0);
+  t.step = 2;
+  loop->add(t, nullptr);                        // the simulator dies here, mid-episode
+  for (uint32_t step = 1; step <= 3; ++step) {  // the new simulator's first episode
+    t = f.view(10.0, /*terminal=*/step == 3);
+    t.step = step;
+    t.episode = 0;
+    loop->add(t, nullptr);
+  }
+  EXPECT_EQ(loop->stats().episodes, 1);
+  EXPECT_DOUBLE_EQ(loop->stats().recentReturn, 30.0);
+}
+
+// A loop started at time 0 that has taken 16 transitions and made the updates due.
+std::unique_ptr<LearnerLoop> startedAndFed(const Settings& s, Feed* f) {
+  auto loop = make(s);
+  loop->startClock(0);
+  for (int i = 0; i < 16; ++i) {
+    loop->add(f->view(), nullptr);
+    while (loop->updateDue()) loop->update();
+  }
+  return loop;
+}
+
+TEST(LearnerLoop, TheFirstSaveOfAProcessComesSoonThenEveryPeriod) {
+  Settings s = small();
+  s.loop.checkpoint = ::testing::TempDir() + "/e2dc_loop_first_test.ckpt";
+  s.loop.overwrite = true;  // the previous run's
+  s.loop.checkpointPeriod = 100;
+  s.loop.checkpointFirst = 10;
+  s.loop.launchId = "run_host_12_34";
+  auto idle = make(s);
+  idle->startClock(0);
+  EXPECT_FALSE(idle->checkpointDue(50));  // nothing to save before the first update
+  Feed f;
+  auto loop = startedAndFed(s, &f);
+  EXPECT_FALSE(loop->checkpointDue(9));
+  EXPECT_TRUE(loop->checkpointDue(50));  // learning started after checkpoint_first: at once
+  std::string error;
+  ASSERT_TRUE(loop->saveCheckpoint({}, 50, &error)) << error;
+  CheckpointSummary summary;  // the launch that wrote it, for a respawned learner to find
+  ASSERT_TRUE(readCheckpointSummary(s.loop.checkpoint + ".yaml", &summary, &error)) << error;
+  EXPECT_EQ(summary.launchId, "run_host_12_34");
+  EXPECT_EQ(summary.updates, loop->learner().updates());
+  EXPECT_EQ(summary.transitions, 16);
+  loop->add(f.view(), nullptr);
+  loop->update();
+  EXPECT_FALSE(loop->checkpointDue(140));
+  EXPECT_TRUE(loop->checkpointDue(150));
+  // checkpoint_first 0: the first save after a full period.
+  s.loop.checkpointFirst = 0;
+  Feed g;
+  auto plain = startedAndFed(s, &g);
+  EXPECT_FALSE(plain->checkpointDue(50));
+  EXPECT_TRUE(plain->checkpointDue(100));
+  // Without saves by time (checkpoint_period 0), none by checkpoint_first either.
+  s.loop.checkpointFirst = 10;
+  s.loop.checkpointPeriod = 0;
+  Feed h;
+  EXPECT_FALSE(startedAndFed(s, &h)->checkpointDue(1e9));
+}
+
 TEST(LearnerLoop, CheckpointsByCountAndByTime) {
   Settings s = small();
   s.loop.checkpoint = ::testing::TempDir() + "/e2dc_loop_test.ckpt";

@@ -115,6 +115,7 @@ TEST(LearnerSchedule, CheckpointsByCount) {
 TEST(LearnerSchedule, CheckpointsByTimeFromTheClockAndAfterEachAttempt) {
   LoopSettings l = loop(1);
   l.checkpointPeriod = 100;
+  l.checkpointFirst = 0;  // every wait a full period
   LearnerSchedule s(l, 4);
   EXPECT_FALSE(s.checkpointDue(50, 1e9)) << "the clock has not started";
   s.startClock(10);
@@ -129,6 +130,26 @@ TEST(LearnerSchedule, CheckpointsByTimeFromTheClockAndAfterEachAttempt) {
   LearnerSchedule off(l, 4);
   off.startClock(0);
   EXPECT_FALSE(off.checkpointDue(50, 1e9));
+}
+
+TEST(LearnerSchedule, TheFirstCheckpointByTimeComesCheckpointFirstAfterTheClock) {
+  LoopSettings l = loop(1);
+  l.checkpointPeriod = 100;
+  l.checkpointFirst = 10;
+  LearnerSchedule s(l, 4);
+  s.startClock(5);
+  EXPECT_FALSE(s.checkpointDue(50, 14.9));
+  EXPECT_TRUE(s.checkpointDue(50, 15));
+  EXPECT_FALSE(s.checkpointDue(0, 15)) << "no update to save";
+  s.markCheckpoint(50, 15);  // after the first attempt, a full period
+  EXPECT_FALSE(s.checkpointDue(60, 25));
+  EXPECT_FALSE(s.checkpointDue(60, 114.9));
+  EXPECT_TRUE(s.checkpointDue(60, 115));
+  l.checkpointFirst = 500;  // longer than the period: the period
+  LearnerSchedule late(l, 4);
+  late.startClock(0);
+  EXPECT_FALSE(late.checkpointDue(50, 99));
+  EXPECT_TRUE(late.checkpointDue(50, 100));
 }
 
 TEST(LearnerSchedule, AResumeCountsAsTheLastCheckpoint) {

@@ -9,7 +9,9 @@
 // Pushes: every push_every updates, and at once after a resume (before the first push).
 // Checkpoints: by count (checkpoint_every_updates since the last attempt) or by training time
 //   (checkpoint_period seconds since the last attempt, or since startClock), and only with updates
-//   to save; a failed save counts as an attempt, so it is retried after as long again.
+//   to save; a failed save counts as an attempt, so it is retried after as long again. With saves
+//   by time, the first attempt of a process comes checkpoint_first after startClock (at the first
+//   update if that is later), so that a crash soon after learning starts loses little.
 #pragma once
 
 #include <cstdint>
@@ -48,10 +50,11 @@ class LearnerSchedule {
  private:
   double ratio_;
   int64_t learningStarts_, batchSize_, utdSlack_, pushEvery_, checkpointEvery_;
-  double checkpointPeriod_;
+  double checkpointPeriod_, checkpointFirst_;
   int64_t pushedUpdates_ = 0;
   int64_t attemptUpdates_ = 0;  // of the last checkpoint attempt
   double checkpointTime_ = -1;  // when the last attempt (or the start) happened; -1: not yet
+  bool attempted_ = false;      // a checkpoint was tried by this process
 };
 
 }  // namespace train

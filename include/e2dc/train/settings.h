@@ -41,11 +41,14 @@ struct LoopSettings {
   double updatesPerStep = 1.0;         // updates per transition after learningStarts
   int64_t utdSlack = 10;               // transitions the agents may run ahead of the ratio
   int64_t pushEvery = 1000;            // updates between weight pushes (learner_node)
-  std::string checkpoint;              // path; empty: none
+  std::string checkpoint;              // path; empty: none; auto: run_checkpoints.h
   int64_t checkpointEveryUpdates = 0;  // updates; 0: not by count
-  double checkpointPeriod = 300;       // seconds of training; 0: not by time
+  double checkpointPeriod = 60;        // seconds of training; 0: not by time
+  double checkpointFirst = 10;         // s: the first save of a process (0: after a period)
+  int64_t checkpointKeep = 3;          // runs of a task/variant/seed kept in the default folder
   bool resume = false;
   bool overwrite = false;  // with resume false: replace an existing checkpoint instead of refusing
+  std::string launchId;    // learner_node: one per roslaunch (train.launch); empty: none
   int64_t maxAgents = 64;  // agents the learner keeps at once
   double agentTimeout = 60;  // s: agents silent this long are forgotten (0: never)
   bool fairShare = true;     // no agent runs more than shareSlack ahead of the slowest live one
@@ -108,12 +111,13 @@ struct SimSettings {
 // The OK / WARN / ERROR thresholds of the nodes' /diagnostics (train/health.h). Times are
 // seconds; 0 turns a check off.
 struct HealthSettings {
-  double period = 1;           // s between two reports of a node
-  double stallWarn = 10;       // learner: no update this long while updates are due: WARN
-  double stallError = 60;      // ... this long: ERROR
-  double utdTolerance = 0.1;   // learner: update-to-data this fraction below target: WARN
-  double heldWarn = 10;        // agent: the throttle held its action this long: WARN
-  double policyAgeWarn = 600;  // agent, train mode: its weights unchanged this long: WARN
+  double period = 1;            // s between two reports of a node
+  double stallWarn = 10;        // learner: no update this long while updates are due: WARN
+  double stallError = 60;       // ... this long: ERROR
+  double utdTolerance = 0.1;    // learner: update-to-data this fraction below target: WARN
+  double heldWarn = 10;         // agent: the throttle held its action this long: WARN
+  double policyAgeWarn = 600;   // agent, train mode: its weights unchanged this long: WARN
+  double observationWarn = 10;  // agent: no observation this long: WARN
 };
 
 struct Settings {
