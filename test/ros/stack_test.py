@@ -40,17 +40,26 @@ class StackTest(StackTestCase):
         cls.stats = Collector("/learner/stats", LearnerStats, keep=False)
         cls.tf_buffer = tf2_ros.Buffer()
         cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
-        # Run until the learner has trained enough and every agent acts with pushed weights.
+        # Run until the learner has trained enough and, while this test watched, every agent
+        # acted on more than 100 observations and took a weight push (the stack may have been
+        # running for a while before this node subscribed).
+        def watched(ns):
+            sums = cls.sums[ns]
+            if min(cls.obs[ns].count, cls.act[ns].count, sums.count) <= 100:
+                return False
+            with sums.lock:
+                first, last = sums.msgs[0].policy_version, sums.last.policy_version
+            return last > max(first, 0)
+
         def done():
             s = cls.stats.last
             if s is None or s.updates < cls.min_updates:
                 return False
-            return all(cls.sums[ns].last is not None and cls.sums[ns].last.policy_version > 0
-                       for ns in cls.namespaces)
+            return all(watched(ns) for ns in cls.namespaces)
         cls.finished = wait_for(done, cls.timeout)
 
     def require_run(self):
-        self.require("the finished run (%d updates, weights at every agent)" % self.min_updates,
+        self.require("the finished run (%d updates, a push seen at every agent)" % self.min_updates,
                      lambda: self.finished)
 
     def test_1_run_finished(self):
