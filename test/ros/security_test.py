@@ -62,6 +62,16 @@ class SecurityTest(StackTestCase):
         self.require("a training stack (the agent taking new weights)",
                      lambda: self.version() > v, 30)
 
+    def stats_window(self, seconds):
+        """The distinct LearnerStats messages published over the next `seconds`."""
+        seen, deadline = [], time.time() + seconds
+        while time.time() < deadline:
+            m = self.stats.last
+            if not seen or m.header.stamp != seen[-1].header.stamp:
+                seen.append(m)
+            time.sleep(0.05)
+        return seen
+
     def update_rate(self, seconds):
         a = self.stats.last
         time.sleep(seconds)
@@ -139,10 +149,20 @@ class SecurityTest(StackTestCase):
         # fair_share holds the real agent back until the new one has been silent half a second.
         time.sleep(2.0)
         v = self.version()
-        during = self.update_rate(10.0)
-        rospy.loginfo("security_test: %.0f updates/s before, %.0f while a push hangs", baseline,
-                      during)
-        self.assertGreaterEqual(during, 0.9 * baseline)
+        timeouts = self.stats.last.weight_push_timeouts
+        # A push waiting on the training thread would stop updates for push_timeout (5 s) per
+        # push: every stats period (1 s) of the window must show updates, whatever the load.
+        window = self.stats_window(12.0)
+        during = ((window[-1].updates - window[0].updates) /
+                  (window[-1].header.stamp - window[0].header.stamp).to_sec())
+        rospy.loginfo("security_test: %.0f updates/s before, %.0f while a push hangs (%d stats "
+                      "periods)", baseline, during, len(window) - 1)
+        self.assertGreaterEqual(len(window), 6, "too few stats messages in 12 s")
+        for a, b in zip(window, window[1:]):
+            self.assertGreater(b.updates, a.updates, "no update between two stats messages while "
+                               "a push hangs: %s -> %s" % (a.header.stamp, b.header.stamp))
+        self.assertGreater(self.stats.last.weight_push_timeouts, timeouts,
+                           "no push to the hanging agent timed out in the window")
         self.assertGreater(self.version(), v, "pushes to the real agent stopped")
 
     def test_5_oversized_transitions_are_dropped_on_arrival(self):
