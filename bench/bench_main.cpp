@@ -8,6 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "e2dc/rl/learner.h"
+
+// The counter key of a stage of the update (bench/learner_bench.cpp).
+std::string updateStageKey(e2dc::rl::UpdateStage s);
+
 namespace {
 
 // Keeps each run's counters by benchmark name while the console reporter prints as usual.
@@ -42,6 +47,22 @@ double counter(const SummaryReporter::Result* r, const char* name) {
   if (!r) return 0;
   auto it = r->counters.find(name);
   return it == r->counters.end() ? 0 : it->second;
+}
+
+// One update's time as the bench's timers saw it: products and the rest, then each stage.
+void printBreakdown(const SummaryReporter::Result* u) {
+  using e2dc::rl::UpdateStage;
+  const double products = counter(u, "products_ms"), other = counter(u, "other_ms");
+  std::printf("  one update: %.2f ms of products, %.2f ms of everything else (%.0f%% products);",
+              products, other, products + other > 0 ? 100 * products / (products + other) : 0.0);
+  for (int i = 0; i < static_cast<int>(UpdateStage::kCount); ++i) {
+    const auto s = static_cast<UpdateStage>(i);
+    const std::string k = updateStageKey(s);
+    const double total = counter(u, (k + "_ms").c_str());
+    const double prod = counter(u, (k + "_products_ms").c_str());
+    std::printf(" %s %.2f (products %.2f)%s", e2dc::rl::updateStageName(s), total, prod,
+                i + 1 < static_cast<int>(UpdateStage::kCount) ? "," : "\n");
+  }
 }
 
 }  // namespace
@@ -86,8 +107,22 @@ int main(int argc, char** argv) {
         if (p == 1 && floatUpdates > 0)
           std::printf(", %.2fx the float updates/s", ups / floatUpdates);
         std::printf("\n");
+        printBreakdown(u);
       }
     }
+  }
+  for (int p = 0; p < 2; ++p) {
+    const auto* u = reporter.find("BM_LearnerUpdateStudy/" + std::to_string(p));
+    if (!u) continue;
+    // Against the 1-thread f32 GEMM in both precisions: the study's small products gain little
+    // from bf16, and float is the study's precision.
+    const double rate = counter(u, "GFLOP_per_s"), gemm = gemmRate(1, 1);
+    std::printf(
+        "update at the study's sizes 1 thread %-8s: %6.1f updates/s, %.3f GFLOP/update, %5.1f "
+        "GFLOP/s, %3.0f%% of the same-run 1-thread oneDNN f32 GEMM rate\n",
+        precisions[p], counter(u, "updates_per_s"), counter(u, "GFLOP_per_update"), rate,
+        gemm > 0 ? 100 * rate / gemm : 0.0);
+    printBreakdown(u);
   }
   if (const auto* ucb = reporter.find("BM_UcbDecision/0")) {
     const double gemm1 = gemmRate(1, 1);

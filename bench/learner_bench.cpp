@@ -20,6 +20,7 @@
 #include "e2dc/rl/replay_buffer.h"
 #include "e2dc/util/aligned_vector.h"
 #include "e2dc/util/threads.h"
+#include "e2dc/util/time_split.h"
 #include "flops.h"
 
 extern "C" char** environ;
@@ -54,6 +55,61 @@ LearnerConfig paperConfig(const Dims& d, int threads) {
   return c;
 }
 
+}  // namespace
+
+std::string updateStageKey(UpdateStage s) {
+  std::string k = updateStageName(s);
+  std::replace(k.begin(), k.end(), ' ', '_');
+  return k;
+}
+
+namespace {
+
+// Runs updates of a learner with config c on a replay of random transitions while the state
+// lasts, and reports updates/s, the FLOP rate and where one update's time goes (counters
+// "<stage>_ms" and "<stage>_products_ms" per UpdateStage, "products_ms" and "other_ms").
+void runUpdates(benchmark::State& state, const LearnerConfig& c) {
+  Learner<float> learner(c);
+  ReplayBuffer replay(c.obsDim, c.actDim, 4096);
+  Rng rng(1);
+  std::vector<float> o(c.obsDim), a(c.actDim), n(c.obsDim);
+  for (int i = 0; i < 4096; ++i) {
+    for (auto& v : o) v = static_cast<float>(rng.normal());
+    for (auto& v : a) v = static_cast<float>(rng.uniform(-1, 1));
+    for (auto& v : n) v = static_cast<float>(rng.normal());
+    replay.add(o.data(), c.obsDim, a.data(), c.actDim, static_cast<float>(rng.normal()), n.data(),
+               c.obsDim, false, nullptr);
+  }
+  Batch<float> batch;
+  replay.reserveBatch(c.batchSize);
+  e2dc::TimeSplit& split = e2dc::timeSplit();
+  split.reset();
+  split.enabled = true;
+  for (auto _ : state) {
+    replay.sample(c.batchSize, rng, &batch);
+    benchmark::DoNotOptimize(learner.update(batch));
+  }
+  split.enabled = false;
+  const double flops = e2dc::bench::updateFlops(c);
+  state.counters["updates_per_s"] =
+      benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOP_per_update"] = flops / 1e9;
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  const double perUpdateMs = 1e3 / std::max<double>(1, static_cast<double>(state.iterations()));
+  double total = 0, products = 0;
+  for (int i = 0; i < static_cast<int>(UpdateStage::kCount); ++i) {
+    const std::string name = updateStageKey(static_cast<UpdateStage>(i));
+    state.counters[name + "_ms"] = split.stageSeconds[i] * perUpdateMs;
+    state.counters[name + "_products_ms"] = split.productSeconds[i] * perUpdateMs;
+    total += split.stageSeconds[i];
+    products += split.productSeconds[i];
+  }
+  state.counters["products_ms"] = products * perUpdateMs;
+  state.counters["other_ms"] = (total - products) * perUpdateMs;
+  split.reset();
+}
+
 // Args: dims (0 halfcheetah, 1 humanoid), threads, precision (0 float, 1 bfloat16).
 void BM_LearnerUpdate(benchmark::State& state) {
   const Dims& d = kDims[state.range(0)];
@@ -61,29 +117,7 @@ void BM_LearnerUpdate(benchmark::State& state) {
   e2dc::setThreads(threads);
   LearnerConfig c = paperConfig(d, threads);
   c.precision = kPrecisions[state.range(2)];
-  Learner<float> learner(c);
-  ReplayBuffer replay(d.obs, d.act, 4096);
-  Rng rng(1);
-  std::vector<float> o(d.obs), a(d.act), n(d.obs);
-  for (int i = 0; i < 4096; ++i) {
-    for (auto& v : o) v = static_cast<float>(rng.normal());
-    for (auto& v : a) v = static_cast<float>(rng.uniform(-1, 1));
-    for (auto& v : n) v = static_cast<float>(rng.normal());
-    replay.add(o.data(), d.obs, a.data(), d.act, static_cast<float>(rng.normal()), n.data(), d.obs,
-               false, nullptr);
-  }
-  Batch<float> batch;
-  replay.reserveBatch(c.batchSize);
-  for (auto _ : state) {
-    replay.sample(c.batchSize, rng, &batch);
-    benchmark::DoNotOptimize(learner.update(batch));
-  }
-  const double flops = e2dc::bench::updateFlops(c);
-  state.counters["updates_per_s"] =
-      benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["GFLOP_per_update"] = flops / 1e9;
-  state.counters["GFLOP_per_s"] =
-      benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  runUpdates(state, c);
   state.SetLabel(std::string(d.name) + " threads " + std::to_string(threads) + " " +
                  precisionName(c.precision));
   e2dc::setThreads(1);
@@ -92,6 +126,33 @@ BENCHMARK(BM_LearnerUpdate)
     ->ArgsProduct({{0, 1}, threadCounts(), {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
+    ->UseRealTime();
+
+// The learning study's sizes (config/presets/quick.yaml with scripts/run_study.sh's M 8 x K 4,
+// hopper dims), one thread. Arg: precision (0 float, 1 bfloat16).
+void BM_LearnerUpdateStudy(benchmark::State& state) {
+  e2dc::setThreads(1);
+  LearnerConfig c;
+  applyVariant(Variant::kE2dc, &c, nullptr);
+  c.obsDim = 11;
+  c.actDim = 3;
+  c.hidden = 64;
+  c.embedDim = 32;
+  c.batchSize = 128;
+  c.numQuantiles = 16;
+  c.targetQuantiles = 8;
+  c.targetActions = 4;
+  c.threads = 1;
+  c.precision = kPrecisions[state.range(0)];
+  runUpdates(state, c);
+  state.SetLabel(std::string("study sizes (hopper, H 64, B 128, N 16, M 8 x K 4) threads 1 ") +
+                 precisionName(c.precision));
+}
+BENCHMARK(BM_LearnerUpdateStudy)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
     ->UseRealTime();
 
 // The update's dominant product, the merge layer's (B*N x H) by (H x H) = 16384x256x256, as the

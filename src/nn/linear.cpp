@@ -12,6 +12,7 @@
 #include "e2dc/nn/matrix.h"
 #include "e2dc/util/aligned_vector.h"
 #include "e2dc/util/threads.h"
+#include "e2dc/util/time_split.h"
 
 namespace e2dc {
 namespace nn {
@@ -174,6 +175,7 @@ void Linear<T>::forward(const T* x, int rows, T* y) const {
   ConstMatMap<T> W(weight(), out_, in_);
   ConstRowVecMap<T> b(bias(), out_);
   MatMap<T> Y(y, rows, out_);
+  ProductTimer timer;
   forChunks(rows, static_cast<double>(rows) * in_ * out_, [&](int r0, int r1) {
     auto Yb = Y.middleRows(r0, r1 - r0);
     Yb.noalias() = X.middleRows(r0, r1 - r0) * W.transpose();
@@ -208,6 +210,44 @@ void Linear<T>::forwardBf16(const T* x, int rows, T* y) {
 }
 
 template <class T>
+void Linear<T>::forwardFromBf16(const uint16_t* xb, int rows, T* y) {
+  if constexpr (std::is_same_v<T, float>) {
+    LinearKernels& k = *kernels_;
+    const auto& s = kernelSet(k, rows, in_, out_, Precision::kBfloat16);
+    toBfloat16(weight(), static_cast<size_t>(in_) * out_, k.wb.data());
+    k.xbSource = nullptr;
+    s.forward.run(xb, k.wb.data(), bias(), y, k.scratch.data());
+  } else {
+    (void)xb, (void)rows, (void)y;
+    throw std::logic_error("Linear::forwardFromBf16: no bfloat16 products in double");
+  }
+}
+
+template <class T>
+void Linear<T>::backwardFromBf16(const uint16_t* xb, const T* dy, int rows, T* dx, bool paramGrad) {
+  if constexpr (std::is_same_v<T, float>) {
+    LinearKernels& k = *kernels_;
+    const auto& s = kernelSet(k, rows, in_, out_, Precision::kBfloat16);
+    toBfloat16(dy, static_cast<size_t>(rows) * out_, k.dyb.data());
+    if (paramGrad) {
+      s.weightGrad.run(k.dyb.data(), xb, nullptr, ps_->grad(wOff_), k.scratch.data());
+      T* db = ps_->grad(bOff_);
+      for (int r = 0; r < rows; ++r) {
+        const T* d = dy + static_cast<size_t>(r) * out_;
+        for (int o = 0; o < out_; ++o) db[o] += d[o];
+      }
+    }
+    if (dx) {
+      toBfloat16(weight(), static_cast<size_t>(in_) * out_, k.wb.data());
+      s.inputGrad.run(k.dyb.data(), k.wb.data(), nullptr, dx, k.scratch.data());
+    }
+  } else {
+    (void)xb, (void)dy, (void)rows, (void)dx, (void)paramGrad;
+    throw std::logic_error("Linear::backwardFromBf16: no bfloat16 products in double");
+  }
+}
+
+template <class T>
 void Linear<T>::backward(const T* x, const T* dy, int rows, T* dx, bool paramGrad) {
   ConstMatMap<T> dY(dy, rows, out_);
   ConstMatMap<T> W(weight(), out_, in_);
@@ -237,6 +277,7 @@ void Linear<T>::backward(const T* x, const T* dy, int rows, T* dx, bool paramGra
     }
   }
   if (paramGrad) {
+    ProductTimer timer(!done);  // with oneDNN's product done, what is left is db
     // Split over the output units: each thread owns whole rows of dW and entries of db.
     ConstMatMap<T> X(x, rows, in_);
     MatMap<T> dW(ps_->grad(wOff_), out_, in_);
@@ -251,6 +292,7 @@ void Linear<T>::backward(const T* x, const T* dy, int rows, T* dx, bool paramGra
   }
   if (dx && !done) {
     MatMap<T> dX(dx, rows, in_);
+    ProductTimer timer;
     forChunks(rows, work, [&](int r0, int r1) {
       dX.middleRows(r0, r1 - r0).noalias() = dY.middleRows(r0, r1 - r0) * W;
     });

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "e2dc/util/threads.h"
+#include "e2dc/util/time_split.h"
 
 namespace e2dc {
 namespace nn {
@@ -118,6 +119,7 @@ void MatMul::run(const void* a, const void* b, const float* bias, float* c,
                              {DNNL_ARG_BIAS, p.bias ? p.bias.get() : nullptr}};
   const int nargs = p.shape.bias ? 5 : 4;
   syncThreads();
+  ProductTimer timer;
   gInCall.fetch_add(1);
   const dnnl_status_t st = dnnl_primitive_execute(p.prim.get(), stream().get(), nargs, args);
   gInCall.fetch_sub(1);

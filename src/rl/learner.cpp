@@ -10,6 +10,7 @@
 #include "e2dc/rl/quantile_loss.h"
 #include "e2dc/rl/scalar_critic.h"
 #include "e2dc/util/binary_io.h"
+#include "e2dc/util/time_split.h"
 
 namespace e2dc {
 namespace rl {
@@ -31,7 +32,31 @@ const LearnerConfig& checked(const LearnerConfig& c) {
   return c;
 }
 
+int stage(UpdateStage s) {
+  return static_cast<int>(s);
+}
+
 }  // namespace
+
+const char* updateStageName(UpdateStage s) {
+  switch (s) {
+    case UpdateStage::kNoise:
+      return "noise";
+    case UpdateStage::kPolicyStep:
+      return "policy sample";
+    case UpdateStage::kTarget:
+      return "target";
+    case UpdateStage::kCritics:
+      return "critics";
+    case UpdateStage::kPolicyLoss:
+      return "policy loss";
+    case UpdateStage::kOptimizers:
+      return "optimizers";
+    case UpdateStage::kCount:
+      break;
+  }
+  return "?";
+}
 
 template <class T>
 Learner<T>::Learner(const LearnerConfig& config)
@@ -250,33 +275,51 @@ UpdateStats Learner<T>::update(const Batch<T>& batch) {
   if (batch.size != B_)
     throw std::invalid_argument("Learner::update: batch of " + std::to_string(batch.size) +
                                 ", configured " + std::to_string(B_));
+  static_assert(static_cast<int>(UpdateStage::kCount) <= TimeSplit::kMaxStages, "stage slots");
   UpdateStats st;
-  drawNoise(&noise_);
+  {
+    StageTimer t(stage(UpdateStage::kNoise));
+    drawNoise(&noise_);
+  }
   // 1-2: policy sample on s, then the temperature step with log pi held constant.
-  policy_->sample(batch.obs, noise_.policyEps.data(), B_, newAct_.data(), logProb_.data());
-  if (config_.autoAlpha) {
-    double g = 0;
-    st.alphaLoss = alphaLossAndGrad(logProb_.data(), B_, &g);
-    alphaOpt_.step(&logAlpha_, &g);
+  {
+    StageTimer t(stage(UpdateStage::kPolicyStep));
+    policy_->sample(batch.obs, noise_.policyEps.data(), B_, newAct_.data(), logProb_.data());
+    if (config_.autoAlpha) {
+      double g = 0;
+      st.alphaLoss = alphaLossAndGrad(logProb_.data(), B_, &g);
+      alphaOpt_.step(&logAlpha_, &g);
+    }
   }
   const double a = alpha();
   st.alpha = a;
   // 3: target atoms from the target networks.
-  computeTarget(batch, noise_, a);
-  double tm = 0;
-  for (T v : atoms_) tm += v;
-  st.targetMean = tm / atoms_.size();
+  {
+    StageTimer t(stage(UpdateStage::kTarget));
+    computeTarget(batch, noise_, a);
+    double tm = 0;
+    for (T v : atoms_) tm += v;
+    st.targetMean = tm / atoms_.size();
+  }
   // 4: both critics against the same atoms and fractions, each stepped.
   for (int c = 0; c < 2; ++c) {
-    st.criticLoss[c] = criticLossAndGrad(c, batch, noise_.predTau.data(), atoms_.data(),
-                                         atomW_.data(), c == 0 ? &st.zStd : nullptr);
+    {
+      StageTimer t(stage(UpdateStage::kCritics));
+      st.criticLoss[c] = criticLossAndGrad(c, batch, noise_.predTau.data(), atoms_.data(),
+                                           atomW_.data(), c == 0 ? &st.zStd : nullptr);
+    }
+    StageTimer t(stage(UpdateStage::kOptimizers));
     criticOpt_[c].step(critic_[c]->params().value(), critic_[c]->params().grad());
   }
   // 5: policy through the updated critics.
-  st.policyLoss = policyLossAndGrad(batch.obs, noise_.policyEps.data(), noise_.policyTau.data(),
-                                    noise_.policyW.data(), a, &st.q, &st.logProb);
+  {
+    StageTimer t(stage(UpdateStage::kPolicyLoss));
+    st.policyLoss = policyLossAndGrad(batch.obs, noise_.policyEps.data(), noise_.policyTau.data(),
+                                      noise_.policyW.data(), a, &st.q, &st.logProb);
+  }
+  // The policy's step, then 6: Polyak averaging of the targets.
+  StageTimer t(stage(UpdateStage::kOptimizers));
   policyOpt_.step(policy_->params().value(), policy_->params().grad());
-  // 6: Polyak averaging of the targets.
   const T tau = static_cast<T>(config_.softTau);
   for (int c = 0; c < 2; ++c) targetCritic_[c]->params().softUpdateFrom(critic_[c]->params(), tau);
   if (config_.targetPolicy) targetPolicy_->params().softUpdateFrom(policy_->params(), tau);

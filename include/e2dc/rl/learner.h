@@ -37,6 +37,19 @@ struct UpdateStats {
   double targetMean = 0;  // mean target atom
 };
 
+// The stages update() counts its time under when the thread's TimeSplit is on
+// (util/time_split.h): the index of each stage's slot there.
+enum class UpdateStage {
+  kNoise,       // drawing the update's random numbers
+  kPolicyStep,  // steps 1-2: policy sample, temperature
+  kTarget,      // step 3
+  kCritics,     // step 4 without the optimizer: both critics' forward, loss, backward
+  kPolicyLoss,  // step 5 without the optimizer
+  kOptimizers,  // Adam steps and step 6's soft target updates
+  kCount
+};
+const char* updateStageName(UpdateStage s);
+
 template <class T>
 class Learner {
  public:
