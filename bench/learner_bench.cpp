@@ -68,8 +68,10 @@ namespace {
 // Runs updates of a learner with config c on a replay of random transitions while the state
 // lasts, and reports updates/s, the FLOP rate and where one update's time goes (counters
 // "<stage>_ms" and "<stage>_products_ms" per UpdateStage, "products_ms" and "other_ms").
-void runUpdates(benchmark::State& state, const LearnerConfig& c) {
+// tileRows >= 0 sets the critics' row tiles (Learner::setCriticTileRows).
+void runUpdates(benchmark::State& state, const LearnerConfig& c, int tileRows = -1) {
   Learner<float> learner(c);
+  if (tileRows >= 0) learner.setCriticTileRows(tileRows);
   ReplayBuffer replay(c.obsDim, c.actDim, 4096);
   Rng rng(1);
   std::vector<float> o(c.obsDim), a(c.actDim), n(c.obsDim);
@@ -126,6 +128,24 @@ BENCHMARK(BM_LearnerUpdate)
     ->ArgsProduct({{0, 1}, threadCounts(), {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
+    ->UseRealTime();
+
+// The critics' row tiles at the paper's settings (halfcheetah dims, 2 threads): rows per tile
+// (0: every layer over all rows at once), then precision (0 float, 1 bfloat16).
+void BM_LearnerUpdateTiles(benchmark::State& state) {
+  e2dc::setThreads(2);
+  LearnerConfig c = paperConfig(kDims[0], 2);
+  c.precision = kPrecisions[state.range(1)];
+  const int tileRows = static_cast<int>(state.range(0));
+  runUpdates(state, c, tileRows);
+  state.SetLabel("halfcheetah threads 2 " + std::string(precisionName(c.precision)) +
+                 " tile rows " + std::to_string(tileRows));
+  e2dc::setThreads(1);
+}
+BENCHMARK(BM_LearnerUpdateTiles)
+    ->ArgsProduct({{0, 256, 512, 1024, 2048, 4096}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
     ->UseRealTime();
 
 // The learning study's sizes (config/presets/quick.yaml with scripts/run_study.sh's M 8 x K 4,

@@ -328,6 +328,14 @@ UpdateStats Learner<T>::update(const Batch<T>& batch) {
 }
 
 template <class T>
+void Learner<T>::setCriticTileRows(int rows) {
+  for (int c = 0; c < 2; ++c) {
+    critic_[c]->setTileRows(rows);
+    targetCritic_[c]->setTileRows(rows);
+  }
+}
+
+template <class T>
 WeightSnapshot Learner<T>::snapshot() const {
   return makeSnapshot(policy_->params(), critic_[0]->params(), critic_[1]->params(),
                       static_cast<uint64_t>(updates_));

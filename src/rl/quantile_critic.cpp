@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <type_traits>
 
 namespace e2dc {
 namespace rl {
@@ -32,18 +33,41 @@ QuantileCritic<T>::QuantileCritic(int obsDim, int actDim, int hidden, int embedD
   tauRstd_.resize(R);
   emb_.resize(R * H);
   merged_.resize(R * H);
+  if constexpr (std::is_same_v<T, float>) mergedBf16_.resize(R * H);
   headXhat_.resize(R * H);
   headRstd_.resize(R);
   g_.resize(R * H);
-  dG_.resize(R * H);
-  dMerged_.resize(R * H);
-  // The oneDNN products for the row counts this critic runs: all base rows, and one base row's
-  // fractions (a single decision, the actor's precomputed embedding).
-  const int perBase = std::max(1, maxRows / std::max(1, maxBase));
   baseLinear_.prepare(maxBase);
-  for (int rows : {maxRows, perBase}) {
-    tau_.prepare(rows);
-    mergeLinear_.prepare(rows);
+  prepareTiles();
+}
+
+template <class T>
+int QuantileCritic<T>::tileBase(int nFrac) const {
+  if (tileRows_ <= 0) return maxBase_;
+  return std::max(1, tileRows_ / std::max(1, nFrac));
+}
+
+template <class T>
+void QuantileCritic<T>::setTileRows(int rows) {
+  tileRows_ = std::max(0, rows);
+  prepareTiles();
+}
+
+// The oneDNN products for the row counts this critic runs: a full tile and the last, shorter one
+// of a pass over all base rows, and one base row's fractions (a single decision, the actor's
+// precomputed embedding).
+template <class T>
+void QuantileCritic<T>::prepareTiles() {
+  const int perBase = std::max(1, maxRows_ / std::max(1, maxBase_));
+  const int tb = std::min(tileBase(perBase), maxBase_);
+  const size_t tileRows = static_cast<size_t>(tb) * perBase;
+  dG_.resize(std::max(tileRows, static_cast<size_t>(perBase)) * hidden_);
+  dMerged_.resize(dG_.size());
+  std::vector<int> rows = {tb * perBase, perBase};
+  if (maxBase_ % tb) rows.push_back((maxBase_ % tb) * perBase);
+  for (int r : rows) {
+    tau_.prepare(r);
+    mergeLinear_.prepare(r);
   }
 }
 
@@ -58,6 +82,23 @@ void QuantileCritic<T>::init(Rng& rng) {
 }
 
 template <class T>
+template <class F>
+void QuantileCritic<T>::forEachTile(F f) const {
+  const int tb = tileBase(nFrac_);
+  for (int b0 = 0; b0 < nBase_; b0 += tb) {
+    const int nb = std::min(tb, nBase_ - b0);
+    f(b0 * nFrac_, nb * nFrac_);
+  }
+}
+
+template <class T>
+void QuantileCritic<T>::baseForward(const T* sa, int nBase) {
+  std::copy(sa, sa + static_cast<size_t>(nBase) * inputDim_, sa_.data());
+  baseLinear_.forward(sa_.data(), nBase, baseXhat_.data());
+  baseNorm_.forward(baseXhat_.data(), baseRstd_.data(), nBase, h_.data());
+}
+
+template <class T>
 void QuantileCritic<T>::forward(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) {
   const int rows = nBase * nFrac;
   if (nBase > maxBase_ || rows > maxRows_ || nBase < 1 || nFrac < 1)
@@ -65,13 +106,12 @@ void QuantileCritic<T>::forward(const T* sa, const T* tauHat, int nBase, int nFr
   nBase_ = nBase;
   nFrac_ = nFrac;
   sharedEmbedding_ = false;
-  std::copy(sa, sa + static_cast<size_t>(nBase) * inputDim_, sa_.data());
-  baseLinear_.forward(sa_.data(), nBase, baseXhat_.data());
-  baseNorm_.forward(baseXhat_.data(), baseRstd_.data(), nBase, h_.data());
-  typename nn::TauEmbedding<T>::Buffers tb{cos_.data(), tauXhat_.data(), tauRstd_.data(),
-                                           emb_.data()};
-  tau_.forward(tauHat, rows, tb);
-  head(nBase, nFrac, emb_.data(), out);
+  embUsed_ = emb_.data();
+  baseForward(sa, nBase);
+  forEachTile([&](int r0, int n) {
+    embedTile(tauHat, r0, n);
+    headTile(r0, n, out);
+  });
 }
 
 template <class T>
@@ -90,23 +130,32 @@ void QuantileCritic<T>::forwardWithEmbedding(const T* sa, const T* emb, int nBas
   nBase_ = nBase;
   nFrac_ = nFrac;
   sharedEmbedding_ = true;
-  std::copy(sa, sa + static_cast<size_t>(nBase) * inputDim_, sa_.data());
-  baseLinear_.forward(sa_.data(), nBase, baseXhat_.data());
-  baseNorm_.forward(baseXhat_.data(), baseRstd_.data(), nBase, h_.data());
-  head(nBase, nFrac, emb, out);
+  embUsed_ = emb;
+  baseForward(sa, nBase);
+  forEachTile([&](int r0, int n) { headTile(r0, n, out); });
 }
 
 template <class T>
-void QuantileCritic<T>::head(int nBase, int nFrac, const T* emb, T* out) {
-  const int H = hidden_;
-  const int rows = nBase * nFrac;
+void QuantileCritic<T>::embedTile(const T* tauHat, int r0, int n) {
+  const size_t r = r0, H = hidden_;
+  typename nn::TauEmbedding<T>::Buffers tb{cos_.data() + r * embedDim_, tauXhat_.data() + r * H,
+                                           tauRstd_.data() + r, emb_.data() + r * H};
+  tau_.forward(tauHat + r, n, tb);
+}
+
+template <class T>
+void QuantileCritic<T>::headTile(int r0, int n, T* out) {
+  const int H = hidden_, nFrac = nFrac_;
   const bool shared = sharedEmbedding_;
-  T* merged = merged_.data();
+  const T* emb = embUsed_;
   const T* h = h_.data();
+  const size_t off = static_cast<size_t>(r0) * H;
   // In bfloat16 the merge goes straight into the product's bf16 input: one pass fewer.
-  uint16_t* mergedBf16 = mergeLinear_.bf16Input(rows);
-#pragma omp parallel for schedule(static) if (rows >= 1024)
-  for (int r = 0; r < rows; ++r) {
+  mergeInBf16_ = mergeLinear_.bf16Input(n) != nullptr;
+  uint16_t* mergedBf16 = mergeInBf16_ ? mergedBf16_.data() : nullptr;
+  T* merged = merged_.data();
+#pragma omp parallel for schedule(static) if (n >= 512)
+  for (int r = r0; r < r0 + n; ++r) {
     const int b = r / nFrac;
     const T* e = emb + static_cast<size_t>(shared ? r % nFrac : r) * H;
     const T* hb = h + static_cast<size_t>(b) * H;
@@ -119,38 +168,43 @@ void QuantileCritic<T>::head(int nBase, int nFrac, const T* emb, T* out) {
     }
   }
   if (mergedBf16) {
-    mergeLinear_.forwardBf16(merged, rows, headXhat_.data());
+    mergeLinear_.forwardFromBf16(mergedBf16 + off, n, headXhat_.data() + off);
   } else {
-    mergeLinear_.forward(merged, rows, headXhat_.data());
+    mergeLinear_.forward(merged + off, n, headXhat_.data() + off);
   }
-  mergeNorm_.forward(headXhat_.data(), headRstd_.data(), rows, g_.data());
-  out_.forward(g_.data(), rows, out);
+  mergeNorm_.forward(headXhat_.data() + off, headRstd_.data() + r0, n, g_.data() + off);
+  out_.forward(g_.data() + off, n, out + r0);
 }
 
 template <class T>
-void QuantileCritic<T>::backward(const T* dOut, bool paramGrad, T* dSa) {
-  if (!paramGrad && !dSa) return;
-  if (sharedEmbedding_ && paramGrad)
-    throw std::logic_error("QuantileCritic::backward: parameter gradients need forward()");
-  const int H = hidden_, nBase = nBase_, nFrac = nFrac_;
-  const int rows = nBase * nFrac;
-  out_.backward(g_.data(), dOut, rows, dG_.data(), paramGrad);
-  mergeNorm_.backward(headXhat_.data(), headRstd_.data(), g_.data(), dG_.data(), rows, paramGrad);
-  mergeLinear_.backward(merged_.data(), dG_.data(), rows, dMerged_.data(), paramGrad);
-  // Split the merge's gradient: dh sums over each row's fractions, de = dm * h.
-  const T* emb = emb_.data();
-  const T* h = h_.data();
+void QuantileCritic<T>::backwardTile(int r0, int n, const T* dOut, bool paramGrad) {
+  const int H = hidden_, nFrac = nFrac_;
+  const size_t off = static_cast<size_t>(r0) * H;
+  T* dG = dG_.data();
   T* dm = dMerged_.data();
+  out_.backward(g_.data() + off, dOut + r0, n, dG, paramGrad);
+  mergeNorm_.backward(headXhat_.data() + off, headRstd_.data() + r0, g_.data() + off, dG, n,
+                      paramGrad);
+  if (mergeInBf16_) {
+    mergeLinear_.backwardFromBf16(mergedBf16_.data() + off, dG, n, dm, paramGrad);
+  } else {
+    mergeLinear_.backward(merged_.data() + off, dG, n, dm, paramGrad);
+  }
+  // Split the merge's gradient: dh sums over each row's fractions, de = dm * h.
+  const bool shared = sharedEmbedding_;
+  const T* emb = embUsed_;
+  const T* h = h_.data();
   T* dh = dh_.data();
-#pragma omp parallel for schedule(static) if (nBase >= 16)
-  for (int b = 0; b < nBase; ++b) {
+  const int b0 = r0 / nFrac, nb = n / nFrac;
+#pragma omp parallel for schedule(static) if (nb >= 16)
+  for (int b = b0; b < b0 + nb; ++b) {
     T* dhb = dh + static_cast<size_t>(b) * H;
     const T* hb = h + static_cast<size_t>(b) * H;
     std::fill(dhb, dhb + H, T(0));
     for (int f = 0; f < nFrac; ++f) {
       const size_t r = static_cast<size_t>(b) * nFrac + f;
-      T* d = dm + r * H;
-      const T* e = emb + r * H;
+      T* d = dm + (r - r0) * H;
+      const T* e = emb + (shared ? static_cast<size_t>(f) : r) * H;
       for (int i = 0; i < H; ++i) {
         dhb[i] += d[i] * e[i];
         d[i] *= hb[i];
@@ -158,12 +212,21 @@ void QuantileCritic<T>::backward(const T* dOut, bool paramGrad, T* dSa) {
     }
   }
   if (paramGrad) {
-    typename nn::TauEmbedding<T>::Buffers tb{cos_.data(), tauXhat_.data(), tauRstd_.data(),
-                                             emb_.data()};
-    tau_.backward(tb, dm, rows);
+    typename nn::TauEmbedding<T>::Buffers tb{cos_.data() + static_cast<size_t>(r0) * embedDim_,
+                                             tauXhat_.data() + off, tauRstd_.data() + r0,
+                                             emb_.data() + off};
+    tau_.backward(tb, dm, n);
   }
-  baseNorm_.backward(baseXhat_.data(), baseRstd_.data(), h_.data(), dh, nBase, paramGrad);
-  baseLinear_.backward(sa_.data(), dh, nBase, dSa, paramGrad);
+}
+
+template <class T>
+void QuantileCritic<T>::backward(const T* dOut, bool paramGrad, T* dSa) {
+  if (!paramGrad && !dSa) return;
+  if (sharedEmbedding_ && paramGrad)
+    throw std::logic_error("QuantileCritic::backward: parameter gradients need forward()");
+  forEachTile([&](int r0, int n) { backwardTile(r0, n, dOut, paramGrad); });
+  baseNorm_.backward(baseXhat_.data(), baseRstd_.data(), h_.data(), dh_.data(), nBase_, paramGrad);
+  baseLinear_.backward(sa_.data(), dh_.data(), nBase_, dSa, paramGrad);
 }
 
 template class QuantileCritic<float>;

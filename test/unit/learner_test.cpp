@@ -269,6 +269,31 @@ TEST(Learner, UpdateIsDeterministicForASeedAndChangesEveryNetwork) {
   EXPECT_NE(a.alpha(), c.alpha) << "auto temperature was stepped";
 }
 
+TEST(Learner, TiledAndUntiledCriticsGiveTheSameUpdateToRounding) {
+  LearnerConfig c = smallConfig(Variant::kE2dc);
+  c.batchSize = 7;
+  Learner<double> whole(c), tiled(c);
+  whole.setCriticTileRows(0);
+  // Two base rows per tile in the online critics (N 4), three in the targets (M 3), remainders.
+  tiled.setCriticTileRows(2 * c.numQuantiles + 1);
+  Rng rng(8);
+  OwnedBatch batch(c.batchSize, c.obsDim, c.actDim, rng);
+  for (int i = 0; i < 3; ++i) {
+    const UpdateStats sw = whole.update(batch.view), st = tiled.update(batch.view);
+    EXPECT_NEAR(st.criticLoss[0], sw.criticLoss[0], 1e-12 * std::fabs(sw.criticLoss[0]));
+    EXPECT_NEAR(st.policyLoss, sw.policyLoss, 1e-12 * std::fabs(sw.policyLoss));
+  }
+  auto expectClose = [](const nn::ParamSet<double>& a, const nn::ParamSet<double>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a.value()[i], b.value()[i], 1e-12);
+  };
+  expectClose(tiled.policy().params(), whole.policy().params());
+  for (int k = 0; k < 2; ++k) {
+    expectClose(tiled.critic(k).params(), whole.critic(k).params());
+    expectClose(tiled.targetCritic(k).params(), whole.targetCritic(k).params());
+  }
+}
+
 TEST(Learner, RefusesBadConfigurationsAndBatches) {
   LearnerConfig c = smallConfig(Variant::kE2dc);
   c.batchSize = 0;

@@ -18,7 +18,9 @@ struct CriticFixture {
   QuantileCritic<double> critic{obs, act, H, E, nBase, nBase* nFrac};
   std::vector<double> sa, tau, out, r, dSa;
   Rng rng{31};
-  CriticFixture() {
+  // tileRows < 0 keeps the critic's default tiles (one tile at these sizes).
+  explicit CriticFixture(int tileRows = -1) {
+    if (tileRows >= 0) critic.setTileRows(tileRows);
     critic.init(rng);
     // Move LayerNorm gains and offsets off their initial 1/0 so every parameter's role is tested.
     for (size_t i = 0; i < critic.params().size(); ++i)
@@ -53,6 +55,37 @@ TEST(QuantileCritic, EndToEndGradientsMatchFiniteDifferences) {
                      "quantile critic input");
 }
 
+// Tiles of 3 base rows: a full tile and a shorter last one.
+constexpr int kThreeBaseRows = 15;
+
+TEST(QuantileCritic, TiledGradientsMatchFiniteDifferences) {
+  CriticFixture f(kThreeBaseRows);
+  f.loss();
+  f.critic.params().zeroGrad();
+  f.critic.backward(f.r.data(), true, f.dSa.data());
+  auto loss = [&]() { return f.loss(); };
+  EXPECT_GRADIENT_OK(checkGradient(f.critic.params().value(), f.critic.params().grad(),
+                                   f.critic.params().size(), loss, 1500, f.rng),
+                     "tiled quantile critic parameters");
+  EXPECT_GRADIENT_OK(checkGradient(f.sa.data(), f.dSa.data(), f.sa.size(), loss, 500, f.rng),
+                     "tiled quantile critic input");
+}
+
+TEST(QuantileCritic, TiledAndUntiledPassesAgreeToRounding) {
+  CriticFixture whole(0), tiled(kThreeBaseRows), single(1);  // single: one base row per tile
+  for (CriticFixture* f : {&whole, &tiled, &single}) {
+    f->loss();
+    f->critic.params().zeroGrad();
+    f->critic.backward(f->r.data(), true, f->dSa.data());
+  }
+  for (CriticFixture* f : {&tiled, &single}) {
+    for (size_t i = 0; i < whole.out.size(); ++i) EXPECT_NEAR(f->out[i], whole.out[i], 1e-13);
+    for (size_t i = 0; i < whole.dSa.size(); ++i) EXPECT_NEAR(f->dSa[i], whole.dSa[i], 1e-13);
+    for (size_t i = 0; i < whole.critic.params().size(); ++i)
+      EXPECT_NEAR(f->critic.params().grad()[i], whole.critic.params().grad()[i], 1e-12);
+  }
+}
+
 TEST(QuantileCritic, InputGradientAloneMatchesFullBackward) {
   CriticFixture f;
   f.loss();
@@ -68,8 +101,10 @@ TEST(QuantileCritic, InputGradientAloneMatchesFullBackward) {
     ASSERT_EQ(f.critic.params().grad()[i], 0.0) << "no parameter gradient was asked for";
 }
 
-TEST(QuantileCritic, SharedEmbeddingEqualsPerRowForward) {
-  CriticFixture f;
+class SharedEmbedding : public ::testing::TestWithParam<int> {};
+
+TEST_P(SharedEmbedding, EqualsPerRowForward) {
+  CriticFixture f(GetParam());
   // The same fractions for every base row, once per row and once as a shared embedding.
   std::vector<double> fr(f.nFrac);
   for (int n = 0; n < f.nFrac; ++n) fr[n] = (n + 0.5) / f.nFrac;
@@ -81,6 +116,8 @@ TEST(QuantileCritic, SharedEmbeddingEqualsPerRowForward) {
   f.critic.forwardWithEmbedding(f.sa.data(), emb.data(), f.nBase, f.nFrac, shared.data());
   for (size_t i = 0; i < direct.size(); ++i) EXPECT_NEAR(shared[i], direct[i], 1e-12);
 }
+
+INSTANTIATE_TEST_SUITE_P(TileRows, SharedEmbedding, ::testing::Values(-1, 0, kThreeBaseRows));
 
 TEST(QuantileCritic, RefusesRowsBeyondItsWorkspace) {
   CriticFixture f;

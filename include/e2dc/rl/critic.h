@@ -29,6 +29,10 @@ class Critic {
   // Backward through the last forward(): dOut (nBase*nFrac) -> parameter gradients accumulated
   // into params().grad() when paramGrad, and dSa (nBase x inputDim) when dSa is not null.
   virtual void backward(const T* dOut, bool paramGrad, T* dSa) = 0;
+  // Rows per tile of the per-fraction passes (0: each layer over all rows at once), rounded down
+  // to whole base rows; a critic without per-fraction rows ignores it. Prepares the products of
+  // the new tile shapes (allocates).
+  virtual void setTileRows(int rows) { (void)rows; }
 
   // The actor's inference path: embed n fractions once (into n x embeddingWidth() values), then
   // forward every base row against them. A scalar critic has no embedding (width 0): it ignores

@@ -102,6 +102,8 @@ class Learner {
   Critic<T>& critic(int c) { return *critic_[c]; }
   const Critic<T>& critic(int c) const { return *critic_[c]; }
   Critic<T>& targetCritic(int c) { return *targetCritic_[c]; }
+  // Critic::setTileRows() on all four critics.
+  void setCriticTileRows(int rows);
 
   // policy + both online critics, the weights an agent needs; version = updates().
   WeightSnapshot snapshot() const;

@@ -3,9 +3,12 @@
 //   e = Sigmoid(LN(Linear(cos(pi i tau), i=1..E -> H)))  (one row per (s, a, tau))
 //   g = ReLU(LN(Linear(H -> H)(e * h)))               (h broadcast over that row's fractions)
 //   Z = Linear(H -> 1)(g)
-// The merge and head layers run over nBase*nFrac rows: that product is where the time goes.
+// The per-fraction part (e to Z, nBase*nFrac rows) runs tile by tile, each tile whole base rows
+// and about tileRows() rows, so that one tile's activations stay in cache from one layer to the
+// next; the merge product there is where the time goes.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -21,6 +24,9 @@ namespace rl {
 template <class T>
 class QuantileCritic : public Critic<T> {
  public:
+  // Rows per tile unless setTileRows() says otherwise (bench/learner_bench.cpp's tile line).
+  static constexpr int kDefaultTileRows = 1024;
+
   QuantileCritic(int obsDim, int actDim, int hidden, int embedDim, int maxBase, int maxRows);
 
   nn::ParamSet<T>& params() override { return params_; }
@@ -33,6 +39,8 @@ class QuantileCritic : public Critic<T> {
 
   void forward(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) override;
   void backward(const T* dOut, bool paramGrad, T* dSa) override;
+  void setTileRows(int rows) override;
+  int tileRows() const { return tileRows_; }
 
   // Precomputes the tau embedding of n fixed fractions (e.g. the actor's midpoints) into emb
   // (n x H), so repeated decisions skip that branch.
@@ -42,9 +50,19 @@ class QuantileCritic : public Critic<T> {
   int embeddingWidth() const override { return hidden_; }
 
  private:
-  void head(int nBase, int nFrac, const T* emb, T* out);
+  // Base rows per tile for nFrac fractions per base row.
+  int tileBase(int nFrac) const;
+  void prepareTiles();
+  void baseForward(const T* sa, int nBase);
+  // The per-fraction layers over rows [r0, r0 + n) of the pass (whole base rows).
+  void embedTile(const T* tauHat, int r0, int n);
+  void headTile(int r0, int n, T* out);
+  void backwardTile(int r0, int n, const T* dOut, bool paramGrad);
+  template <class F>
+  void forEachTile(F f) const;
 
   int inputDim_, hidden_, embedDim_, maxBase_, maxRows_;
+  int tileRows_ = kDefaultTileRows;
   nn::ParamSet<T> params_;
   nn::Linear<T> baseLinear_;
   nn::LayerNorm<T> baseNorm_;
@@ -53,12 +71,17 @@ class QuantileCritic : public Critic<T> {
   nn::LayerNorm<T> mergeNorm_;
   nn::Linear<T> out_;
 
-  // Workspace, sized once. Base rows: sa, xhat, rstd, h, dh. Value rows: the rest.
+  // Workspace, sized once. Base rows: sa, xhat, rstd, h, dh. Value rows: cos_ to g_ (kept for
+  // the backward), merged in f32 or (bfloat16 products) as the merge product's bf16 input. One
+  // tile's rows: dG_, dMerged_.
   AlignedVector<T> sa_, baseXhat_, baseRstd_, h_, dh_;
   AlignedVector<T> cos_, tauXhat_, tauRstd_, emb_, merged_, headXhat_, headRstd_, g_;
+  AlignedVector<uint16_t> mergedBf16_;
   AlignedVector<T> dG_, dMerged_;
   int nBase_ = 0, nFrac_ = 0;
+  const T* embUsed_ = nullptr;  // the embedding of the last forward: emb_ or a shared one
   bool sharedEmbedding_ = false;
+  bool mergeInBf16_ = false;
 };
 
 }  // namespace rl
