@@ -210,21 +210,22 @@ void Linear<T>::forwardBf16(const T* x, int rows, T* y) {
 }
 
 template <class T>
-void Linear<T>::forwardFromBf16(const uint16_t* xb, int rows, T* y) {
+void Linear<T>::forwardFromBf16(const uint16_t* xb, int rows, T* y, bool convertWeights) {
   if constexpr (std::is_same_v<T, float>) {
     LinearKernels& k = *kernels_;
     const auto& s = kernelSet(k, rows, in_, out_, Precision::kBfloat16);
-    toBfloat16(weight(), static_cast<size_t>(in_) * out_, k.wb.data());
+    if (convertWeights) toBfloat16(weight(), static_cast<size_t>(in_) * out_, k.wb.data());
     k.xbSource = nullptr;
     s.forward.run(xb, k.wb.data(), bias(), y, k.scratch.data());
   } else {
-    (void)xb, (void)rows, (void)y;
+    (void)xb, (void)rows, (void)y, (void)convertWeights;
     throw std::logic_error("Linear::forwardFromBf16: no bfloat16 products in double");
   }
 }
 
 template <class T>
-void Linear<T>::backwardFromBf16(const uint16_t* xb, const T* dy, int rows, T* dx, bool paramGrad) {
+void Linear<T>::backwardFromBf16(const uint16_t* xb, const T* dy, int rows, T* dx, bool paramGrad,
+                                 bool convertWeights) {
   if constexpr (std::is_same_v<T, float>) {
     LinearKernels& k = *kernels_;
     const auto& s = kernelSet(k, rows, in_, out_, Precision::kBfloat16);
@@ -238,11 +239,11 @@ void Linear<T>::backwardFromBf16(const uint16_t* xb, const T* dy, int rows, T* d
       }
     }
     if (dx) {
-      toBfloat16(weight(), static_cast<size_t>(in_) * out_, k.wb.data());
+      if (convertWeights) toBfloat16(weight(), static_cast<size_t>(in_) * out_, k.wb.data());
       s.inputGrad.run(k.dyb.data(), k.wb.data(), nullptr, dx, k.scratch.data());
     }
   } else {
-    (void)xb, (void)dy, (void)rows, (void)dx, (void)paramGrad;
+    (void)xb, (void)dy, (void)rows, (void)dx, (void)paramGrad, (void)convertWeights;
     throw std::logic_error("Linear::backwardFromBf16: no bfloat16 products in double");
   }
 }

@@ -168,7 +168,7 @@ void QuantileCritic<T>::headTile(int r0, int n, T* out) {
     }
   }
   if (mergedBf16) {
-    mergeLinear_.forwardFromBf16(mergedBf16 + off, n, headXhat_.data() + off);
+    mergeLinear_.forwardFromBf16(mergedBf16 + off, n, headXhat_.data() + off, r0 == 0);
   } else {
     mergeLinear_.forward(merged + off, n, headXhat_.data() + off);
   }
@@ -186,7 +186,7 @@ void QuantileCritic<T>::backwardTile(int r0, int n, const T* dOut, bool paramGra
   mergeNorm_.backward(headXhat_.data() + off, headRstd_.data() + r0, g_.data() + off, dG, n,
                       paramGrad);
   if (mergeInBf16_) {
-    mergeLinear_.backwardFromBf16(mergedBf16_.data() + off, dG, n, dm, paramGrad);
+    mergeLinear_.backwardFromBf16(mergedBf16_.data() + off, dG, n, dm, paramGrad, r0 == 0);
   } else {
     mergeLinear_.backward(merged_.data() + off, dG, n, dm, paramGrad);
   }

@@ -71,13 +71,22 @@ double relativeDifference(const A& a, const B& b, double floor = 1e-12) {
 
 class Precision : public ::testing::TestWithParam<Variant> {};
 
+// Rows per critic tile that split this file's 1024-row passes into four tiles.
+constexpr int kQuarterTiles = 256;
+
 // Ten updates of the float learner in precision p and of the double reference, from one seed and
 // one batch: their relative weight difference (printed) and *alphaDiff, the temperatures'.
-double deviationFromDouble(Variant v, nn::Precision p, double* alphaDiff, double floor = 1e-12) {
+// tileRows >= 0 sets both learners' critic tiles.
+double deviationFromDouble(Variant v, nn::Precision p, double* alphaDiff, double floor = 1e-12,
+                           int tileRows = -1) {
   LearnerConfig c = config(v);
   c.precision = p;
   Learner<float> f(c);
   Learner<double> d(c);
+  if (tileRows >= 0) {
+    f.setCriticTileRows(tileRows);
+    d.setCriticTileRows(tileRows);
+  }
   BatchData<float> bf(c);
   BatchData<double> bd(c);
   for (int i = 0; i < 10; ++i) {
@@ -98,6 +107,19 @@ TEST_P(Precision, FloatPathTracksTheDoubleReference) {
   // (not just rounding) shows far above this bound.
   EXPECT_LT(rel, 1e-5) << variantName(GetParam());
   EXPECT_LT(alphaDiff, 1e-6);
+}
+
+TEST_P(Precision, TiledFloatAndBfloatPathsTrackTheDoubleReference) {
+  double alphaDiff = 0;
+  // The bounds of the untiled tests above and below.
+  EXPECT_LT(
+      deviationFromDouble(GetParam(), nn::Precision::kFloat, &alphaDiff, 1e-12, kQuarterTiles),
+      1e-5);
+  EXPECT_LT(alphaDiff, 1e-6);
+  EXPECT_LT(
+      deviationFromDouble(GetParam(), nn::Precision::kBfloat16, &alphaDiff, 1.0, kQuarterTiles),
+      1e-2);
+  EXPECT_LT(alphaDiff, 1e-4);
 }
 
 TEST_P(Precision, TwoThreadsTrackOne) {
@@ -139,6 +161,8 @@ TEST_P(Precision, EachPrecisionIsBitIdenticalForASeedAndThreads) {
       LearnerConfig c = config(GetParam());
       c.precision = p;
       Learner<float> a(c), b(c);
+      a.setCriticTileRows(kQuarterTiles);
+      b.setCriticTileRows(kQuarterTiles);
       BatchData<float> batch(c);
       for (int i = 0; i < 3; ++i) {
         a.update(batch.view);

@@ -55,9 +55,12 @@ class Linear {
   void forwardBf16(const T* x, int rows, T* y);
   // The same products on a caller-held bf16 copy xb (rows x in) of the input, for a caller that
   // keeps the copies of several blocks of rows (the critic's row tiles); only where bf16Input(rows)
-  // is not null. The backward takes the xb of that block's forward.
-  void forwardFromBf16(const uint16_t* xb, int rows, T* y);
-  void backwardFromBf16(const uint16_t* xb, const T* dy, int rows, T* dx, bool paramGrad);
+  // is not null. The backward takes the xb of that block's forward. convertWeights: make W's bf16
+  // copy anew; a caller passes false only where W is unchanged since a call that made it (the
+  // later tiles of one pass).
+  void forwardFromBf16(const uint16_t* xb, int rows, T* y, bool convertWeights);
+  void backwardFromBf16(const uint16_t* xb, const T* dy, int rows, T* dx, bool paramGrad,
+                        bool convertWeights);
   // Given dy (rows x out), with x the input of the last forward(), unchanged since: accumulates
   // dW += dy^T x and db += colsum(dy) when paramGrad, and writes dx (rows x in) = dy W when dx is
   // not null.
