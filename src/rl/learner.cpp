@@ -162,8 +162,8 @@ void Learner<T>::computeTarget(const Batch<T>& batch, const Noise& noise, double
   GaussianPolicy<T>& next = config_.targetPolicy ? *targetPolicy_ : *policy_;
   next.sample(nextObsRep_.data(), noise.targetEps.data(), BK, nextAct_.data(), nextLogProb_.data());
   concatSa(nextObsRep_.data(), nextAct_.data(), BK, saNext_.data());
-  targetCritic_[0]->forward(saNext_.data(), noise.targetTau.data(), BK, M_, zt1_.data());
-  targetCritic_[1]->forward(saNext_.data(), noise.targetTau.data(), BK, M_, zt2_.data());
+  targetCritic_[0]->evaluate(saNext_.data(), noise.targetTau.data(), BK, M_, zt1_.data());
+  targetCritic_[1]->evaluate(saNext_.data(), noise.targetTau.data(), BK, M_, zt2_.data());
   const T g = static_cast<T>(config_.gamma), a = static_cast<T>(alpha);
   const T invK = T(1) / T(K_);
   for (int b = 0; b < B_; ++b) {

@@ -100,6 +100,17 @@ void QuantileCritic<T>::baseForward(const T* sa, int nBase) {
 
 template <class T>
 void QuantileCritic<T>::forward(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) {
+  pass(sa, tauHat, nBase, nFrac, out, true);
+}
+
+template <class T>
+void QuantileCritic<T>::evaluate(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) {
+  pass(sa, tauHat, nBase, nFrac, out, false);
+}
+
+template <class T>
+void QuantileCritic<T>::pass(const T* sa, const T* tauHat, int nBase, int nFrac, T* out,
+                             bool keep) {
   const int rows = nBase * nFrac;
   if (nBase > maxBase_ || rows > maxRows_ || nBase < 1 || nFrac < 1)
     throw std::out_of_range("QuantileCritic::forward: rows exceed the workspace");
@@ -107,10 +118,13 @@ void QuantileCritic<T>::forward(const T* sa, const T* tauHat, int nBase, int nFr
   nFrac_ = nFrac;
   sharedEmbedding_ = false;
   embUsed_ = emb_.data();
+  kept_ = keep;
   baseForward(sa, nBase);
+  // Without a backward to come, every tile reuses the first tile's rows: they stay in cache.
   forEachTile([&](int r0, int n) {
-    embedTile(tauHat, r0, n);
-    headTile(r0, n, out);
+    const int s0 = keep ? r0 : 0;
+    embedTile(tauHat, r0, n, s0);
+    headTile(r0, n, s0, out);
   });
 }
 
@@ -131,48 +145,50 @@ void QuantileCritic<T>::forwardWithEmbedding(const T* sa, const T* emb, int nBas
   nFrac_ = nFrac;
   sharedEmbedding_ = true;
   embUsed_ = emb;
+  kept_ = true;
   baseForward(sa, nBase);
-  forEachTile([&](int r0, int n) { headTile(r0, n, out); });
+  forEachTile([&](int r0, int n) { headTile(r0, n, r0, out); });
 }
 
 template <class T>
-void QuantileCritic<T>::embedTile(const T* tauHat, int r0, int n) {
-  const size_t r = r0, H = hidden_;
-  typename nn::TauEmbedding<T>::Buffers tb{cos_.data() + r * embedDim_, tauXhat_.data() + r * H,
-                                           tauRstd_.data() + r, emb_.data() + r * H};
-  tau_.forward(tauHat + r, n, tb);
+void QuantileCritic<T>::embedTile(const T* tauHat, int r0, int n, int s0) {
+  const size_t s = s0, H = hidden_;
+  typename nn::TauEmbedding<T>::Buffers tb{cos_.data() + s * embedDim_, tauXhat_.data() + s * H,
+                                           tauRstd_.data() + s, emb_.data() + s * H};
+  tau_.forward(tauHat + r0, n, tb);
 }
 
 template <class T>
-void QuantileCritic<T>::headTile(int r0, int n, T* out) {
+void QuantileCritic<T>::headTile(int r0, int n, int s0, T* out) {
   const int H = hidden_, nFrac = nFrac_;
   const bool shared = sharedEmbedding_;
   const T* emb = embUsed_;
   const T* h = h_.data();
-  const size_t off = static_cast<size_t>(r0) * H;
+  const size_t off = static_cast<size_t>(s0) * H;
   // In bfloat16 the merge goes straight into the product's bf16 input: one pass fewer.
   mergeInBf16_ = mergeLinear_.bf16Input(n) != nullptr;
-  uint16_t* mergedBf16 = mergeInBf16_ ? mergedBf16_.data() : nullptr;
-  T* merged = merged_.data();
+  uint16_t* mergedBf16 = mergeInBf16_ ? mergedBf16_.data() + off : nullptr;
+  T* merged = merged_.data() + off;
 #pragma omp parallel for schedule(static) if (n >= 512)
-  for (int r = r0; r < r0 + n; ++r) {
-    const int b = r / nFrac;
-    const T* e = emb + static_cast<size_t>(shared ? r % nFrac : r) * H;
-    const T* hb = h + static_cast<size_t>(b) * H;
+  for (int i = 0; i < n; ++i) {
+    const int r = r0 + i;  // the row of the pass; i, its row in this tile's storage
+    const T* e =
+        shared ? emb + static_cast<size_t>(r % nFrac) * H : emb + (static_cast<size_t>(s0) + i) * H;
+    const T* hb = h + static_cast<size_t>(r / nFrac) * H;
     if (mergedBf16) {
-      uint16_t* m = mergedBf16 + static_cast<size_t>(r) * H;
-      for (int i = 0; i < H; ++i) m[i] = nn::toBfloat16(static_cast<float>(e[i] * hb[i]));
+      uint16_t* m = mergedBf16 + static_cast<size_t>(i) * H;
+      for (int k = 0; k < H; ++k) m[k] = nn::toBfloat16(static_cast<float>(e[k] * hb[k]));
     } else {
-      T* m = merged + static_cast<size_t>(r) * H;
-      for (int i = 0; i < H; ++i) m[i] = e[i] * hb[i];
+      T* m = merged + static_cast<size_t>(i) * H;
+      for (int k = 0; k < H; ++k) m[k] = e[k] * hb[k];
     }
   }
   if (mergedBf16) {
-    mergeLinear_.forwardFromBf16(mergedBf16 + off, n, headXhat_.data() + off, r0 == 0);
+    mergeLinear_.forwardFromBf16(mergedBf16, n, headXhat_.data() + off, r0 == 0);
   } else {
-    mergeLinear_.forward(merged + off, n, headXhat_.data() + off);
+    mergeLinear_.forward(merged, n, headXhat_.data() + off);
   }
-  mergeNorm_.forward(headXhat_.data() + off, headRstd_.data() + r0, n, g_.data() + off);
+  mergeNorm_.forward(headXhat_.data() + off, headRstd_.data() + s0, n, g_.data() + off);
   out_.forward(g_.data() + off, n, out + r0);
 }
 
@@ -222,6 +238,7 @@ void QuantileCritic<T>::backwardTile(int r0, int n, const T* dOut, bool paramGra
 template <class T>
 void QuantileCritic<T>::backward(const T* dOut, bool paramGrad, T* dSa) {
   if (!paramGrad && !dSa) return;
+  if (!kept_) throw std::logic_error("QuantileCritic::backward: evaluate() keeps no activations");
   if (sharedEmbedding_ && paramGrad)
     throw std::logic_error("QuantileCritic::backward: parameter gradients need forward()");
   forEachTile([&](int r0, int n) { backwardTile(r0, n, dOut, paramGrad); });

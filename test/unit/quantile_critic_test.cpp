@@ -86,6 +86,15 @@ TEST(QuantileCritic, TiledAndUntiledPassesAgreeToRounding) {
   }
 }
 
+TEST(QuantileCritic, EvaluateGivesForwardsValuesAndNoBackward) {
+  CriticFixture f(kThreeBaseRows);
+  f.loss();
+  std::vector<double> values(f.out.size());
+  f.critic.evaluate(f.sa.data(), f.tau.data(), f.nBase, f.nFrac, values.data());
+  for (size_t i = 0; i < values.size(); ++i) EXPECT_EQ(values[i], f.out[i]);
+  EXPECT_THROW(f.critic.backward(f.r.data(), true, f.dSa.data()), std::logic_error);
+}
+
 TEST(QuantileCritic, InputGradientAloneMatchesFullBackward) {
   CriticFixture f;
   f.loss();

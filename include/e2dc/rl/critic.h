@@ -29,6 +29,10 @@ class Critic {
   // Backward through the last forward(): dOut (nBase*nFrac) -> parameter gradients accumulated
   // into params().grad() when paramGrad, and dSa (nBase x inputDim) when dSa is not null.
   virtual void backward(const T* dOut, bool paramGrad, T* dSa) = 0;
+  // forward() for values only (the target's passes): no backward() may follow.
+  virtual void evaluate(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) {
+    forward(sa, tauHat, nBase, nFrac, out);
+  }
   // Rows per tile of the per-fraction passes (0: each layer over all rows at once), rounded down
   // to whole base rows; a critic without per-fraction rows ignores it. Prepares the products of
   // the new tile shapes (allocates).

@@ -39,6 +39,7 @@ class QuantileCritic : public Critic<T> {
 
   void forward(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) override;
   void backward(const T* dOut, bool paramGrad, T* dSa) override;
+  void evaluate(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) override;
   void setTileRows(int rows) override;
   int tileRows() const { return tileRows_; }
 
@@ -53,10 +54,13 @@ class QuantileCritic : public Critic<T> {
   // Base rows per tile for nFrac fractions per base row.
   int tileBase(int nFrac) const;
   void prepareTiles();
+  // forward() when keep, else evaluate().
+  void pass(const T* sa, const T* tauHat, int nBase, int nFrac, T* out, bool keep);
   void baseForward(const T* sa, int nBase);
-  // The per-fraction layers over rows [r0, r0 + n) of the pass (whole base rows).
-  void embedTile(const T* tauHat, int r0, int n);
-  void headTile(int r0, int n, T* out);
+  // The per-fraction layers over rows [r0, r0 + n) of the pass (whole base rows), their
+  // activations stored from row s0 of the workspace.
+  void embedTile(const T* tauHat, int r0, int n, int s0);
+  void headTile(int r0, int n, int s0, T* out);
   void backwardTile(int r0, int n, const T* dOut, bool paramGrad);
   template <class F>
   void forEachTile(F f) const;
@@ -81,6 +85,7 @@ class QuantileCritic : public Critic<T> {
   int nBase_ = 0, nFrac_ = 0;
   const T* embUsed_ = nullptr;  // the embedding of the last forward: emb_ or a shared one
   bool sharedEmbedding_ = false;
+  bool kept_ = false;  // the last pass kept its activations for backward()
   bool mergeInBf16_ = false;
 };
 
