@@ -4,7 +4,7 @@
 //   g = ReLU(LN(Linear(H -> H)(e * h)))               (h broadcast over that row's fractions)
 //   Z = Linear(H -> 1)(g)
 // The per-fraction part (e to Z, nBase*nFrac rows) runs tile by tile, each tile whole base rows
-// and about tileRows() rows, so that one tile's activations stay in cache from one layer to the
+// and at most tileRows() rows (or one base row), so that one tile's activations stay in cache from one layer to the
 // next; the merge product there is where the time goes.
 #pragma once
 
@@ -24,8 +24,9 @@ namespace rl {
 template <class T>
 class QuantileCritic : public Critic<T> {
  public:
-  // Rows per tile unless setTileRows() says otherwise (bench/learner_bench.cpp's tile line).
-  static constexpr int kDefaultTileRows = 1024;
+  // Values (rows x hidden) per tile unless setTileRows() says otherwise: 1 MB of float
+  // activations per tensor, 1024 rows at width 256 (bench/learner_bench.cpp's tile line).
+  static constexpr int kDefaultTileValues = 1 << 18;
 
   QuantileCritic(int obsDim, int actDim, int hidden, int embedDim, int maxBase, int maxRows);
 
@@ -66,7 +67,7 @@ class QuantileCritic : public Critic<T> {
   void forEachTile(F f) const;
 
   int inputDim_, hidden_, embedDim_, maxBase_, maxRows_;
-  int tileRows_ = kDefaultTileRows;
+  int tileRows_;
   nn::ParamSet<T> params_;
   nn::Linear<T> baseLinear_;
   nn::LayerNorm<T> baseNorm_;
