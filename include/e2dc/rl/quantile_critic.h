@@ -3,9 +3,9 @@
 //   e = Sigmoid(LN(Linear(cos(pi i tau), i=1..E -> H)))  (one row per (s, a, tau))
 //   g = ReLU(LN(Linear(H -> H)(e * h)))               (h broadcast over that row's fractions)
 //   Z = Linear(H -> 1)(g)
-// The per-fraction part (e to Z, nBase*nFrac rows) runs tile by tile, each tile whole base rows
-// and at most tileRows() rows (or one base row), so that one tile's activations stay in cache from one layer to the
-// next; the merge product there is where the time goes.
+// The per-fraction part (e to Z, nBase*nFrac rows) can run tile by tile, each tile whole base
+// rows and at most tileRows() rows (or one base row), so that one tile's activations stay in
+// cache from one layer to the next; the merge product there is where the time goes.
 #pragma once
 
 #include <cstdint>
@@ -24,9 +24,11 @@ namespace rl {
 template <class T>
 class QuantileCritic : public Critic<T> {
  public:
-  // Values (rows x hidden) per tile unless setTileRows() says otherwise: 1 MB of float
-  // activations per tensor, 1024 rows at width 256 (bench/learner_bench.cpp's tile line).
-  static constexpr int kDefaultTileValues = 1 << 18;
+  // Rows per tile unless setTileRows() says otherwise: 0, one pass over all rows. On the
+  // project's 2-core machine every tile size measured slower than one pass
+  // (bench/learner_bench.cpp's BM_LearnerUpdateTiles, docs/performance.md): its caches hold
+  // enough of a pass, and each tile pays its own thread team and product calls.
+  static constexpr int kDefaultTileRows = 0;
 
   QuantileCritic(int obsDim, int actDim, int hidden, int embedDim, int maxBase, int maxRows);
 
@@ -67,7 +69,7 @@ class QuantileCritic : public Critic<T> {
   void forEachTile(F f) const;
 
   int inputDim_, hidden_, embedDim_, maxBase_, maxRows_;
-  int tileRows_;
+  int tileRows_ = kDefaultTileRows;
   nn::ParamSet<T> params_;
   nn::Linear<T> baseLinear_;
   nn::LayerNorm<T> baseNorm_;
