@@ -112,6 +112,21 @@ int main(int argc, char** argv) {
     }
   }
   for (int p = 0; p < 2; ++p) {
+    std::string line;
+    for (int rows : {0, 256, 512, 1024, 2048, 4096}) {
+      const auto* u = reporter.find("BM_LearnerUpdateTiles/" + std::to_string(rows) + "/" +
+                                    std::to_string(p) + "/");
+      if (!u) continue;
+      char part[64];
+      std::snprintf(part, sizeof(part), "%s %d: %.1f ms", line.empty() ? "" : ",", rows,
+                    u->realSeconds * 1e3);
+      line += part;
+    }
+    if (!line.empty())
+      std::printf("update halfcheetah 2 thread(s) %-8s by critic tile rows (0: one pass)%s\n",
+                  precisions[p], line.c_str());
+  }
+  for (int p = 0; p < 2; ++p) {
     const auto* u = reporter.find("BM_LearnerUpdateStudy/" + std::to_string(p));
     if (!u) continue;
     // Against the 1-thread f32 GEMM in both precisions: the study's small products gain little
