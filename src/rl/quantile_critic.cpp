@@ -37,6 +37,9 @@ QuantileCritic<T>::QuantileCritic(int obsDim, int actDim, int hidden, int embedD
   headXhat_.resize(R * H);
   headRstd_.resize(R);
   g_.resize(R * H);
+  // A tile can hold every row (one pass, or one base row with all maxRows fractions).
+  dG_.resize(R * H);
+  dMerged_.resize(R * H);
   baseLinear_.prepare(maxBase);
   prepareTiles();
 }
@@ -60,11 +63,9 @@ template <class T>
 void QuantileCritic<T>::prepareTiles() {
   const int perBase = std::max(1, maxRows_ / std::max(1, maxBase_));
   const int tb = std::min(tileBase(perBase), maxBase_);
-  const size_t tileRows = static_cast<size_t>(tb) * perBase;
-  dG_.resize(std::max(tileRows, static_cast<size_t>(perBase)) * hidden_);
-  dMerged_.resize(dG_.size());
   std::vector<int> rows = {tb * perBase, perBase};
   if (maxBase_ % tb) rows.push_back((maxBase_ % tb) * perBase);
+  if (tileRows_ <= 0) rows.push_back(maxRows_);
   for (int r : rows) {
     tau_.prepare(r);
     mergeLinear_.prepare(r);

@@ -79,8 +79,8 @@ class QuantileCritic : public Critic<T> {
   nn::Linear<T> out_;
 
   // Workspace, sized once. Base rows: sa, xhat, rstd, h, dh. Value rows: cos_ to g_ (kept for
-  // the backward), merged in f32 or (bfloat16 products) as the merge product's bf16 input. One
-  // tile's rows: dG_, dMerged_.
+  // the backward), merged in f32 or (bfloat16 products) as the merge product's bf16 input. The
+  // backward's gradients of one tile, sized for the largest: dG_, dMerged_.
   AlignedVector<T> sa_, baseXhat_, baseRstd_, h_, dh_;
   AlignedVector<T> cos_, tauXhat_, tauRstd_, emb_, merged_, headXhat_, headRstd_, g_;
   AlignedVector<uint16_t> mergedBf16_;
