@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""rosbag workflows on a short cart-pole run (docs/bags_section.md):
+"""rosbag workflows on a short cart-pole run (docs/operations.md, "Bags"):
 
 1. `rosbag record` of /learner/transitions, /actor_0/quantiles and /learner/stats, stopped with
    SIGINT to its process group (as Ctrl-C does): the bag is closed and indexed, and it holds every
@@ -36,7 +36,7 @@ from e2dc_rostest import (Collector, StackTestCase, default_key_file, read_key,
 
 AGENT = "/actor_0"
 RECORD_UPDATES = 6000  # record until the learner has made this many updates
-PLAY_RATE = 5          # rosbag play -r: 5x the recorded pace (see docs/bags_section.md)
+PLAY_RATE = 5          # rosbag play -r: 5x the recorded pace (see docs/operations.md, "Bags")
 EARLIER = 1000         # transitions of the "earlier run" bag ...
 SEQ_SHIFT = 10 ** 6    # ... whose seqs are shifted beyond the live agent's (and signed again)
 KEY_FILE = default_key_file()  # train.launch's default key_file
