@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
 
 #include "gradient_check.h"
@@ -42,17 +43,22 @@ struct CriticFixture {
   }
 };
 
-TEST(QuantileCritic, EndToEndGradientsMatchFiniteDifferences) {
-  CriticFixture f;
+// The backward's parameter and input gradients against finite differences of the loss.
+void expectGradientsMatch(CriticFixture& f, const std::string& what) {
   f.loss();
   f.critic.params().zeroGrad();
   f.critic.backward(f.r.data(), true, f.dSa.data());
   auto loss = [&]() { return f.loss(); };
   EXPECT_GRADIENT_OK(checkGradient(f.critic.params().value(), f.critic.params().grad(),
                                    f.critic.params().size(), loss, 1500, f.rng),
-                     "quantile critic parameters");
+                     what + " parameters");
   EXPECT_GRADIENT_OK(checkGradient(f.sa.data(), f.dSa.data(), f.sa.size(), loss, 500, f.rng),
-                     "quantile critic input");
+                     what + " input");
+}
+
+TEST(QuantileCritic, EndToEndGradientsMatchFiniteDifferences) {
+  CriticFixture f;
+  expectGradientsMatch(f, "quantile critic");
 }
 
 // Tiles of 3 base rows: a full tile and a shorter last one.
@@ -60,15 +66,7 @@ constexpr int kThreeBaseRows = 15;
 
 TEST(QuantileCritic, TiledGradientsMatchFiniteDifferences) {
   CriticFixture f(kThreeBaseRows);
-  f.loss();
-  f.critic.params().zeroGrad();
-  f.critic.backward(f.r.data(), true, f.dSa.data());
-  auto loss = [&]() { return f.loss(); };
-  EXPECT_GRADIENT_OK(checkGradient(f.critic.params().value(), f.critic.params().grad(),
-                                   f.critic.params().size(), loss, 1500, f.rng),
-                     "tiled quantile critic parameters");
-  EXPECT_GRADIENT_OK(checkGradient(f.sa.data(), f.dSa.data(), f.sa.size(), loss, 500, f.rng),
-                     "tiled quantile critic input");
+  expectGradientsMatch(f, "tiled quantile critic");
 }
 
 TEST(QuantileCritic, TiledAndUntiledPassesAgreeToRounding) {
