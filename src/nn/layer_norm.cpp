@@ -8,6 +8,8 @@
 #include <cmath>
 #include <vector>
 
+#include "row_kernels.h"
+
 namespace e2dc {
 namespace nn {
 
@@ -30,14 +32,15 @@ void LayerNorm<T>::init() {
 
 namespace {
 
-template <class T>
-using RowArray = Eigen::Map<Eigen::Array<T, 1, Eigen::Dynamic>, Eigen::Unaligned>;
-template <class T>
-using ConstRowArray = Eigen::Map<const Eigen::Array<T, 1, Eigen::Dynamic>, Eigen::Unaligned>;
+using rows::ConstRow;
+using rows::kGroup;
+using rows::Row;
+using rows::withWidth;
 
 // y = act(v), vectorised by Eigen (its exp is its own, not libm's).
-template <Activation A, class T, class V>
-void applyActivation(const V& v, RowArray<T>& y) {
+template <Activation A, class V, class Y>
+void applyActivation(const V& v, Y& y) {
+  using T = typename Y::Scalar;
   if constexpr (A == Activation::kReLU) {
     y = v.max(T(0));
   } else if constexpr (A == Activation::kSigmoid) {
@@ -47,25 +50,27 @@ void applyActivation(const V& v, RowArray<T>& y) {
   }
 }
 
-template <Activation A, class T>
+template <Activation A, int N, int G, class T>
+E2DC_FLATTEN void forwardGroup(T* x, T* rstd, int r0, int n, const T* g, const T* b, T eps, T* y) {
+  ConstRow<T, N> gamma(g, n), beta(b, n);
+  rows::normaliseGroup<N, G>(x, rstd, r0, n, eps, [&](int r, const Row<T, N>& xr) {
+    Row<T, N> yr(y + static_cast<size_t>(r) * n, n);
+    applyActivation<A>(gamma * xr + beta, yr);
+  });
+}
+
+template <Activation A, int N, class T>
 void forwardRows(T* x, T* rstd, int rows, int n, const T* g, const T* b, T eps, T* y) {
-  ConstRowArray<T> gamma(g, n), beta(b, n);
-#pragma omp parallel for schedule(static) if (rows >= 512)
-  for (int r = 0; r < rows; ++r) {
-    RowArray<T> xr(x + static_cast<size_t>(r) * n, n);
-    RowArray<T> yr(y + static_cast<size_t>(r) * n, n);
-    const T mean = xr.mean();
-    xr -= mean;
-    const T rs = T(1) / std::sqrt(xr.square().mean() + eps);
-    rstd[r] = rs;
-    xr *= rs;
-    applyActivation<A, T>(gamma * xr + beta, yr);
-  }
+  const int groups = rows / kGroup;
+#pragma omp parallel for schedule(static) if (rows >= rows::kParallelRows)
+  for (int q = 0; q < groups; ++q) forwardGroup<A, N, kGroup>(x, rstd, q * kGroup, n, g, b, eps, y);
+  for (int r = groups * kGroup; r < rows; ++r) forwardGroup<A, N, 1>(x, rstd, r, n, g, b, eps, y);
 }
 
 // dz = dL/d(pre-activation) from dy and y = act(z).
-template <Activation A, class T>
-void activationGradRow(const ConstRowArray<T>& y, RowArray<T>& d) {
+template <Activation A, class Y, class D>
+void activationGradRow(const Y& y, D& d) {
+  using T = typename D::Scalar;
   if constexpr (A == Activation::kReLU) {
     d = (y > T(0)).select(d, T(0));
   } else if constexpr (A == Activation::kSigmoid) {
@@ -73,32 +78,49 @@ void activationGradRow(const ConstRowArray<T>& y, RowArray<T>& d) {
   }
 }
 
-template <Activation A, class T>
+// The backward of G rows from r0; dgamma, dbeta summed into dg, db row by row in order.
+template <Activation A, int N, int G, class T>
+E2DC_FLATTEN void backwardGroup(const T* xhat, const T* rstd, const T* y, T* dy, int r0, int n,
+                                const T* g, T* dg, T* db, bool paramGrad) {
+  ConstRow<T, N> gamma(g, n);
+  Row<T, N> dgamma(dg, n), dbeta(db, n);
+  const T invN = T(1) / T(n);
+  T meanD[G], meanDX[G];
+  for (int j = 0; j < G; ++j) {
+    const size_t o = static_cast<size_t>(r0 + j) * n;
+    ConstRow<T, N> xr(xhat + o, n), yr(y + o, n);
+    Row<T, N> dr(dy + o, n);
+    activationGradRow<A>(yr, dr);
+    if (paramGrad) {
+      dgamma += dr * xr;
+      dbeta += dr;
+    }
+    dr *= gamma;  // now d xhat
+    meanD[j] = dr.sum() * invN;
+    meanDX[j] = (dr * xr).sum() * invN;
+  }
+  for (int j = 0; j < G; ++j) {
+    const size_t o = static_cast<size_t>(r0 + j) * n;
+    ConstRow<T, N> xr(xhat + o, n);
+    Row<T, N> dr(dy + o, n);
+    dr = rstd[r0 + j] * (dr - meanD[j] - xr * meanDX[j]);
+  }
+}
+
+template <Activation A, int N, class T>
 void backwardRows(const T* xhat, const T* rstd, const T* y, T* dy, int rows, int n, const T* g,
                   T* partial, int nThreads, bool paramGrad) {
-  ConstRowArray<T> gamma(g, n);
-  const T invN = T(1) / T(n);
+  const int groups = rows / kGroup;
 #pragma omp parallel num_threads(nThreads)
   {
-    const int t = omp_get_thread_num();
-    RowArray<T> dg(partial + static_cast<size_t>(t) * 2 * n, n);
-    RowArray<T> db(partial + static_cast<size_t>(t) * 2 * n + n, n);
+    T* dg = partial + static_cast<size_t>(omp_get_thread_num()) * 2 * n;
 #pragma omp for schedule(static)
-    for (int r = 0; r < rows; ++r) {
-      ConstRowArray<T> xr(xhat + static_cast<size_t>(r) * n, n);
-      ConstRowArray<T> yr(y + static_cast<size_t>(r) * n, n);
-      RowArray<T> dr(dy + static_cast<size_t>(r) * n, n);
-      activationGradRow<A, T>(yr, dr);
-      if (paramGrad) {
-        dg += dr * xr;
-        db += dr;
-      }
-      dr *= gamma;  // now d xhat
-      const T meanD = dr.sum() * invN;
-      const T meanDX = (dr * xr).sum() * invN;
-      dr = rstd[r] * (dr - meanD - xr * meanDX);
-    }
+    for (int q = 0; q < groups; ++q)
+      backwardGroup<A, N, kGroup>(xhat, rstd, y, dy, q * kGroup, n, g, dg, dg + n, paramGrad);
   }
+  // The last rows into the first thread's sums, after its own: a fixed order.
+  for (int r = groups * kGroup; r < rows; ++r)
+    backwardGroup<A, N, 1>(xhat, rstd, y, dy, r, n, g, partial, partial + n, paramGrad);
 }
 
 }  // namespace
@@ -108,14 +130,19 @@ void LayerNorm<T>::forward(T* x, T* rstd, int rows, T* y) const {
   const T* g = ps_->value(gOff_);
   const T* b = ps_->value(bOff_);
   const T eps = static_cast<T>(eps_);
-  switch (act_) {
-    case Activation::kReLU:
-      return forwardRows<Activation::kReLU>(x, rstd, rows, dim_, g, b, eps, y);
-    case Activation::kSigmoid:
-      return forwardRows<Activation::kSigmoid>(x, rstd, rows, dim_, g, b, eps, y);
-    default:
-      return forwardRows<Activation::kNone>(x, rstd, rows, dim_, g, b, eps, y);
-  }
+  const int n = dim_;
+  const Activation act = act_;
+  withWidth(n, [&](auto width) {
+    constexpr int N = decltype(width)::value;
+    switch (act) {
+      case Activation::kReLU:
+        return forwardRows<Activation::kReLU, N>(x, rstd, rows, n, g, b, eps, y);
+      case Activation::kSigmoid:
+        return forwardRows<Activation::kSigmoid, N>(x, rstd, rows, n, g, b, eps, y);
+      default:
+        return forwardRows<Activation::kNone, N>(x, rstd, rows, n, g, b, eps, y);
+    }
+  });
 }
 
 template <class T>
@@ -123,22 +150,27 @@ void LayerNorm<T>::backward(const T* xhat, const T* rstd, const T* y, T* dy, int
                             bool paramGrad) {
   const T* g = ps_->value(gOff_);
   const int n = dim_;
-  const int nThreads = rows >= 512 ? std::min(omp_get_max_threads(), maxThreads_) : 1;
+  const int nThreads =
+      rows >= rows::kParallelRows ? std::min(omp_get_max_threads(), maxThreads_) : 1;
   // Per-thread partial sums of dgamma/dbeta, combined in a fixed order: same bits for a given
   // thread count, whatever the scheduling.
   T* partial = partial_.data();
   std::fill(partial, partial + static_cast<size_t>(nThreads) * 2 * n, T(0));
-  switch (act_) {
-    case Activation::kReLU:
-      backwardRows<Activation::kReLU>(xhat, rstd, y, dy, rows, n, g, partial, nThreads, paramGrad);
-      break;
-    case Activation::kSigmoid:
-      backwardRows<Activation::kSigmoid>(xhat, rstd, y, dy, rows, n, g, partial, nThreads,
-                                         paramGrad);
-      break;
-    default:
-      backwardRows<Activation::kNone>(xhat, rstd, y, dy, rows, n, g, partial, nThreads, paramGrad);
-  }
+  const Activation act = act_;
+  withWidth(n, [&](auto width) {
+    constexpr int N = decltype(width)::value;
+    switch (act) {
+      case Activation::kReLU:
+        return backwardRows<Activation::kReLU, N>(xhat, rstd, y, dy, rows, n, g, partial, nThreads,
+                                                  paramGrad);
+      case Activation::kSigmoid:
+        return backwardRows<Activation::kSigmoid, N>(xhat, rstd, y, dy, rows, n, g, partial,
+                                                     nThreads, paramGrad);
+      default:
+        return backwardRows<Activation::kNone, N>(xhat, rstd, y, dy, rows, n, g, partial, nThreads,
+                                                  paramGrad);
+    }
+  });
   if (paramGrad) {
     T* dgOut = ps_->grad(gOff_);
     T* dbOut = ps_->grad(bOff_);

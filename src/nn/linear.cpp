@@ -249,7 +249,35 @@ void Linear<T>::backwardFromBf16(const uint16_t* xb, const T* dy, int rows, T* d
 }
 
 template <class T>
+void Linear<T>::backwardFromBf16Grad(const uint16_t* xb, const uint16_t* dyb, int rows, T* dx,
+                                     bool paramGrad, bool convertWeights) {
+  if constexpr (std::is_same_v<T, float>) {
+    LinearKernels& k = *kernels_;
+    const auto& s = kernelSet(k, rows, in_, out_, Precision::kBfloat16);
+    if (paramGrad) s.weightGrad.run(dyb, xb, nullptr, ps_->grad(wOff_), k.scratch.data());
+    if (dx) {
+      if (convertWeights) toBfloat16(weight(), static_cast<size_t>(in_) * out_, k.wb.data());
+      s.inputGrad.run(dyb, k.wb.data(), nullptr, dx, k.scratch.data());
+    }
+  } else {
+    (void)xb, (void)dyb, (void)rows, (void)dx, (void)paramGrad, (void)convertWeights;
+    throw std::logic_error("Linear::backwardFromBf16Grad: no bfloat16 products in double");
+  }
+}
+
+template <class T>
 void Linear<T>::backward(const T* x, const T* dy, int rows, T* dx, bool paramGrad) {
+  backwardImpl(x, dy, rows, dx, paramGrad, true);
+}
+
+template <class T>
+void Linear<T>::backwardNoBias(const T* x, const T* dy, int rows, T* dx, bool paramGrad) {
+  backwardImpl(x, dy, rows, dx, paramGrad, false);
+}
+
+template <class T>
+void Linear<T>::backwardImpl(const T* x, const T* dy, int rows, T* dx, bool paramGrad,
+                             bool biasGrad) {
   ConstMatMap<T> dY(dy, rows, out_);
   ConstMatMap<T> W(weight(), out_, in_);
   const double work = static_cast<double>(rows) * in_ * out_;
@@ -277,7 +305,7 @@ void Linear<T>::backward(const T* x, const T* dy, int rows, T* dx, bool paramGra
       done = true;
     }
   }
-  if (paramGrad) {
+  if (paramGrad && (biasGrad || !done)) {
     ProductTimer timer(!done);  // with oneDNN's product done, what is left is db
     // Split over the output units: each thread owns whole rows of dW and entries of db.
     ConstMatMap<T> X(x, rows, in_);
@@ -287,6 +315,7 @@ void Linear<T>::backward(const T* x, const T* dy, int rows, T* dx, bool paramGra
       const int n = o1 - o0;
       if (!done) dW.middleRows(o0, n).noalias() += dY.middleCols(o0, n).transpose() * X;
       // Row by row: contiguous, vectorised adds (a column-wise sum would stride across rows).
+      if (!biasGrad) return;
       auto dbSeg = db.segment(o0, n);
       for (int r = 0; r < rows; ++r) dbSeg += dY.row(r).segment(o0, n);
     });

@@ -20,7 +20,8 @@ QuantileCritic<T>::QuantileCritic(int obsDim, int actDim, int hidden, int embedD
       tau_(&params_, "tau", embedDim, hidden),
       mergeLinear_(&params_, "merge.linear", hidden, hidden),
       mergeNorm_(&params_, "merge.norm", hidden, nn::Activation::kReLU),
-      out_(&params_, "out", hidden, 1) {
+      out_(&params_, "out", hidden, 1),
+      head_(&mergeNorm_, &out_) {
   params_.finalize();
   const size_t B = maxBase, R = maxRows, H = hidden;
   sa_.resize(B * inputDim_);
@@ -33,10 +34,9 @@ QuantileCritic<T>::QuantileCritic(int obsDim, int actDim, int hidden, int embedD
   tauRstd_.resize(R);
   emb_.resize(R * H);
   merged_.resize(R * H);
-  if constexpr (std::is_same_v<T, float>) mergedBf16_.resize(R * H);
+  if constexpr (std::is_same_v<T, float>) mergedBf16_.resize(R * H), dGBf16_.resize(R * H);
   headXhat_.resize(R * H);
   headRstd_.resize(R);
-  g_.resize(R * H);
   // A tile can hold every row (one pass, or one base row with all maxRows fractions).
   dG_.resize(R * H);
   dMerged_.resize(R * H);
@@ -189,8 +189,7 @@ void QuantileCritic<T>::headTile(int r0, int n, int s0, T* out) {
   } else {
     mergeLinear_.forward(merged, n, headXhat_.data() + off);
   }
-  mergeNorm_.forward(headXhat_.data() + off, headRstd_.data() + s0, n, g_.data() + off);
-  out_.forward(g_.data() + off, n, out + r0);
+  head_.forward(headXhat_.data() + off, headRstd_.data() + s0, n, out + r0);
 }
 
 template <class T>
@@ -199,13 +198,18 @@ void QuantileCritic<T>::backwardTile(int r0, int n, const T* dOut, bool paramGra
   const size_t off = static_cast<size_t>(r0) * H;
   T* dG = dG_.data();
   T* dm = dMerged_.data();
-  out_.backward(g_.data() + off, dOut + r0, n, dG, paramGrad);
-  mergeNorm_.backward(headXhat_.data() + off, headRstd_.data() + r0, g_.data() + off, dG, n,
-                      paramGrad);
+  // The head's pass writes the merge product's output gradient (in bf16 straight into that
+  // product's operand) and sums the product's bias gradient.
+  T* mergeBias = paramGrad ? mergeLinear_.biasGrad() : nullptr;
+  const T* xhat = headXhat_.data() + off;
+  const T* rstd = headRstd_.data() + r0;
   if (mergeInBf16_) {
-    mergeLinear_.backwardFromBf16(mergedBf16_.data() + off, dG, n, dm, paramGrad, r0 == 0);
+    uint16_t* dGb = dGBf16_.data();
+    head_.backward(xhat, rstd, dOut + r0, n, paramGrad, nullptr, dGb, mergeBias);
+    mergeLinear_.backwardFromBf16Grad(mergedBf16_.data() + off, dGb, n, dm, paramGrad, r0 == 0);
   } else {
-    mergeLinear_.backward(merged_.data() + off, dG, n, dm, paramGrad);
+    head_.backward(xhat, rstd, dOut + r0, n, paramGrad, dG, nullptr, mergeBias);
+    mergeLinear_.backwardNoBias(merged_.data() + off, dG, n, dm, paramGrad);
   }
   // Split the merge's gradient: dh sums over each row's fractions, de = dm * h.
   const bool shared = sharedEmbedding_;

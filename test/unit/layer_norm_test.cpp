@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "e2dc/nn/activations.h"
@@ -32,12 +34,14 @@ TEST(LayerNorm, NormalisesEachRow) {
   EXPECT_NEAR(rstd[1], s1, 1e-12);
 }
 
-class LayerNormGradient : public ::testing::TestWithParam<Activation> {};
+// Width 6 runs the kernels for any width; 64 and 256 those of a compile-time width. Eleven rows
+// fill a row group and leave a tail.
+class LayerNormGradient : public ::testing::TestWithParam<std::tuple<int, Activation>> {};
 
 TEST_P(LayerNormGradient, MatchesFiniteDifferences) {
-  const int dim = 6, rows = 5;
+  const int dim = std::get<0>(GetParam()), rows = 11;
   ParamSet<double> ps;
-  LayerNorm<double> ln(&ps, "ln", dim, GetParam());
+  LayerNorm<double> ln(&ps, "ln", dim, std::get<1>(GetParam()));
   ps.finalize();
   Rng rng(5);
   // Non-trivial gamma and beta so their gradients and the activation's kink both matter.
@@ -56,15 +60,61 @@ TEST_P(LayerNormGradient, MatchesFiniteDifferences) {
   std::vector<double> d = r;
   ps.zeroGrad();
   ln.backward(work.data(), rstd.data(), y.data(), d.data(), rows, true);
-  EXPECT_GRADIENT_OK(checkGradient(ps.value(), ps.grad(), ps.size(), loss, 1000, rng),
+  // A wide row's input gradients are small (about 1/sqrt(width)), near the roundoff of the loss's
+  // differences at the default step; at h = 1e-4 the central difference's truncation error is
+  // still far below the tolerance.
+  const double h = dim > 16 ? 1e-4 : 1e-6;
+  EXPECT_GRADIENT_OK(checkGradient(ps.value(), ps.grad(), ps.size(), loss, 400, rng, h),
                      "LayerNorm parameters");
-  EXPECT_GRADIENT_OK(checkGradient(x.data(), d.data(), x.size(), loss, 1000, rng),
+  EXPECT_GRADIENT_OK(checkGradient(x.data(), d.data(), x.size(), loss, 400, rng, h),
                      "LayerNorm input");
 }
 
-INSTANTIATE_TEST_SUITE_P(Activations, LayerNormGradient,
-                         ::testing::Values(Activation::kNone, Activation::kReLU,
-                                           Activation::kSigmoid));
+INSTANTIATE_TEST_SUITE_P(WidthsAndActivations, LayerNormGradient,
+                         ::testing::Combine(::testing::Values(6, 64, 256),
+                                            ::testing::Values(Activation::kNone, Activation::kReLU,
+                                                              Activation::kSigmoid)));
+
+// Rows run in groups; each must get the bits it gets alone (one row per call), in forward and
+// backward. The parameter gradients sum the same terms in the same order, but the compiler may
+// fuse a row's multiply into the running sum (FMA), which a sum that starts from zero lacks: those
+// agree to rounding.
+TEST(LayerNorm, GroupedRowsMatchRowsAlone) {
+  const int dim = 64, rows = 19;
+  for (Activation act : {Activation::kReLU, Activation::kSigmoid}) {
+    ParamSet<float> ps;
+    LayerNorm<float> ln(&ps, "ln", dim, act);
+    ps.finalize();
+    Rng rng(3);
+    std::vector<float> p(ps.size());
+    for (auto& v : p) v = static_cast<float>(rng.uniform(-1.5, 1.5));
+    std::copy(p.begin(), p.end(), ps.value());
+    std::vector<float> x(rows * dim), r(rows * dim);
+    for (auto& v : x) v = static_cast<float>(rng.uniform(-2, 2));
+    for (auto& v : r) v = static_cast<float>(rng.uniform(-1, 1));
+
+    std::vector<float> xa = x, ra = r, rstdA(rows), yA(rows * dim);
+    ps.zeroGrad();
+    ln.forward(xa.data(), rstdA.data(), rows, yA.data());
+    ln.backward(xa.data(), rstdA.data(), yA.data(), ra.data(), rows, true);
+    const std::vector<float> gradA(ps.grad(), ps.grad() + ps.size());
+
+    std::vector<float> xb = x, rb = r, rstdB(rows), yB(rows * dim);
+    ps.zeroGrad();
+    for (int i = 0; i < rows; ++i) {
+      const size_t o = static_cast<size_t>(i) * dim;
+      ln.forward(xb.data() + o, rstdB.data() + i, 1, yB.data() + o);
+      ln.backward(xb.data() + o, rstdB.data() + i, yB.data() + o, rb.data() + o, 1, true);
+    }
+    const std::vector<float> gradB(ps.grad(), ps.grad() + ps.size());
+    EXPECT_EQ(yA, yB);
+    EXPECT_EQ(rstdA, rstdB);
+    EXPECT_EQ(xa, xb);
+    EXPECT_EQ(ra, rb);
+    for (size_t i = 0; i < gradA.size(); ++i)
+      EXPECT_NEAR(gradA[i], gradB[i], 1e-5f * (1 + std::fabs(gradA[i]))) << "parameter " << i;
+  }
+}
 
 class ActivationGradient : public ::testing::TestWithParam<Activation> {};
 

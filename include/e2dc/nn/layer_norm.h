@@ -20,6 +20,12 @@ class LayerNorm {
             double eps = 1e-5);
 
   int dim() const { return dim_; }
+  Activation activation() const { return act_; }
+  double eps() const { return eps_; }
+  const T* gamma() const { return ps_->value(gOff_); }
+  const T* beta() const { return ps_->value(bOff_); }
+  T* gammaGrad() { return ps_->grad(gOff_); }
+  T* betaGrad() { return ps_->grad(bOff_); }
   // gamma = 1, beta = 0.
   void init();
 

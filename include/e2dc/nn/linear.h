@@ -32,6 +32,8 @@ class Linear {
   const T* bias() const { return ps_->value(bOff_); }
   T* weight() { return ps_->value(wOff_); }
   T* bias() { return ps_->value(bOff_); }
+  T* weightGrad() { return ps_->grad(wOff_); }
+  T* biasGrad() { return ps_->grad(bOff_); }
 
   // W ~ U(-wBound, wBound), b ~ U(-bBound, bBound).
   void initUniform(Rng& rng, double wBound, double bBound);
@@ -61,15 +63,24 @@ class Linear {
   void forwardFromBf16(const uint16_t* xb, int rows, T* y, bool convertWeights);
   void backwardFromBf16(const uint16_t* xb, const T* dy, int rows, T* dx, bool paramGrad,
                         bool convertWeights);
+  // backwardFromBf16() given dy's bf16 copy dyb (rows x out) instead of dy, for a caller that
+  // makes that copy and sums the bias gradient into biasGrad() on its own pass over dy: only the
+  // products run here.
+  void backwardFromBf16Grad(const uint16_t* xb, const uint16_t* dyb, int rows, T* dx,
+                            bool paramGrad, bool convertWeights);
   // Given dy (rows x out), with x the input of the last forward(), unchanged since: accumulates
   // dW += dy^T x and db += colsum(dy) when paramGrad, and writes dx (rows x in) = dy W when dx is
   // not null.
   void backward(const T* x, const T* dy, int rows, T* dx, bool paramGrad);
+  // backward() without db, for a caller that sums colsum(dy) into biasGrad() on its own pass.
+  void backwardNoBias(const T* x, const T* dy, int rows, T* dx, bool paramGrad);
 
  private:
   ParamSet<T>* ps_ = nullptr;
   int in_ = 0, out_ = 0;
   size_t wOff_ = 0, bOff_ = 0;
+  void backwardImpl(const T* x, const T* dy, int rows, T* dx, bool paramGrad, bool biasGrad);
+
   std::unique_ptr<LinearKernels> kernels_;  // float only
 };
 

@@ -14,6 +14,7 @@
 
 #include "e2dc/nn/layer_norm.h"
 #include "e2dc/nn/linear.h"
+#include "e2dc/nn/norm_head.h"
 #include "e2dc/nn/tau_embedding.h"
 #include "e2dc/rl/critic.h"
 #include "e2dc/util/aligned_vector.h"
@@ -31,6 +32,9 @@ class QuantileCritic : public Critic<T> {
   static constexpr int kDefaultTileRows = 0;
 
   QuantileCritic(int obsDim, int actDim, int hidden, int embedDim, int maxBase, int maxRows);
+  // The head holds pointers to this critic's layers.
+  QuantileCritic(const QuantileCritic&) = delete;
+  QuantileCritic& operator=(const QuantileCritic&) = delete;
 
   nn::ParamSet<T>& params() override { return params_; }
   const nn::ParamSet<T>& params() const override { return params_; }
@@ -77,13 +81,15 @@ class QuantileCritic : public Critic<T> {
   nn::Linear<T> mergeLinear_;
   nn::LayerNorm<T> mergeNorm_;
   nn::Linear<T> out_;
+  nn::NormHead<T> head_;  // mergeNorm_ and out_ in one pass
 
-  // Workspace, sized once. Base rows: sa, xhat, rstd, h, dh. Value rows: cos_ to g_ (kept for
-  // the backward), merged in f32 or (bfloat16 products) as the merge product's bf16 input. The
-  // backward's gradients of one tile, sized for the largest: dG_, dMerged_.
+  // Workspace, sized once. Base rows: sa, xhat, rstd, h, dh. Value rows: cos_ to headRstd_ (kept
+  // for the backward), merged in f32 or (bfloat16 products) as the merge product's bf16 input.
+  // The backward's gradients of one tile, sized for the largest: dG_ (in bf16, dGBf16_) into the
+  // merge product, dMerged_ out of it.
   AlignedVector<T> sa_, baseXhat_, baseRstd_, h_, dh_;
-  AlignedVector<T> cos_, tauXhat_, tauRstd_, emb_, merged_, headXhat_, headRstd_, g_;
-  AlignedVector<uint16_t> mergedBf16_;
+  AlignedVector<T> cos_, tauXhat_, tauRstd_, emb_, merged_, headXhat_, headRstd_;
+  AlignedVector<uint16_t> mergedBf16_, dGBf16_;
   AlignedVector<T> dG_, dMerged_;
   int nBase_ = 0, nFrac_ = 0;
   const T* embUsed_ = nullptr;  // the embedding of the last forward: emb_ or a shared one
