@@ -23,7 +23,7 @@ using rows::withWidth;
 // Per-thread sums: dgamma, dbeta, dW of the output layer and colsum(dx), H each, then the output
 // bias; the stride keeps every thread's block on its own cache lines.
 size_t partialStride(int n) {
-  return (static_cast<size_t>(4) * n + 1 + 15) / 16 * 16;
+  return rows::perThreadStride(static_cast<size_t>(4 * n + 1));
 }
 
 template <int N, int G, class T>

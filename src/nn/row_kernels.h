@@ -48,6 +48,12 @@ void withWidth(int n, F&& f) {
 // grouping changes no bits.
 constexpr int kGroup = 8;
 
+// Floats per thread for n floats of per-thread sums, rounded up so that each thread's block has
+// cache lines of its own.
+inline size_t perThreadStride(size_t n) {
+  return (n + 15) / 16 * 16;
+}
+
 // Row counts from which a kernel splits its groups across threads.
 constexpr int kParallelRows = 512;
 

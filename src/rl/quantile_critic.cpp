@@ -21,7 +21,8 @@ QuantileCritic<T>::QuantileCritic(int obsDim, int actDim, int hidden, int embedD
       mergeLinear_(&params_, "merge.linear", hidden, hidden),
       mergeNorm_(&params_, "merge.norm", hidden, nn::Activation::kReLU),
       out_(&params_, "out", hidden, 1),
-      head_(&mergeNorm_, &out_) {
+      head_(&mergeNorm_, &out_),
+      merge_(&tau_.norm()) {
   params_.finalize();
   const size_t B = maxBase, R = maxRows, H = hidden;
   sa_.resize(B * inputDim_);
@@ -124,7 +125,7 @@ void QuantileCritic<T>::pass(const T* sa, const T* tauHat, int nBase, int nFrac,
   // Without a backward to come, every tile reuses the first tile's rows: they stay in cache.
   forEachTile([&](int r0, int n) {
     const int s0 = keep ? r0 : 0;
-    embedTile(tauHat, r0, n, s0);
+    embedTile(tauHat, r0, n, s0, keep);
     headTile(r0, n, s0, out);
   });
 }
@@ -148,33 +149,41 @@ void QuantileCritic<T>::forwardWithEmbedding(const T* sa, const T* emb, int nBas
   embUsed_ = emb;
   kept_ = true;
   baseForward(sa, nBase);
-  forEachTile([&](int r0, int n) { headTile(r0, n, r0, out); });
+  forEachTile([&](int r0, int n) {
+    mergeShared(r0, n, r0);
+    headTile(r0, n, r0, out);
+  });
 }
 
 template <class T>
-void QuantileCritic<T>::embedTile(const T* tauHat, int r0, int n, int s0) {
+void QuantileCritic<T>::embedTile(const T* tauHat, int r0, int n, int s0, bool keep) {
   const size_t s = s0, H = hidden_;
-  typename nn::TauEmbedding<T>::Buffers tb{cos_.data() + s * embedDim_, tauXhat_.data() + s * H,
-                                           tauRstd_.data() + s, emb_.data() + s * H};
-  tau_.forward(tauHat + r0, n, tb);
+  T* cos = cos_.data() + s * embedDim_;
+  T* x = tauXhat_.data() + s * H;
+  nn::TauEmbedding<T>::cosineFeatures(tauHat + r0, n, embedDim_, cos);
+  tau_.linear().forward(cos, n, x);
+  // In bfloat16 the merge goes straight into the product's bf16 input; without a backward to
+  // come, the embedding itself is not stored.
+  mergeInBf16_ = mergeLinear_.bf16Input(n) != nullptr;
+  merge_.forward(x, tauRstd_.data() + s, n, r0, nFrac_, h_.data(),
+                 keep ? emb_.data() + s * H : nullptr,
+                 mergeInBf16_ ? nullptr : merged_.data() + s * H,
+                 mergeInBf16_ ? mergedBf16_.data() + s * H : nullptr);
 }
 
 template <class T>
-void QuantileCritic<T>::headTile(int r0, int n, int s0, T* out) {
+void QuantileCritic<T>::mergeShared(int r0, int n, int s0) {
   const int H = hidden_, nFrac = nFrac_;
-  const bool shared = sharedEmbedding_;
   const T* emb = embUsed_;
   const T* h = h_.data();
   const size_t off = static_cast<size_t>(s0) * H;
-  // In bfloat16 the merge goes straight into the product's bf16 input: one pass fewer.
   mergeInBf16_ = mergeLinear_.bf16Input(n) != nullptr;
   uint16_t* mergedBf16 = mergeInBf16_ ? mergedBf16_.data() + off : nullptr;
   T* merged = merged_.data() + off;
 #pragma omp parallel for schedule(static) if (n >= 512)
   for (int i = 0; i < n; ++i) {
     const int r = r0 + i;  // the row of the pass; i, its row in this tile's storage
-    const T* e =
-        shared ? emb + static_cast<size_t>(r % nFrac) * H : emb + (static_cast<size_t>(s0) + i) * H;
+    const T* e = emb + static_cast<size_t>(r % nFrac) * H;
     const T* hb = h + static_cast<size_t>(r / nFrac) * H;
     if (mergedBf16) {
       uint16_t* m = mergedBf16 + static_cast<size_t>(i) * H;
@@ -184,17 +193,22 @@ void QuantileCritic<T>::headTile(int r0, int n, int s0, T* out) {
       for (int k = 0; k < H; ++k) m[k] = e[k] * hb[k];
     }
   }
-  if (mergedBf16) {
-    mergeLinear_.forwardFromBf16(mergedBf16, n, headXhat_.data() + off, r0 == 0);
+}
+
+template <class T>
+void QuantileCritic<T>::headTile(int r0, int n, int s0, T* out) {
+  const size_t off = static_cast<size_t>(s0) * hidden_;
+  if (mergeInBf16_) {
+    mergeLinear_.forwardFromBf16(mergedBf16_.data() + off, n, headXhat_.data() + off, r0 == 0);
   } else {
-    mergeLinear_.forward(merged, n, headXhat_.data() + off);
+    mergeLinear_.forward(merged_.data() + off, n, headXhat_.data() + off);
   }
   head_.forward(headXhat_.data() + off, headRstd_.data() + s0, n, out + r0);
 }
 
 template <class T>
 void QuantileCritic<T>::backwardTile(int r0, int n, const T* dOut, bool paramGrad) {
-  const int H = hidden_, nFrac = nFrac_;
+  const int H = hidden_;
   const size_t off = static_cast<size_t>(r0) * H;
   T* dG = dG_.data();
   T* dm = dMerged_.data();
@@ -211,33 +225,15 @@ void QuantileCritic<T>::backwardTile(int r0, int n, const T* dOut, bool paramGra
     head_.backward(xhat, rstd, dOut + r0, n, paramGrad, dG, nullptr, mergeBias);
     mergeLinear_.backwardNoBias(merged_.data() + off, dG, n, dm, paramGrad);
   }
-  // Split the merge's gradient: dh sums over each row's fractions, de = dm * h.
-  const bool shared = sharedEmbedding_;
-  const T* emb = embUsed_;
-  const T* h = h_.data();
-  T* dh = dh_.data();
-  const int b0 = r0 / nFrac, nb = n / nFrac;
-#pragma omp parallel for schedule(static) if (nb >= 16)
-  for (int b = b0; b < b0 + nb; ++b) {
-    T* dhb = dh + static_cast<size_t>(b) * H;
-    const T* hb = h + static_cast<size_t>(b) * H;
-    std::fill(dhb, dhb + H, T(0));
-    for (int f = 0; f < nFrac; ++f) {
-      const size_t r = static_cast<size_t>(b) * nFrac + f;
-      T* d = dm + (r - r0) * H;
-      const T* e = emb + (shared ? static_cast<size_t>(f) : r) * H;
-      for (int i = 0; i < H; ++i) {
-        dhb[i] += d[i] * e[i];
-        d[i] *= hb[i];
-      }
-    }
-  }
-  if (paramGrad) {
-    typename nn::TauEmbedding<T>::Buffers tb{cos_.data() + static_cast<size_t>(r0) * embedDim_,
-                                             tauXhat_.data() + off, tauRstd_.data() + r0,
-                                             emb_.data() + off};
-    tau_.backward(tb, dm, n);
-  }
+  // dh sums dm * e over each base row's fractions; with parameter gradients, dm goes on through
+  // the embedding's sigmoid and norm, and its bias gradient is summed on the way.
+  const T* emb = sharedEmbedding_ ? embUsed_ : emb_.data() + off;
+  merge_.backward(tauXhat_.data() + off, tauRstd_.data() + r0, emb, sharedEmbedding_, dm, n, r0,
+                  nFrac_, h_.data(), dh_.data(), paramGrad,
+                  paramGrad ? tau_.linear().biasGrad() : nullptr);
+  if (paramGrad)
+    tau_.linear().backwardNoBias(cos_.data() + static_cast<size_t>(r0) * embedDim_, dm, n, nullptr,
+                                 true);
 }
 
 template <class T>

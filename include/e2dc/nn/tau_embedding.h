@@ -37,6 +37,9 @@ class TauEmbedding {
   void backward(const Buffers& b, T* dOut, int rows);
 
   const Linear<T>& linear() const { return linear_; }
+  // The layers, for a caller that runs the norm fused with what follows (nn::EmbeddingMerge).
+  Linear<T>& linear() { return linear_; }
+  LayerNorm<T>& norm() { return norm_; }
 
  private:
   int embed_ = 0;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "e2dc/nn/embedding_merge.h"
 #include "e2dc/nn/layer_norm.h"
 #include "e2dc/nn/linear.h"
 #include "e2dc/nn/norm_head.h"
@@ -66,7 +67,11 @@ class QuantileCritic : public Critic<T> {
   void baseForward(const T* sa, int nBase);
   // The per-fraction layers over rows [r0, r0 + n) of the pass (whole base rows), their
   // activations stored from row s0 of the workspace.
-  void embedTile(const T* tauHat, int r0, int n, int s0);
+  // The embedding and its merge with h (keep: store the embedding for the backward).
+  void embedTile(const T* tauHat, int r0, int n, int s0, bool keep);
+  // The merge with a shared precomputed embedding (forwardWithEmbedding).
+  void mergeShared(int r0, int n, int s0);
+  // The merge product and the head.
   void headTile(int r0, int n, int s0, T* out);
   void backwardTile(int r0, int n, const T* dOut, bool paramGrad);
   template <class F>
@@ -81,7 +86,8 @@ class QuantileCritic : public Critic<T> {
   nn::Linear<T> mergeLinear_;
   nn::LayerNorm<T> mergeNorm_;
   nn::Linear<T> out_;
-  nn::NormHead<T> head_;  // mergeNorm_ and out_ in one pass
+  nn::NormHead<T> head_;         // mergeNorm_ and out_ in one pass
+  nn::EmbeddingMerge<T> merge_;  // tau_'s norm and the merge with h in one pass
 
   // Workspace, sized once. Base rows: sa, xhat, rstd, h, dh. Value rows: cos_ to headRstd_ (kept
   // for the backward), merged in f32 or (bfloat16 products) as the merge product's bf16 input.
