@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace e2dc {
 namespace nn {
@@ -19,13 +20,30 @@ void TauEmbedding<T>::init(Rng& rng) {
   norm_.init();
 }
 
+namespace {
+
+// cos(pi t) for t in [0, 1], as -sin(pi (t - 1/2)) by its Taylor series to the 15th power (the
+// first term left out is below 1e-9).
+inline float cosPiUnit(float t) {
+  const float u = 3.14159265358979323846f * (t - 0.5f), u2 = u * u;
+  float p = -1.0f / 1307674368000.0f;
+  p = p * u2 + 1.0f / 6227020800.0f;
+  p = p * u2 - 1.0f / 39916800.0f;
+  p = p * u2 + 1.0f / 362880.0f;
+  p = p * u2 - 1.0f / 5040.0f;
+  p = p * u2 + 1.0f / 120.0f;
+  p = p * u2 - 1.0f / 6.0f;
+  p = p * u2 + 1.0f;
+  return -p * u;
+}
+
+// cos(pi i t), i = 1..E, in double by the recurrence cos((i+1)x) = 2 cos(x) cos(ix) - cos((i-1)x):
+// one libm call per row, and the recurrence's error (~E^2 * 1e-16) stays far below float
+// resolution. Rows advance kBlock side by side (the compiler vectorises across them); every row
+// gets the same operations as alone.
 template <class T>
-void TauEmbedding<T>::cosineFeatures(const T* tau, int rows, int embedDim, T* cosines) {
+void recurrenceRows(const T* tau, int rows, int embedDim, T* cosines) {
   const double pi = 3.14159265358979323846;
-  // cos((i+1)x) = 2 cos(x) cos(ix) - cos((i-1)x), in double: one libm call per row instead of
-  // E, and the recurrence's error (~E * 1e-16) stays far below float resolution. Each row's
-  // recurrence is a chain of dependent steps, so kBlock rows advance side by side (the compiler
-  // vectorises across them); every row gets the same operations as alone.
   constexpr int kBlock = 16;
   const int blocks = (rows + kBlock - 1) / kBlock;
 #pragma omp parallel for schedule(static) if (rows >= 1024)
@@ -46,6 +64,42 @@ void TauEmbedding<T>::cosineFeatures(const T* tau, int rows, int embedDim, T* co
         cur[l] = next;
       }
     }
+  }
+}
+
+// The float features: each entry on its own, vectorised along the row. i * |t| is split exactly
+// into p + e (FMA), p reduced mod 2 exactly, and cos(pi t) = cos(pi (2 - t)) folds the rest into
+// [0, 1]: within 3e-7 of the exact cosine, the float rounding of the sum being the one error of
+// note (a float product i * pi * t, as PyTorch forms it, is off by up to 1e-5 at i = 64).
+// Fractions outside [-1, 1] (or NaN) take the double recurrence.
+void directRows(const float* tau, int rows, int embedDim, float* cosines) {
+#pragma omp parallel for schedule(static) if (rows >= 1024)
+  for (int r = 0; r < rows; ++r) {
+    float* c = cosines + static_cast<size_t>(r) * embedDim;
+    const float t0 = std::fabs(tau[r]);
+    if (!(t0 <= 1.0f)) {
+      recurrenceRows(tau + r, 1, embedDim, c);
+      continue;
+    }
+    for (int i = 0; i < embedDim; ++i) {
+      const float k = static_cast<float>(i + 1);
+      const float p = k * t0;
+      const float e = std::fma(k, t0, -p);
+      float t = p - 2.0f * static_cast<float>(static_cast<int>(0.5f * p)) + e;
+      t = std::min(t, 2.0f - t);
+      c[i] = cosPiUnit(t);
+    }
+  }
+}
+
+}  // namespace
+
+template <class T>
+void TauEmbedding<T>::cosineFeatures(const T* tau, int rows, int embedDim, T* cosines) {
+  if constexpr (std::is_same_v<T, float>) {
+    directRows(tau, rows, embedDim, cosines);
+  } else {
+    recurrenceRows(tau, rows, embedDim, cosines);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -22,6 +23,29 @@ TEST(TauEmbedding, CosineFeaturesStartAtOne) {
   EXPECT_NEAR(c[0], std::cos(pi * 1 * 0.25), 1e-15);
   EXPECT_NEAR(c[1], std::cos(pi * 2 * 0.25), 1e-15);
   EXPECT_NEAR(c[2], std::cos(pi * 3 * 0.25), 1e-15);
+}
+
+// The float features, computed entry by entry, against the exact cosine: fractions across [0, 1]
+// with its ends and neighbours, and outside it (negative, above 1, which take another path).
+TEST(TauEmbedding, FloatCosineFeaturesAreWithinRounding) {
+  const int E = 64;
+  std::vector<float> tau = {0.0f,  1.0f,     0.5f,  1e-7f, 0.999999f,
+                            0.25f, 1.0f / 3, -0.3f, 1.7f,  -1.0f};
+  Rng rng(4);
+  for (int i = 0; i < 2000; ++i) tau.push_back(static_cast<float>(rng.uniform()));
+  const int rows = static_cast<int>(tau.size());
+  std::vector<float> c(static_cast<size_t>(rows) * E);
+  TauEmbedding<float>::cosineFeatures(tau.data(), rows, E, c.data());
+  const double pi = 3.14159265358979323846;
+  double worst = 0;
+  for (int r = 0; r < rows; ++r)
+    for (int i = 0; i < E; ++i) {
+      const double exact = std::cos(pi * (i + 1) * static_cast<double>(tau[r]));
+      worst = std::max(worst, std::fabs(c[static_cast<size_t>(r) * E + i] - exact));
+    }
+  EXPECT_LT(worst, 3e-7);
+  EXPECT_EQ(c[0], 1.0f) << "cos(0)";
+  EXPECT_EQ(c[static_cast<size_t>(1) * E], -1.0f) << "cos(pi)";
 }
 
 TEST(TauEmbedding, ParameterGradientsMatchFiniteDifferences) {

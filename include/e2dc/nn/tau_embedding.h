@@ -30,6 +30,7 @@ class TauEmbedding {
   // Linear::prepare() for blocks of `rows` fractions.
   void prepare(int rows) { linear_.prepare(rows); }
 
+  // cos(pi i tau), i = 1..embedDim, per row: in double to about 1e-15, in float within 3e-7.
   static void cosineFeatures(const T* tau, int rows, int embedDim, T* cosines);
   void forward(const T* tau, int rows, const Buffers& b) const;
   // dOut (rows x H) is consumed (overwritten). Accumulates parameter gradients only: the fractions
