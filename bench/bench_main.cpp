@@ -127,6 +127,16 @@ int main(int argc, char** argv) {
                   precisions[p], line.c_str());
   }
   for (int p = 0; p < 2; ++p) {
+    const auto* off = reporter.find("BM_LearnerUpdatePipelines/0/" + std::to_string(p) + "/");
+    const auto* on = reporter.find("BM_LearnerUpdatePipelines/1/" + std::to_string(p) + "/");
+    if (!off || !on) continue;
+    const double a = counter(off, "updates_per_s"), b = counter(on, "updates_per_s");
+    std::printf(
+        "update halfcheetah 2 thread(s) %-8s: twins one after the other %5.2f updates/s, side by "
+        "side %5.2f updates/s, %.2fx\n",
+        precisions[p], a, b, a > 0 ? b / a : 0.0);
+  }
+  for (int p = 0; p < 2; ++p) {
     const auto* u = reporter.find("BM_LearnerUpdateStudy/" + std::to_string(p));
     if (!u) continue;
     // Against the 1-thread f32 GEMM in both precisions: the study's small products gain little

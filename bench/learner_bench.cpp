@@ -68,10 +68,13 @@ namespace {
 // Runs updates of a learner with config c on a replay of random transitions while the state
 // lasts, and reports updates/s, the FLOP rate and where one update's time goes (counters
 // "<stage>_ms" and "<stage>_products_ms" per UpdateStage, "products_ms" and "other_ms").
-// tileRows >= 0 sets the critics' row tiles (Learner::setCriticTileRows).
-void runUpdates(benchmark::State& state, const LearnerConfig& c, int tileRows = -1) {
+// tileRows >= 0 sets the critics' row tiles (Learner::setCriticTileRows), twins >= 0 the twin
+// pipelines (Learner::setTwinPipelines).
+void runUpdates(benchmark::State& state, const LearnerConfig& c, int tileRows = -1,
+                int twins = -1) {
   Learner<float> learner(c);
   if (tileRows >= 0) learner.setCriticTileRows(tileRows);
+  if (twins >= 0) learner.setTwinPipelines(twins != 0);
   ReplayBuffer replay(c.obsDim, c.actDim, 4096);
   Rng rng(1);
   std::vector<float> o(c.obsDim), a(c.actDim), n(c.obsDim);
@@ -146,6 +149,24 @@ BENCHMARK(BM_LearnerUpdateTiles)
     ->ArgsProduct({{0, 256, 512, 1024, 2048, 4096}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)
+    ->UseRealTime();
+
+// The twin critics side by side, one per thread, against one after the other on both threads, at
+// the paper's settings (halfcheetah dims, 2 threads). Args: pipelines (0 off, 1 on), precision.
+void BM_LearnerUpdatePipelines(benchmark::State& state) {
+  e2dc::setThreads(2);
+  LearnerConfig c = paperConfig(kDims[0], 2);
+  c.precision = kPrecisions[state.range(1)];
+  const int twins = static_cast<int>(state.range(0));
+  runUpdates(state, c, -1, twins);
+  state.SetLabel("halfcheetah threads 2 " + std::string(precisionName(c.precision)) +
+                 (twins ? " twin pipelines" : " twins in order"));
+  e2dc::setThreads(1);
+}
+BENCHMARK(BM_LearnerUpdatePipelines)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0)
     ->UseRealTime();
 
 // The learning study's sizes (config/presets/quick.yaml with scripts/run_study.sh's M 8 x K 4,

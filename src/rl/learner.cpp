@@ -1,7 +1,10 @@
 #include "e2dc/rl/learner.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <sstream>
 #include <stdexcept>
 
@@ -10,6 +13,7 @@
 #include "e2dc/rl/quantile_loss.h"
 #include "e2dc/rl/scalar_critic.h"
 #include "e2dc/util/binary_io.h"
+#include "e2dc/util/threads.h"
 #include "e2dc/util/time_split.h"
 
 namespace e2dc {
@@ -114,8 +118,7 @@ Learner<T>::Learner(const LearnerConfig& config)
   atoms_.resize(B * K * M);
   atomW_.resize(B * K * M);
   sa_.resize(B * (O + A));
-  pred_.resize(B * N);
-  dPred_.resize(B * N);
+  for (int c = 0; c < 2; ++c) pred_[c].resize(B * N), dPred_[c].resize(B * N);
   q1_.resize(B * N);
   q2_.resize(B * N);
   dq1_.resize(B * N);
@@ -152,6 +155,52 @@ void Learner<T>::drawNoise(Noise* n) {
 }
 
 template <class T>
+template <class F>
+void Learner<T>::forTwins(F&& f) {
+  if (!twinPipelines_ || threads() != 2 || omp_in_parallel()) {
+    f(0);
+    f(1);
+    return;
+  }
+  // The timers are per thread: the second pipeline's products are timed on its own thread and
+  // the stage's product time reported as the mean of the two pipelines'.
+  TimeSplit& outer = timeSplit();
+  const bool timed = outer.enabled;
+  const int stage = outer.stage;
+  const double before = outer.productSeconds[stage];
+  double second = 0;
+  long secondCalls = 0;
+  std::exception_ptr error[2];
+#pragma omp parallel num_threads(2)
+  {
+    const int c = omp_get_thread_num();
+    ScopedThreads one(1);
+    TimeSplit& mine = timeSplit();
+    if (c == 1 && timed) {
+      mine.reset();
+      mine.enabled = true;
+      mine.stage = stage;
+    }
+    try {
+      f(c);
+    } catch (...) {
+      error[c] = std::current_exception();
+    }
+    if (c == 1 && timed) {
+      second = mine.productSeconds[stage];
+      secondCalls = mine.productCalls[stage];
+      mine.enabled = false;
+    }
+  }
+  if (timed) {
+    outer.productSeconds[stage] = before + (outer.productSeconds[stage] - before + second) / 2;
+    outer.productCalls[stage] += secondCalls;
+  }
+  for (auto& e : error)
+    if (e) std::rethrow_exception(e);
+}
+
+template <class T>
 void Learner<T>::computeTarget(const Batch<T>& batch, const Noise& noise, double alpha) {
   const int BK = B_ * K_;
   for (int b = 0; b < B_; ++b)
@@ -162,8 +211,10 @@ void Learner<T>::computeTarget(const Batch<T>& batch, const Noise& noise, double
   GaussianPolicy<T>& next = config_.targetPolicy ? *targetPolicy_ : *policy_;
   next.sample(nextObsRep_.data(), noise.targetEps.data(), BK, nextAct_.data(), nextLogProb_.data());
   concatSa(nextObsRep_.data(), nextAct_.data(), BK, saNext_.data());
-  targetCritic_[0]->evaluate(saNext_.data(), noise.targetTau.data(), BK, M_, zt1_.data());
-  targetCritic_[1]->evaluate(saNext_.data(), noise.targetTau.data(), BK, M_, zt2_.data());
+  forTwins([&](int c) {
+    targetCritic_[c]->evaluate(saNext_.data(), noise.targetTau.data(), BK, M_,
+                               c == 0 ? zt1_.data() : zt2_.data());
+  });
   const T g = static_cast<T>(config_.gamma), a = static_cast<T>(alpha);
   const T invK = T(1) / T(K_);
   for (int b = 0; b < B_; ++b) {
@@ -185,20 +236,21 @@ double Learner<T>::criticLossAndGrad(int c, const Batch<T>& batch, const T* tauH
                                      const T* atomWeights, double* zStd) {
   Critic<T>& critic = *critic_[c];
   critic.params().zeroGrad();
-  concatSa(batch.obs, batch.action, B_, sa_.data());
-  critic.forward(sa_.data(), tauHat, B_, N_, pred_.data());
+  T* pred = pred_[c].data();
+  T* dPred = dPred_[c].data();
+  critic.forward(sa_.data(), tauHat, B_, N_, pred);
   const int A = K_ * M_;
   double loss;
   if (critic.isQuantile()) {
-    loss = quantileHuberLoss(pred_.data(), tauHat, B_, N_, atoms, atomWeights, A,
-                             static_cast<T>(config_.huberKappa), dPred_.data());
+    loss = quantileHuberLoss(pred, tauHat, B_, N_, atoms, atomWeights, A,
+                             static_cast<T>(config_.huberKappa), dPred);
   } else {
-    loss = weightedSquaredLoss(pred_.data(), B_, atoms, atomWeights, A, dPred_.data());
+    loss = weightedSquaredLoss(pred, B_, atoms, atomWeights, A, dPred);
   }
   if (zStd) {
     double s = 0;
     for (int b = 0; b < B_; ++b) {
-      const T* z = pred_.data() + static_cast<size_t>(b) * N_;
+      const T* z = pred + static_cast<size_t>(b) * N_;
       double m = 0, v = 0;
       for (int n = 0; n < N_; ++n) m += z[n];
       m /= N_;
@@ -207,7 +259,7 @@ double Learner<T>::criticLossAndGrad(int c, const Batch<T>& batch, const T* tauH
     }
     *zStd = s / B_;
   }
-  critic.backward(dPred_.data(), true, nullptr);
+  critic.backward(dPred, true, nullptr);
   return loss;
 }
 
@@ -217,8 +269,9 @@ double Learner<T>::policyLossAndGrad(const T* obs, const T* eps, const T* tauHat
   policy_->params().zeroGrad();
   policy_->sample(obs, eps, B_, newAct_.data(), logProb_.data());
   concatSa(obs, newAct_.data(), B_, sa_.data());
-  critic_[0]->forward(sa_.data(), tauHat, B_, N_, q1_.data());
-  critic_[1]->forward(sa_.data(), tauHat, B_, N_, q2_.data());
+  forTwins([&](int c) {
+    critic_[c]->forward(sa_.data(), tauHat, B_, N_, c == 0 ? q1_.data() : q2_.data());
+  });
   const T a = static_cast<T>(alpha);
   const T invB = T(1) / T(B_);
   double loss = 0, qSum = 0, lpSum = 0;
@@ -241,8 +294,10 @@ double Learner<T>::policyLossAndGrad(const T* obs, const T* eps, const T* tauHat
     dLogProb_[b] = a * invB;
   }
   // dQ/da through both critics (no critic gradients), then into the policy.
-  critic_[0]->backward(dq1_.data(), false, dSa1_.data());
-  critic_[1]->backward(dq2_.data(), false, dSa2_.data());
+  forTwins([&](int c) {
+    critic_[c]->backward(c == 0 ? dq1_.data() : dq2_.data(), false,
+                         c == 0 ? dSa1_.data() : dSa2_.data());
+  });
   const int D = obs_ + act_;
   for (int b = 0; b < B_; ++b)
     for (int d = 0; d < act_; ++d) {
@@ -301,15 +356,20 @@ UpdateStats Learner<T>::update(const Batch<T>& batch) {
     for (T v : atoms_) tm += v;
     st.targetMean = tm / atoms_.size();
   }
-  // 4: both critics against the same atoms and fractions, each stepped.
-  for (int c = 0; c < 2; ++c) {
-    {
-      StageTimer t(stage(UpdateStage::kCritics));
+  // 4: both critics against the same atoms and fractions (neither loss depends on the other
+  // critic's parameters), then each stepped.
+  {
+    StageTimer t(stage(UpdateStage::kCritics));
+    concatSa(batch.obs, batch.action, B_, sa_.data());
+    forTwins([&](int c) {
       st.criticLoss[c] = criticLossAndGrad(c, batch, noise_.predTau.data(), atoms_.data(),
                                            atomW_.data(), c == 0 ? &st.zStd : nullptr);
-    }
+    });
+  }
+  {
     StageTimer t(stage(UpdateStage::kOptimizers));
-    criticOpt_[c].step(critic_[c]->params().value(), critic_[c]->params().grad());
+    for (int c = 0; c < 2; ++c)
+      criticOpt_[c].step(critic_[c]->params().value(), critic_[c]->params().grad());
   }
   // 5: policy through the updated critics.
   {

@@ -9,7 +9,8 @@ namespace e2dc {
 
 namespace {
 int gThreads = 1;
-}
+thread_local int tScoped = 0;  // 0: no ScopedThreads on this thread
+}  // namespace
 
 int hardwareThreads() {
   return std::max(1, omp_get_num_procs());
@@ -24,7 +25,17 @@ void setThreads(int n) {
 }
 
 int threads() {
-  return gThreads;
+  return tScoped > 0 ? tScoped : gThreads;
+}
+
+ScopedThreads::ScopedThreads(int n) : outer_(tScoped), outerOmp_(omp_get_max_threads()) {
+  tScoped = std::max(1, n);
+  omp_set_num_threads(tScoped);
+}
+
+ScopedThreads::~ScopedThreads() {
+  tScoped = outer_;
+  omp_set_num_threads(outerOmp_);
 }
 
 }  // namespace e2dc

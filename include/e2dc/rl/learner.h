@@ -104,6 +104,12 @@ class Learner {
   Critic<T>& targetCritic(int c) { return *targetCritic_[c]; }
   // Critic::setTileRows() on all four critics.
   void setCriticTileRows(int rows);
+  // On (the default): with two threads, the twin critics' independent work (their targets, their
+  // losses and gradients, the policy loss's passes) runs side by side, one critic per thread with
+  // one-thread products, instead of one after the other with both threads on each product.
+  // Off, or with any other thread count, one after the other.
+  void setTwinPipelines(bool on) { twinPipelines_ = on; }
+  bool twinPipelines() const { return twinPipelines_; }
 
   // policy + both online critics, the weights an agent needs; version = updates().
   WeightSnapshot snapshot() const;
@@ -116,6 +122,9 @@ class Learner {
 
  private:
   void concatSa(const T* obs, const T* act, int rows, T* sa) const;
+  // f(0) and f(1), side by side when twinPipelines_ and two threads, else in order.
+  template <class F>
+  void forTwins(F&& f);
 
   LearnerConfig config_;
   int B_, N_, M_, K_, obs_, act_;
@@ -126,11 +135,12 @@ class Learner {
   double logAlpha_ = 0;
   nn::Adam<double> alphaOpt_;
   int64_t updates_ = 0;
+  bool twinPipelines_ = true;
 
   Noise noise_;
   AlignedVector<T> newAct_, logProb_, nextObsRep_, nextAct_, nextLogProb_, saNext_, zt1_, zt2_;
-  AlignedVector<T> atoms_, atomW_, sa_, pred_, dPred_, q1_, q2_, dq1_, dq2_, dSa1_, dSa2_, dAct_,
-      dLogProb_;
+  AlignedVector<T> atoms_, atomW_, sa_, q1_, q2_, dq1_, dq2_, dSa1_, dSa2_, dAct_, dLogProb_;
+  AlignedVector<T> pred_[2], dPred_[2];  // per critic: they may run side by side
 };
 
 }  // namespace rl
