@@ -1,5 +1,11 @@
 #include "e2dc/nn/layer_norm.h"
 
+// GCC 12 warns inside its own AVX-512 headers (the _mm256_undefined_pd() they use) once Eigen's
+// double reductions are inlined into these kernels; the warning is about the header, not this code.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
+
 #include <omp.h>
 
 #include <Eigen/Core>

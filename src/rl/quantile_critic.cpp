@@ -15,6 +15,7 @@ QuantileCritic<T>::QuantileCritic(int obsDim, int actDim, int hidden, int embedD
       embedDim_(embedDim),
       maxBase_(maxBase),
       maxRows_(maxRows),
+      tileRows_(defaultTileRows(hidden)),
       baseLinear_(&params_, "base.linear", obsDim + actDim, hidden),
       baseNorm_(&params_, "base.norm", hidden, nn::Activation::kReLU),
       tau_(&params_, "tau", embedDim, hidden),

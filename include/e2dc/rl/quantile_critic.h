@@ -8,6 +8,7 @@
 // cache from one layer to the next; the merge product there is where the time goes.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -26,11 +27,13 @@ namespace rl {
 template <class T>
 class QuantileCritic : public Critic<T> {
  public:
-  // Rows per tile unless setTileRows() says otherwise: 0, one pass over all rows. On the
-  // project's 2-core machine every tile size measured slower than one pass
-  // (bench/learner_bench.cpp's BM_LearnerUpdateTiles, docs/performance.md): its caches hold
-  // enough of a pass, and each tile pays its own thread team and product calls.
-  static constexpr int kDefaultTileRows = 0;
+  // Rows per tile unless setTileRows() says otherwise (0: one pass over all rows): as many as keep
+  // one (rows x hidden) float activation near 1 MB, 1024 rows at the paper's width 256 and 4096 at
+  // the study's 64 (one pass for its batches). On the project's 2-core machine, with the fused
+  // row kernels, 1024-row tiles made the paper's update 10-12% faster than one pass while tiles of
+  // the study's passes made its update slower (bench/learner_bench.cpp, docs/performance.md).
+  static constexpr int kTileFloats = 1 << 18;
+  static int defaultTileRows(int hidden) { return std::max(1, kTileFloats / std::max(1, hidden)); }
 
   QuantileCritic(int obsDim, int actDim, int hidden, int embedDim, int maxBase, int maxRows);
   // The head holds pointers to this critic's layers.
@@ -78,7 +81,7 @@ class QuantileCritic : public Critic<T> {
   void forEachTile(F f) const;
 
   int inputDim_, hidden_, embedDim_, maxBase_, maxRows_;
-  int tileRows_ = kDefaultTileRows;
+  int tileRows_ = 0;
   nn::ParamSet<T> params_;
   nn::Linear<T> baseLinear_;
   nn::LayerNorm<T> baseNorm_;
