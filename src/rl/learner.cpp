@@ -157,7 +157,12 @@ void Learner<T>::drawNoise(Noise* n) {
 template <class T>
 template <class F>
 void Learner<T>::forTwins(F&& f) {
-  if (!twinPipelines_ || threads() != 2 || omp_in_parallel()) {
+#ifdef _OPENMP
+  const bool sideBySide = twinPipelines_ && threads() == 2 && !omp_in_parallel();
+#else
+  const bool sideBySide = false;  // without OpenMP the region below would run once
+#endif
+  if (!sideBySide) {
     f(0);
     f(1);
     return;
@@ -173,26 +178,30 @@ void Learner<T>::forTwins(F&& f) {
   std::exception_ptr error[2];
 #pragma omp parallel num_threads(2)
   {
-    const int c = omp_get_thread_num();
+    // A team of one (a thread limit) runs both critics.
+    const int t = omp_get_thread_num(), n = omp_get_num_threads();
     ScopedThreads one(1);
     TimeSplit& mine = timeSplit();
-    if (c == 1 && timed) {
+    const bool timeHere = timed && t == 1;
+    if (timeHere) {
       mine.reset();
       mine.enabled = true;
       mine.stage = stage;
     }
-    try {
-      f(c);
-    } catch (...) {
-      error[c] = std::current_exception();
+    for (int c = t; c < 2; c += n) {
+      try {
+        f(c);
+      } catch (...) {
+        error[c] = std::current_exception();
+      }
     }
-    if (c == 1 && timed) {
+    if (timeHere) {
       second = mine.productSeconds[stage];
       secondCalls = mine.productCalls[stage];
       mine.enabled = false;
     }
   }
-  if (timed) {
+  if (timed && secondCalls > 0) {
     outer.productSeconds[stage] = before + (outer.productSeconds[stage] - before + second) / 2;
     outer.productCalls[stage] += secondCalls;
   }

@@ -135,7 +135,27 @@ TEST_P(Precision, TwoThreadsTrackOne) {
   setThreads(1);
   const double rel = relativeDifference(two.snapshot(), one.snapshot());
   std::printf("two threads vs one, %s: %.2e\n", variantName(GetParam()).c_str(), rel);
-  EXPECT_LT(rel, 1e-6) << variantName(GetParam());  // measured ~1.5e-8
+  // Measured 0 with the twin pipelines at the test's sizes, ~1.5e-8 one after the other.
+  EXPECT_LT(rel, 1e-6) << variantName(GetParam());
+}
+
+// Two threads: the twin critics side by side (one-thread products each) against one after the
+// other (two-thread products); both paths must update both critics the same way.
+TEST_P(Precision, TwinPipelinesTrackTwinsInOrder) {
+  const LearnerConfig c = config(GetParam());
+  setThreads(2);
+  Learner<float> sideBySide(c), inOrder(c);
+  inOrder.setTwinPipelines(false);
+  EXPECT_TRUE(sideBySide.twinPipelines());
+  BatchData<float> b(c);
+  for (int i = 0; i < 10; ++i) {
+    sideBySide.update(b.view);
+    inOrder.update(b.view);
+  }
+  setThreads(1);
+  const double rel = relativeDifference(sideBySide.snapshot(), inOrder.snapshot());
+  std::printf("twin pipelines vs in order, %s: %.2e\n", variantName(GetParam()).c_str(), rel);
+  EXPECT_LT(rel, 1e-6) << variantName(GetParam());
 }
 
 TEST_P(Precision, BfloatPathTracksTheDoubleReference) {
