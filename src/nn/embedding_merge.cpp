@@ -48,33 +48,27 @@ template <int N, int G, class T>
 E2DC_FLATTEN void backwardGroup(const T* xhat, const T* rstd, const T* e, bool sharedE, T* dm,
                                 int i0, int f0, int n, const T* g, const T* hbp, T* dhbp, T* part,
                                 bool paramGrad, bool sumPrev) {
-  ConstRow<T, N> gamma(g, n), hb(hbp, n);
-  Row<T, N> dhb(dhbp, n);
-  Row<T, N> dgamma(part, n), dbeta(part + n, n), dsum(part + 2 * n, n);
-  const T invN = T(1) / T(n);
-  T meanD[G], meanDX[G];
-  for (int j = 0; j < G; ++j) {
-    const size_t i = static_cast<size_t>(i0 + j);
-    ConstRow<T, N> er(e + (sharedE ? static_cast<size_t>(f0 + j) : i) * n, n);
-    Row<T, N> d(dm + i * n, n);
-    dhb += d * er;
-    if (!paramGrad) continue;
-    ConstRow<T, N> xr(xhat + i * n, n);
-    d = d * hb * er * (T(1) - er);  // through the merge and the sigmoid
-    dgamma += d * xr;
-    dbeta += d;
-    d *= gamma;  // now d xhat
-    meanD[j] = d.sum() * invN;
-    meanDX[j] = (d * xr).sum() * invN;
+  ConstRow<T, N> hb(hbp, n);
+  Row<T, N> dhb(dhbp, n), dsum(part + 2 * n, n);
+  auto eRow = [&](int j) {
+    return ConstRow<T, N>(
+        e + (sharedE ? static_cast<size_t>(f0 + j) : static_cast<size_t>(i0 + j)) * n, n);
+  };
+  if (!paramGrad) {
+    for (int j = 0; j < G; ++j) dhb += Row<T, N>(dm + static_cast<size_t>(i0 + j) * n, n) * eRow(j);
+    return;
   }
-  if (!paramGrad) return;
-  for (int j = 0; j < G; ++j) {
-    const size_t i = static_cast<size_t>(i0 + j);
-    ConstRow<T, N> xr(xhat + i * n, n);
-    Row<T, N> d(dm + i * n, n);
-    d = rstd[i] * (d - meanD[j] - xr * meanDX[j]);
-    if (sumPrev) dsum += d;
-  }
+  rows::normBackwardGroup<N, G>(
+      xhat, rstd, i0, n, g, part, part + n,
+      [&](int j) { return dm + static_cast<size_t>(i0 + j) * n; },
+      [&](int i, Row<T, N>& d, const ConstRow<T, N>&) {
+        const auto er = eRow(i - i0);
+        dhb += d * er;
+        d = d * hb * er * (T(1) - er);  // through the merge and the sigmoid
+      },
+      [&](int, const Row<T, N>& d) {
+        if (sumPrev) dsum += d;
+      });
 }
 
 }  // namespace
@@ -125,8 +119,7 @@ void EmbeddingMerge<T>::backward(const T* xhat, const T* rstd, const T* e, bool 
   const T* g = norm_->gamma();
   const size_t stride = partialStride(n);
   const int nb = rows / nFrac, b0 = r0 / nFrac;
-  const int nThreads =
-      nb >= 16 && rows >= rows::kParallelRows ? std::min(omp_get_max_threads(), maxThreads_) : 1;
+  const int nThreads = nb >= 16 ? rows::teamSize(rows, maxThreads_) : 1;
   const bool sumPrev = paramGrad && prevBias;
   T* partial = partial_.data();
   std::fill(partial, partial + nThreads * stride, T(0));

@@ -88,29 +88,13 @@ void activationGradRow(const Y& y, D& d) {
 template <Activation A, int N, int G, class T>
 E2DC_FLATTEN void backwardGroup(const T* xhat, const T* rstd, const T* y, T* dy, int r0, int n,
                                 const T* g, T* dg, T* db, bool paramGrad) {
-  ConstRow<T, N> gamma(g, n);
-  Row<T, N> dgamma(dg, n), dbeta(db, n);
-  const T invN = T(1) / T(n);
-  T meanD[G], meanDX[G];
-  for (int j = 0; j < G; ++j) {
-    const size_t o = static_cast<size_t>(r0 + j) * n;
-    ConstRow<T, N> xr(xhat + o, n), yr(y + o, n);
-    Row<T, N> dr(dy + o, n);
-    activationGradRow<A>(yr, dr);
-    if (paramGrad) {
-      dgamma += dr * xr;
-      dbeta += dr;
-    }
-    dr *= gamma;  // now d xhat
-    meanD[j] = dr.sum() * invN;
-    meanDX[j] = (dr * xr).sum() * invN;
-  }
-  for (int j = 0; j < G; ++j) {
-    const size_t o = static_cast<size_t>(r0 + j) * n;
-    ConstRow<T, N> xr(xhat + o, n);
-    Row<T, N> dr(dy + o, n);
-    dr = rstd[r0 + j] * (dr - meanD[j] - xr * meanDX[j]);
-  }
+  rows::normBackwardGroup<N, G>(
+      xhat, rstd, r0, n, g, paramGrad ? dg : nullptr, db,
+      [&](int j) { return dy + static_cast<size_t>(r0 + j) * n; },
+      [&](int r, Row<T, N>& d, const ConstRow<T, N>&) {
+        activationGradRow<A>(ConstRow<T, N>(y + static_cast<size_t>(r) * n, n), d);
+      },
+      [](int, const Row<T, N>&) {});
 }
 
 template <Activation A, int N, class T>
@@ -156,8 +140,7 @@ void LayerNorm<T>::backward(const T* xhat, const T* rstd, const T* y, T* dy, int
                             bool paramGrad) {
   const T* g = ps_->value(gOff_);
   const int n = dim_;
-  const int nThreads =
-      rows >= rows::kParallelRows ? std::min(omp_get_max_threads(), maxThreads_) : 1;
+  const int nThreads = rows::teamSize(rows, maxThreads_);
   // Per-thread partial sums of dgamma/dbeta, combined in a fixed order: same bits for a given
   // thread count, whatever the scheduling.
   T* partial = partial_.data();

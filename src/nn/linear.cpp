@@ -228,20 +228,16 @@ void Linear<T>::backwardFromBf16(const uint16_t* xb, const T* dy, int rows, T* d
                                  bool convertWeights) {
   if constexpr (std::is_same_v<T, float>) {
     LinearKernels& k = *kernels_;
-    const auto& s = kernelSet(k, rows, in_, out_, Precision::kBfloat16);
+    kernelSet(k, rows, in_, out_, Precision::kBfloat16);  // sizes dyb for these rows
     toBfloat16(dy, static_cast<size_t>(rows) * out_, k.dyb.data());
     if (paramGrad) {
-      s.weightGrad.run(k.dyb.data(), xb, nullptr, ps_->grad(wOff_), k.scratch.data());
       T* db = ps_->grad(bOff_);
       for (int r = 0; r < rows; ++r) {
         const T* d = dy + static_cast<size_t>(r) * out_;
         for (int o = 0; o < out_; ++o) db[o] += d[o];
       }
     }
-    if (dx) {
-      if (convertWeights) toBfloat16(weight(), static_cast<size_t>(in_) * out_, k.wb.data());
-      s.inputGrad.run(k.dyb.data(), k.wb.data(), nullptr, dx, k.scratch.data());
-    }
+    backwardFromBf16Grad(xb, k.dyb.data(), rows, dx, paramGrad, convertWeights);
   } else {
     (void)xb, (void)dy, (void)rows, (void)dx, (void)paramGrad, (void)convertWeights;
     throw std::logic_error("Linear::backwardFromBf16: no bfloat16 products in double");

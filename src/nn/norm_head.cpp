@@ -42,43 +42,30 @@ E2DC_FLATTEN void backwardGroup(const T* xhat, const T* rstd, const T* dz, int r
                                 const T* g, const T* b, const T* w, T* work, uint16_t* dxBf16,
                                 T* part, bool paramGrad, bool sumPrev) {
   ConstRow<T, N> gamma(g, n), beta(b, n), wOut(w, n);
-  Row<T, N> dgamma(part, n), dbeta(part + n, n), dw(part + 2 * n, n), dsum(part + 3 * n, n);
+  Row<T, N> dw(part + 2 * n, n), dsum(part + 3 * n, n);
   T& dbOut = part[4 * n];
-  const T invN = T(1) / T(n);
-  T meanD[G], meanDX[G];
-  for (int j = 0; j < G; ++j) {
-    const int r = r0 + j;
-    ConstRow<T, N> xr(xhat + static_cast<size_t>(r) * n, n);
-    Row<T, N> d(work + static_cast<size_t>(j) * n, n);
-    const T dzr = dz[r];
-    const auto pre = gamma * xr + beta;
-    if (paramGrad) {
-      dw += dzr * pre.max(T(0));
-      dbOut += dzr;
-    }
-    d = (pre > T(0)).select(dzr * wOut, T(0));  // through the ReLU
-    if (paramGrad) {
-      dgamma += d * xr;
-      dbeta += d;
-    }
-    d *= gamma;  // now d xhat
-    meanD[j] = d.sum() * invN;
-    meanDX[j] = (d * xr).sum() * invN;
-  }
-  for (int j = 0; j < G; ++j) {
-    const int r = r0 + j;
-    ConstRow<T, N> xr(xhat + static_cast<size_t>(r) * n, n);
-    Row<T, N> d(work + static_cast<size_t>(j) * n, n);
-    d = rstd[r] * (d - meanD[j] - xr * meanDX[j]);
-    if (sumPrev) dsum += d;
-    if constexpr (std::is_same_v<T, float>) {
-      if (dxBf16) {
-        uint16_t* o = dxBf16 + static_cast<size_t>(r) * n;
-        const T* v = work + static_cast<size_t>(j) * n;
-        for (int k = 0; k < n; ++k) o[k] = toBfloat16(v[k]);
-      }
-    }
-  }
+  rows::normBackwardGroup<N, G>(
+      xhat, rstd, r0, n, g, paramGrad ? part : nullptr, part + n,
+      [&](int j) { return work + static_cast<size_t>(j) * n; },
+      [&](int r, Row<T, N>& d, const ConstRow<T, N>& xr) {
+        const T dzr = dz[r];
+        const auto pre = gamma * xr + beta;
+        if (paramGrad) {
+          dw += dzr * pre.max(T(0));
+          dbOut += dzr;
+        }
+        d = (pre > T(0)).select(dzr * wOut, T(0));  // through the ReLU
+      },
+      [&](int r, const Row<T, N>& d) {
+        if (sumPrev) dsum += d;
+        if constexpr (std::is_same_v<T, float>) {
+          if (dxBf16) {
+            uint16_t* o = dxBf16 + static_cast<size_t>(r) * n;
+            const T* v = d.data();
+            for (int k = 0; k < n; ++k) o[k] = toBfloat16(v[k]);
+          }
+        }
+      });
 }
 
 }  // namespace
@@ -124,8 +111,7 @@ void NormHead<T>::backward(const T* xhat, const T* rstd, const T* dz, int rows, 
   const T* b = norm_->beta();
   const T* w = out_->weight();
   const size_t stride = partialStride(n);
-  const int nThreads =
-      rows >= rows::kParallelRows ? std::min(omp_get_max_threads(), maxThreads_) : 1;
+  const int nThreads = rows::teamSize(rows, maxThreads_);
   const bool sumPrev = prevBias != nullptr;
   T* partial = partial_.data();
   std::fill(partial, partial + nThreads * stride, T(0));

@@ -3,7 +3,11 @@
 // through. Private to src/nn.
 #pragma once
 
+#include <omp.h>
+
 #include <Eigen/Core>
+
+#include <algorithm>
 
 #include <cmath>
 #include <cstddef>
@@ -76,6 +80,44 @@ inline void normaliseGroup(T* x, T* rstd, int r0, int n, T eps, Then&& then) {
     xr *= rs[j];
     then(r0 + j, xr);
   }
+}
+
+// LayerNorm's backward over G rows from r0 (rows of n), xhat and rstd those of the forward. For
+// row r, grad(r, d, xhat) fills d (n entries at into(j)) with the gradient of the norm's output
+// gamma * xhat + beta; dgamma and dbeta (unless dg is null) sum it row by row in order; d then
+// becomes the gradient of the norm's input, which then(r, d) sees while it is in cache.
+template <int N, int G, class T, class Into, class Grad, class Then>
+inline void normBackwardGroup(const T* xhat, const T* rstd, int r0, int n, const T* g, T* dg, T* db,
+                              Into&& into, Grad&& grad, Then&& then) {
+  ConstRow<T, N> gamma(g, n);
+  const T invN = T(1) / T(n);
+  T meanD[G], meanDX[G];
+  for (int j = 0; j < G; ++j) {
+    const int r = r0 + j;
+    ConstRow<T, N> xr(xhat + static_cast<size_t>(r) * n, n);
+    Row<T, N> d(into(j), n);
+    grad(r, d, xr);
+    if (dg) {
+      Row<T, N>(dg, n) += d * xr;
+      Row<T, N>(db, n) += d;
+    }
+    d *= gamma;  // now d xhat
+    meanD[j] = d.sum() * invN;
+    meanDX[j] = (d * xr).sum() * invN;
+  }
+  for (int j = 0; j < G; ++j) {
+    const int r = r0 + j;
+    ConstRow<T, N> xr(xhat + static_cast<size_t>(r) * n, n);
+    Row<T, N> d(into(j), n);
+    d = rstd[r] * (d - meanD[j] - xr * meanDX[j]);
+    then(r, d);
+  }
+}
+
+// Threads for a kernel over `rows` rows: the caller's OpenMP count (at most maxThreads, what its
+// per-thread sums were sized for) from kParallelRows rows, else one.
+inline int teamSize(int rows, int maxThreads) {
+  return rows >= kParallelRows ? std::min(omp_get_max_threads(), maxThreads) : 1;
 }
 
 }  // namespace rows

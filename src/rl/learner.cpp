@@ -118,7 +118,11 @@ Learner<T>::Learner(const LearnerConfig& config)
   atoms_.resize(B * K * M);
   atomW_.resize(B * K * M);
   sa_.resize(B * (O + A));
-  for (int c = 0; c < 2; ++c) pred_[c].resize(B * N), dPred_[c].resize(B * N);
+  for (int c = 0; c < 2; ++c) {
+    saCritic_[c].resize(B * (O + A));
+    pred_[c].resize(B * N);
+    dPred_[c].resize(B * N);
+  }
   q1_.resize(B * N);
   q2_.resize(B * N);
   dq1_.resize(B * N);
@@ -245,9 +249,11 @@ double Learner<T>::criticLossAndGrad(int c, const Batch<T>& batch, const T* tauH
                                      const T* atomWeights, double* zStd) {
   Critic<T>& critic = *critic_[c];
   critic.params().zeroGrad();
+  T* sa = saCritic_[c].data();
   T* pred = pred_[c].data();
   T* dPred = dPred_[c].data();
-  critic.forward(sa_.data(), tauHat, B_, N_, pred);
+  concatSa(batch.obs, batch.action, B_, sa);
+  critic.forward(sa, tauHat, B_, N_, pred);
   const int A = K_ * M_;
   double loss;
   if (critic.isQuantile()) {
@@ -369,7 +375,6 @@ UpdateStats Learner<T>::update(const Batch<T>& batch) {
   // critic's parameters), then each stepped.
   {
     StageTimer t(stage(UpdateStage::kCritics));
-    concatSa(batch.obs, batch.action, B_, sa_.data());
     forTwins([&](int c) {
       st.criticLoss[c] = criticLossAndGrad(c, batch, noise_.predTau.data(), atoms_.data(),
                                            atomW_.data(), c == 0 ? &st.zStd : nullptr);

@@ -140,7 +140,7 @@ class Learner {
   Noise noise_;
   AlignedVector<T> newAct_, logProb_, nextObsRep_, nextAct_, nextLogProb_, saNext_, zt1_, zt2_;
   AlignedVector<T> atoms_, atomW_, sa_, q1_, q2_, dq1_, dq2_, dSa1_, dSa2_, dAct_, dLogProb_;
-  AlignedVector<T> pred_[2], dPred_[2];  // per critic: they may run side by side
+  AlignedVector<T> saCritic_[2], pred_[2], dPred_[2];  // per critic: they may run side by side
 };
 
 }  // namespace rl

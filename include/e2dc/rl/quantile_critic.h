@@ -30,7 +30,7 @@ class QuantileCritic : public Critic<T> {
   // Rows per tile unless setTileRows() says otherwise (0: one pass over all rows): as many as keep
   // one (rows x hidden) float activation near 1 MB, 1024 rows at the paper's width 256 and 4096 at
   // the study's 64 (one pass for its batches). On the project's 2-core machine, with the fused
-  // row kernels, 1024-row tiles made the paper's update 10-12% faster than one pass while tiles of
+  // row kernels, 1024-row tiles made the paper's update 8-16% faster than one pass while tiles of
   // the study's passes made its update slower (bench/learner_bench.cpp, docs/performance.md).
   static constexpr int kTileFloats = 1 << 18;
   static int defaultTileRows(int hidden) { return std::max(1, kTileFloats / std::max(1, hidden)); }
