@@ -157,6 +157,11 @@ void QuantileCritic<T>::forwardWithEmbedding(const T* sa, const T* emb, int nBas
 }
 
 template <class T>
+bool QuantileCritic<T>::mergeInBf16(int rows) {
+  return mergeLinear_.bf16Input(rows) != nullptr;
+}
+
+template <class T>
 void QuantileCritic<T>::embedTile(const T* tauHat, int r0, int n, int s0, bool keep) {
   const size_t s = s0, H = hidden_;
   T* cos = cos_.data() + s * embedDim_;
@@ -165,11 +170,10 @@ void QuantileCritic<T>::embedTile(const T* tauHat, int r0, int n, int s0, bool k
   tau_.linear().forward(cos, n, x);
   // In bfloat16 the merge goes straight into the product's bf16 input; without a backward to
   // come, the embedding itself is not stored.
-  mergeInBf16_ = mergeLinear_.bf16Input(n) != nullptr;
+  const bool bf16 = mergeInBf16(n);
   merge_.forward(x, tauRstd_.data() + s, n, r0, nFrac_, h_.data(),
-                 keep ? emb_.data() + s * H : nullptr,
-                 mergeInBf16_ ? nullptr : merged_.data() + s * H,
-                 mergeInBf16_ ? mergedBf16_.data() + s * H : nullptr);
+                 keep ? emb_.data() + s * H : nullptr, bf16 ? nullptr : merged_.data() + s * H,
+                 bf16 ? mergedBf16_.data() + s * H : nullptr);
 }
 
 template <class T>
@@ -178,8 +182,7 @@ void QuantileCritic<T>::mergeShared(int r0, int n, int s0) {
   const T* emb = embUsed_;
   const T* h = h_.data();
   const size_t off = static_cast<size_t>(s0) * H;
-  mergeInBf16_ = mergeLinear_.bf16Input(n) != nullptr;
-  uint16_t* mergedBf16 = mergeInBf16_ ? mergedBf16_.data() + off : nullptr;
+  uint16_t* mergedBf16 = mergeInBf16(n) ? mergedBf16_.data() + off : nullptr;
   T* merged = merged_.data() + off;
 #pragma omp parallel for schedule(static) if (n >= 512)
   for (int i = 0; i < n; ++i) {
@@ -199,7 +202,7 @@ void QuantileCritic<T>::mergeShared(int r0, int n, int s0) {
 template <class T>
 void QuantileCritic<T>::headTile(int r0, int n, int s0, T* out) {
   const size_t off = static_cast<size_t>(s0) * hidden_;
-  if (mergeInBf16_) {
+  if (mergeInBf16(n)) {
     mergeLinear_.forwardFromBf16(mergedBf16_.data() + off, n, headXhat_.data() + off, r0 == 0);
   } else {
     mergeLinear_.forward(merged_.data() + off, n, headXhat_.data() + off);
@@ -218,7 +221,7 @@ void QuantileCritic<T>::backwardTile(int r0, int n, const T* dOut, bool paramGra
   T* mergeBias = paramGrad ? mergeLinear_.biasGrad() : nullptr;
   const T* xhat = headXhat_.data() + off;
   const T* rstd = headRstd_.data() + r0;
-  if (mergeInBf16_) {
+  if (mergeInBf16(n)) {
     uint16_t* dGb = dGBf16_.data();
     head_.backward(xhat, rstd, dOut + r0, n, paramGrad, nullptr, dGb, mergeBias);
     mergeLinear_.backwardFromBf16Grad(mergedBf16_.data() + off, dGb, n, dm, paramGrad, r0 == 0);

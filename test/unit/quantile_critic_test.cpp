@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -82,6 +84,37 @@ TEST(QuantileCritic, TiledAndUntiledPassesAgreeToRounding) {
     for (size_t i = 0; i < whole.critic.params().size(); ++i)
       EXPECT_NEAR(f->critic.params().grad()[i], whole.critic.params().grad()[i], 1e-12);
   }
+}
+
+// In bfloat16, tiles of 64 rows run the merge product on oneDNN in bf16 and a last tile of 16 rows
+// (below its 32-row minimum) in f32: each tile's backward must take its own forward's operand.
+// Against one pass, the gradients differ by bf16 rounding only.
+TEST(QuantileCritic, Bfloat16TilesOfBothKindsMatchOnePass) {
+  const int obs = 3, act = 2, H = 32, E = 8, nBase = 5, nFrac = 16, rows = nBase * nFrac;
+  QuantileCritic<float> whole(obs, act, H, E, nBase, rows), tiled(obs, act, H, E, nBase, rows);
+  whole.setTileRows(0);
+  tiled.setTileRows(4 * nFrac);
+  Rng rng(41);
+  whole.init(rng);
+  tiled.params().copyFrom(whole.params());
+  std::vector<float> sa(nBase * (obs + act)), tau(rows), dOut(rows), out(rows), dSa(sa.size());
+  for (auto& v : sa) v = static_cast<float>(rng.uniform(-1, 1));
+  for (auto& v : tau) v = static_cast<float>(rng.uniform());
+  for (auto& v : dOut) v = static_cast<float>(rng.uniform(-1, 1));
+  std::vector<std::vector<float>> grads;
+  for (QuantileCritic<float>* c : {&whole, &tiled}) {
+    c->params().setPrecision(nn::Precision::kBfloat16);
+    c->forward(sa.data(), tau.data(), nBase, nFrac, out.data());
+    c->params().zeroGrad();
+    c->backward(dOut.data(), true, dSa.data());
+    grads.emplace_back(c->params().grad(), c->params().grad() + c->params().size());
+  }
+  double scale = 0, worst = 0;
+  for (size_t i = 0; i < grads[0].size(); ++i) {
+    scale = std::max(scale, static_cast<double>(std::fabs(grads[0][i])));
+    worst = std::max(worst, static_cast<double>(std::fabs(grads[0][i] - grads[1][i])));
+  }
+  EXPECT_LT(worst, 0.05 * scale) << "largest difference " << worst << " of " << scale;
 }
 
 TEST(QuantileCritic, EvaluateGivesForwardsValuesAndNoBackward) {

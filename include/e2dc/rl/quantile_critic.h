@@ -76,6 +76,9 @@ class QuantileCritic : public Critic<T> {
   void mergeShared(int r0, int n, int s0);
   // The merge product and the head.
   void headTile(int r0, int n, int s0, T* out);
+  // Whether a tile of `rows` rows runs the merge product in bf16 (from mergedBf16_) or in f32
+  // (from merged_): tiles of one pass may differ (a short last tile runs in f32).
+  bool mergeInBf16(int rows);
   void backwardTile(int r0, int n, const T* dOut, bool paramGrad);
   template <class F>
   void forEachTile(F f) const;
@@ -104,7 +107,6 @@ class QuantileCritic : public Critic<T> {
   const T* embUsed_ = nullptr;  // the embedding of the last forward: emb_ or a shared one
   bool sharedEmbedding_ = false;
   bool kept_ = false;  // the last pass kept its activations for backward()
-  bool mergeInBf16_ = false;
 };
 
 }  // namespace rl
