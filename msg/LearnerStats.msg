@@ -2,7 +2,8 @@
 std_msgs/Header header
 uint64 updates                  # gradient steps taken (the weights version)
 uint64 transitions              # transitions accepted into the replay buffer, ever
-uint64 refused                  # transitions refused (wrong size or non-finite), ever
+uint64 refused                  # transitions refused for any reason, ever (sizes, values, the
+                                # MAC, fair_share, max_agents; some counted apart below)
 uint64 replay_size              # transitions held now
 uint64 replay_capacity          # most transitions held
 uint64 learning_starts          # transitions before the first update

@@ -117,6 +117,8 @@ void AgentNode::onProgress(const Progress::ConstPtr& msg) {
   p.updates = msg->updates;
   p.transitions = msg->transitions;
   p.allowed = msg->allowed_transitions;
+  p.newcomerAllowed = msg->newcomer_allowed;
+  p.received = ros::WallTime::now().toSec();
   for (size_t i = 0; i < msg->agents.size() && i < msg->last_seq.size(); ++i) {
     if (msg->agents[i] == agentId_) {
       p.listed = true;

@@ -124,6 +124,7 @@ void LearnerNode::publishProgress() {
     p.last_seq.push_back(kv.second.lastSeq);
   }
   loop_->agentAllowances(&p.allowed);
+  p.newcomer_allowed = loop_->newcomerAllowance();
   progressPub_.publish(p);
   progressDirty_ = false;
 }

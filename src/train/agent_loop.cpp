@@ -165,6 +165,19 @@ void AgentLoop::onProgress(const LearnerProgress& p) {
   // transitions in flight would count as none.
   if (publish_ && p.listed && p.lastSeq > static_cast<uint64_t>(seq_))
     seq_ = static_cast<int64_t>(p.lastSeq);
+  if (p.listed) {
+    unlistedFrom_ = static_cast<int64_t>(p.lastSeq);
+    unlistedSince_ = -1;
+  } else if (seq_ <= unlistedFrom_) {
+    unlistedSince_ = -1;
+  } else if (unlistedSince_ < 0) {
+    unlistedSince_ = p.received;
+  } else if (p.received - unlistedSince_ >= kUnlistedWait) {
+    // Dropped on the way or refused (max_agents): waiting longer would hold this agent forever.
+    unlistedFrom_ = seq_;
+    unlistedSince_ = -1;
+    ++lostBursts_;
+  }
 }
 
 bool AgentLoop::mayProceed(bool learnerListening) const {
@@ -172,13 +185,16 @@ bool AgentLoop::mayProceed(bool learnerListening) const {
   if (!haveProgress_) return false;  // wait for the learner before collecting anything
   // A transition published before the learner's subscription connects would be lost for good.
   if (publish_ && !learnerListening) return false;
-  // Transitions on their way to the learner count against the allowance too. A learner that does
-  // not list us has not heard from us: nothing of ours is then on its way to it.
-  // A listed agent may not run further ahead of the others than fair_share lets it ...
+  // Transitions on their way to the learner count against the allowance too: for a listed agent
+  // those after its last seq received, for one not listed yet all since its last listing.
+  const int64_t acked = progress_.listed ? static_cast<int64_t>(progress_.lastSeq) : unlistedFrom_;
+  const int64_t inFlight = std::max<int64_t>(0, seq_ - acked);
+  // A listed agent may not run further ahead of the others than fair_share lets it, one not
+  // listed yet not beyond what the learner takes from a newcomer ...
   if (progress_.listed && static_cast<uint64_t>(seq_) >= progress_.agentAllowed) return false;
+  if (!progress_.listed && static_cast<uint64_t>(inFlight) >= progress_.newcomerAllowed)
+    return false;
   // ... and all of them together not ahead of the update-to-data ratio.
-  const int64_t acked = static_cast<int64_t>(progress_.lastSeq);
-  const int64_t inFlight = progress_.listed ? std::max<int64_t>(0, seq_ - acked) : 0;
   return static_cast<int64_t>(progress_.transitions) + inFlight <
          static_cast<int64_t>(progress_.allowed);
 }

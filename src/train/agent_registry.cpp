@@ -69,6 +69,10 @@ uint64_t AgentRegistry::allowed(const std::string& id) const {
   return allowedGiven(it->second, leastLiveCount(&id));
 }
 
+uint64_t AgentRegistry::newcomerAllowance() const {
+  return fairShare_ ? static_cast<uint64_t>(shareSlack_) : std::numeric_limits<uint64_t>::max();
+}
+
 void AgentRegistry::allowances(std::vector<uint64_t>* out) const {
   // One pass for the least live count and the least but the holder's; each agent's "least of
   // the others" is one of the two. (allowed() per agent would be quadratic, and this runs after

@@ -120,7 +120,11 @@ class StackTest(StackTestCase):
                       s.learning_starts, measured, s.update_to_data_target)
         self.assertAlmostEqual(measured, s.update_to_data, delta=0.02)
         self.assertLessEqual(abs(measured - s.update_to_data_target), 0.1 * s.update_to_data_target)
-        self.assertEqual(s.refused, 0)
+        # Each reason a transition can be refused, by name, before the total.
+        self.assertEqual(s.over_share, 0, "fair_share refused transitions (an agent ran "
+                         "share_slack ahead of the slowest live one)")
+        self.assertEqual(s.unauthenticated, 0, "transitions without the stack's MAC")
+        self.assertEqual(s.refused, 0, "transitions refused for their sizes or values")
 
     def test_7_nodes_advertise_loopback(self):
         import rosgraph

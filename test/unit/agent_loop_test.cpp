@@ -12,6 +12,7 @@
 
 #include "e2dc/rl/checkpoint.h"
 #include "e2dc/rl/weights_file.h"
+#include "e2dc/train/agent_registry.h"
 
 namespace e2dc {
 namespace train {
@@ -343,6 +344,101 @@ TEST(AgentLoop, AListedAgentActsWithinItsShare) {
   p.agentAllowed = 3;
   a.onProgress(p);
   EXPECT_TRUE(a.act(true));
+}
+
+// An agent the learner does not list yet (its first Progress came before its transitions got
+// there) publishes no more than a newcomer may send, counts them all in flight, and acts on once
+// it is listed.
+TEST(AgentLoop, AnUnlistedAgentPublishesAtMostTheNewcomerAllowance) {
+  AgentLoop a(small());
+  Sim sim;
+  LearnerProgress p;
+  p.allowed = 100;
+  p.newcomerAllowed = 2;
+  a.onProgress(p);
+  a.onObservation(sim.next(), nullptr);
+  ASSERT_TRUE(a.act(true));
+  a.onObservation(sim.next(), nullptr);  // seq 1
+  ASSERT_TRUE(a.act(true));
+  a.onObservation(sim.next(), nullptr);  // seq 2: the newcomer's allowance is used
+  EXPECT_FALSE(a.act(true));
+  p.received = 1.0;  // more Progress without our name, within kUnlistedWait
+  a.onProgress(p);
+  EXPECT_FALSE(a.act(true));
+  p.listed = true;
+  p.lastSeq = 2;
+  p.transitions = 2;
+  p.agentAllowed = 4;
+  a.onProgress(p);
+  EXPECT_TRUE(a.act(true)) << "listed with both acknowledged";
+  EXPECT_EQ(a.lostBursts(), 0);
+}
+
+// Transitions never listed for kUnlistedWait seconds of Progress (dropped on the way, or refused)
+// are taken as lost, so the agent is not held forever.
+TEST(AgentLoop, AnUnlistedBurstIsTakenAsLostAfterTheWait) {
+  AgentLoop a(small());
+  Sim sim;
+  LearnerProgress p;
+  p.allowed = 100;
+  p.newcomerAllowed = 1;
+  a.onProgress(p);
+  a.onObservation(sim.next(), nullptr);
+  ASSERT_TRUE(a.act(true));
+  a.onObservation(sim.next(), nullptr);  // seq 1, lost
+  EXPECT_FALSE(a.act(true));
+  p.received = 10.0;
+  a.onProgress(p);  // the wait starts
+  p.received = 10.0 + AgentLoop::kUnlistedWait * 0.9;
+  a.onProgress(p);
+  EXPECT_FALSE(a.act(true));
+  p.received = 10.0 + AgentLoop::kUnlistedWait;
+  a.onProgress(p);
+  EXPECT_EQ(a.lostBursts(), 1);
+  EXPECT_TRUE(a.act(true));
+}
+
+// The start-up race on the learner's side: agent /b starts while /a has been running, and every
+// Progress /b gets before its transitions arrive says nothing of it. Whatever /b publishes in that
+// time, the learner's fair_share admits all of it.
+TEST(AgentLoop, ANewcomerWhoseListingArrivesLateIsNeverRefused) {
+  Settings learner;
+  std::string error;
+  ASSERT_TRUE(settingsFrom(
+      {{"variant", "e2dc"}, {"task", "cartpole"}, {"share_slack", "5"}, {"fair_share", "true"}},
+      kLearnerNode, &learner, &error))
+      << error;
+  AgentRegistry registry(learner.loop);
+  double now = 1.0;
+  for (uint64_t seq = 1; seq <= 50; ++seq) {  // /a has sent 50 and is live
+    registry.tick(now);
+    const Admission ad = registry.admit("/a");
+    ASSERT_TRUE(ad.refusal.empty()) << ad.refusal;
+    registry.record("/a", ad, seq, now);
+  }
+  AgentLoop b(small());
+  Sim sim;
+  LearnerProgress p;
+  p.transitions = 50;
+  p.allowed = 1000;  // the global allowance alone would let /b send 950
+  p.newcomerAllowed = registry.newcomerAllowance();
+  p.received = now;
+  std::vector<uint64_t> inFlight;
+  for (int i = 0; i < 100; ++i) {
+    const ObservationResult r = b.onObservation(sim.next(), nullptr);
+    if (r.transition) inFlight.push_back(b.transition().seq);
+    b.onProgress(p);  // Progress keeps coming, none listing /b yet
+    b.act(true);
+  }
+  ASSERT_FALSE(inFlight.empty());
+  EXPECT_LE(inFlight.size(), 5u);
+  // Its transitions reach the learner only now, while /a is still live.
+  for (uint64_t seq : inFlight) {
+    registry.tick(now);
+    const Admission ad = registry.admit("/b");
+    EXPECT_TRUE(ad.refusal.empty()) << "seq " << seq << ": " << ad.refusal;
+    registry.record("/b", ad, seq, now);
+  }
 }
 
 // The weights an agent starts from: weights_file, else <checkpoint>.weights, else the copy at the

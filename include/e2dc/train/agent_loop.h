@@ -49,6 +49,9 @@ struct LearnerProgress {
   bool listed = false;                                           // the learner lists this agent
   uint64_t lastSeq = 0;                                          // ... with this last seq received
   uint64_t agentAllowed = std::numeric_limits<uint64_t>::max();  // ... and its share
+  // What an agent not listed may publish before it is (fair_share's share_slack).
+  uint64_t newcomerAllowed = std::numeric_limits<uint64_t>::max();
+  double received = 0;  // when the message arrived (s, any steady clock)
 };
 
 struct ObservationResult {
@@ -67,7 +70,14 @@ class AgentLoop {
   ObservationResult onObservation(const ObservationView& o, std::string* error);
   const TransitionRecord& transition() const { return transition_; }
 
+  // An agent the learner does not list yet counts every transition it published since its last
+  // listing as in flight and publishes at most newcomerAllowed of them, so a start-up burst is
+  // never refused for running ahead of the others. Transitions unlisted for kUnlistedWait seconds
+  // of Progress messages (the learner's loop ran that long without them) are taken as lost.
+  static constexpr double kUnlistedWait = 2.0;
   void onProgress(const LearnerProgress& p);
+  // Bursts of transitions that were never listed and were taken as lost (see onProgress).
+  int64_t lostBursts() const { return lostBursts_; }
   // Whether the learner lets this agent take one more step (always without the throttle).
   // `learnerListening`: the learner's transition subscription is connected.
   bool mayProceed(bool learnerListening) const;
@@ -131,6 +141,11 @@ class AgentLoop {
   bool haveProgress_ = false;
   LearnerProgress progress_;
   int64_t seq_ = 0, decisions_ = 0;
+  // Seqs above this one are in flight while the learner does not list this agent: the last seq
+  // it acknowledged while it did (or the seq of a burst taken as lost).
+  int64_t unlistedFrom_ = 0;
+  double unlistedSince_ = -1;  // when a Progress first showed unlisted transitions in flight
+  int64_t lostBursts_ = 0;
   double episodeReturn_ = 0;
   std::unique_ptr<Hmac> mac_;
   uint64_t runId_ = 0;  // 0: the weights came from a file or are the initial ones

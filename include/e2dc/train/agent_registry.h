@@ -59,6 +59,10 @@ class AgentRegistry {
   uint64_t allowed(const std::string& id) const;
   // allowed() of every agent, in agents() order, in one pass.
   void allowances(std::vector<uint64_t>* out) const;
+  // The transitions an agent not known yet may send before it is refused for running ahead: it
+  // starts level with the slowest live agent, so share_slack (the largest uint64 without
+  // fair_share).
+  uint64_t newcomerAllowance() const;
 
   // An agent to push weights to before it is heard from (the `agents` setting).
   void addKnown(const std::string& id, double now);

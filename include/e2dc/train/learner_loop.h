@@ -86,6 +86,7 @@ class LearnerLoop {
   // The agents (agent_registry.h).
   uint64_t agentAllowed(const std::string& id) const { return agents_.allowed(id); }
   void agentAllowances(std::vector<uint64_t>* out) const { agents_.allowances(out); }
+  uint64_t newcomerAllowance() const { return agents_.newcomerAllowance(); }
   void addKnownAgent(const std::string& id, double now) { agents_.addKnown(id, now); }
   // Advances the clock that says which agents are live (arrivals advance it too).
   void tick(double now) { agents_.tick(now); }
