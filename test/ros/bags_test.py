@@ -46,13 +46,18 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
 class ProgressWatch:
-    """The learner's Progress messages: the latest, and every time one agent's last_seq fell."""
+    """The learner's Progress messages: the latest, and every time one agent's last_seq fell in a
+    message stamped later. The learner publishes Progress from its training thread only, each
+    stamped when it is made; a message older than the latest is one delivered out of order (rospy
+    may read one publisher over two connections for a moment, see e2dc_rostest.Collector) and
+    says nothing of the learner: it is counted in `reordered` and left out."""
 
     def __init__(self, topic, agent):
         self.lock = threading.Lock()
         self.agent = agent
         self.last = None
         self.count = 0
+        self.reordered = 0
         self.max_seq = 0
         self.decreases = []  # (highest seen before, the lower one)
         self.sub = rospy.Subscriber(topic, Progress, self._cb, queue_size=10000, tcp_nodelay=True)
@@ -60,6 +65,9 @@ class ProgressWatch:
     def _cb(self, msg):
         with self.lock:
             self.count += 1
+            if self.last is not None and msg.header.stamp < self.last.header.stamp:
+                self.reordered += 1
+                return
             self.last = msg
             seq = self.seq_of(msg)
             if seq is None:
@@ -215,7 +223,9 @@ class BagsTest(StackTestCase):
                       "the live agent's; longest pause of the agent %.2f s; %d updates, %d "
                       "transitions, update/data %.3f", n, (t1 - t0).to_sec(), counted(), gap,
                       s.updates, s.transitions, ratio)
-        self.assertEqual(self.progress.decreases, [], "the replay lowered %s's last_seq" % AGENT)
+        rospy.loginfo("bags_test: %d Progress messages, %d delivered out of order",
+                      self.progress.count, self.progress.reordered)
+        self.assertEqual(self.progress.decreases, [], "the learner lowered %s's last_seq" % AGENT)
         self.assertGreater(self.progress.max_seq, seq0, "the live agent's seq did not advance")
         self.assertEqual(counted(), n, "transitions lost or counted twice")
         self.assertTrue(acted, "the agent did not act within 30 s of the replay's end")

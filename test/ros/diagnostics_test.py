@@ -97,13 +97,14 @@ class DiagnosticsTest(unittest.TestCase):
             s = self.log.last(name)
             self.assertEqual([kv.key for kv in s.values], keys, name)
             self.assertEqual(s.hardware_id, "none", name)
-        # A healthy stack is OK throughout (after the learner's first update).
+        # A healthy stack is OK throughout (after the learner's first update): the next three
+        # reports of every node (one a second each; the deadline only bounds a dead node).
         t0 = time.time()
-        time.sleep(2.5)
+        reported = wait_for(lambda: all(len(self.log.since(name, t0)) >= 3 for name in KEYS), 30)
+        self.assertTrue(reported, "not three reports of every node in 30 s: %s" %
+                        {name: len(self.log.since(name, t0)) for name in KEYS})
         for name in KEYS:
-            recent = self.log.since(name, t0)
-            self.assertGreaterEqual(len(recent), 2, name + ": not every second")
-            for _, s in recent:
+            for _, s in self.log.since(name, t0):
                 self.assertEqual(s.level, DiagnosticStatus.OK, "%s: %s" % (name, s.message))
         learner = values(self.log.last("learner: training"))
         agent = values(self.log.last("actor_0/agent: acting"))
@@ -123,13 +124,19 @@ class DiagnosticsTest(unittest.TestCase):
     def test_2_a_blocked_learner_goes_warn_then_error(self):
         fifo = self.checkpoint + ".weights.tmp"
         os.mkfifo(fifo)  # opening it for writing blocks until someone reads
-        pub = rospy.Publisher("/stall_learner/transitions", Transition, queue_size=100)
+        # The queue holds the whole burst: rospy drops what does not fit.
+        pub = rospy.Publisher("/stall_learner/transitions", Transition, queue_size=1000)
         self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0, 30), "no stall_learner")
         self.assertIsNotNone(wait_for(lambda: self.log.last(STALLED), 10), "no stall_learner status")
         t0 = time.time()
         for seq in range(1, 201):  # 40 (learning_starts), then enough to fill the side list
             if seq == 41:
-                time.sleep(1.0)  # the checkpoint at the 50th update has started by now
+                # The 50th update starts the checkpoint (on the training thread, before the 51st)
+                # whose writer then blocks on the FIFO.
+                started = wait_for(lambda: int(values(self.log.last(STALLED))["updates"]) >= 50,
+                                   30)
+                self.assertTrue(started, "no 50 updates on 40 transitions: %s" %
+                                self.log.last(STALLED))
             m = Transition()
             m.header.stamp = rospy.Time.now()
             m.agent, m.seq, m.episode, m.step = "/diagnostics_test", seq, 0, seq

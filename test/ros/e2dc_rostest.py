@@ -11,13 +11,23 @@ import rospy
 from rosgraph_msgs.msg import Log
 
 
+def stamp_of(msg):
+    """The header stamp of a message that has one, else None."""
+    header = getattr(msg, "header", None)
+    return header.stamp if header is not None else None
+
+
 class Collector:
-    """Keeps every message of one topic (and a count), thread-safe."""
+    """Keeps every message of one topic (and a count), thread-safe. `last` is the newest by header
+    stamp: rospy may hold two connections to one publisher for a moment (a registration and a
+    publisherUpdate both start one; the older is dropped once the newer is up), and their reader
+    threads then deliver out of order. `reordered` counts the messages older than `last`."""
 
     def __init__(self, topic, msg_type, keep=True):
         self.lock = threading.Lock()
         self.msgs = []
         self.count = 0
+        self.reordered = 0
         self.last = None
         self.keep = keep
         self.sub = rospy.Subscriber(topic, msg_type, self._cb, queue_size=1000, tcp_nodelay=True)
@@ -25,13 +35,24 @@ class Collector:
     def _cb(self, msg):
         with self.lock:
             self.count += 1
-            self.last = msg
+            if newer_or_same(msg, self.last):
+                self.last = msg
+            else:
+                self.reordered += 1
             if self.keep:
                 self.msgs.append(msg)
 
     def snapshot(self):
         with self.lock:
             return list(self.msgs)
+
+
+def newer_or_same(msg, than):
+    """Whether msg was stamped no earlier than `than` (always, without stamps)."""
+    if than is None:
+        return True
+    a, b = stamp_of(msg), stamp_of(than)
+    return a is None or b is None or a >= b
 
 
 def wait_for(pred, timeout, period=0.05):
