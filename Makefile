@@ -1,7 +1,7 @@
 # Two commands for a fresh Debian 12 machine: `make run` and `make test`.
-# The catkin workspace lives in .ws/ (ignored by git); the package is linked into .ws/src.
+# The catkin workspace lives in build/ (ignored by git); the package is linked into build/src.
 SHELL := /bin/bash
-WS := $(CURDIR)/.ws
+WS := $(CURDIR)/build
 JOBS ?= 2
 CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON
 BIN := $(WS)/devel/lib/e2dc
@@ -10,7 +10,7 @@ FUZZ_SECONDS ?= 60
 SOAK_SECONDS ?= 1800
 SOAK_SEED ?= 21
 
-.PHONY: deps build run train test unit bench study fuzz soak format format-check clean settings-table
+.PHONY: deps build run train test test-stress unit bench study fuzz soak format format-check clean settings-table
 
 deps:
 	@bash scripts/install_deps.sh
@@ -40,7 +40,13 @@ test: build
 	-cd $(WS) && catkin_make $(CATKIN_ARGS) -j1 run_tests
 	-E2DC_WS=$(WS) CATKIN_ARGS="$(CATKIN_ARGS)" JOBS=$(JOBS) bash scripts/install_space_test.sh $(WS)/build/test_results/e2dc
 	-@bash scripts/fuzz.sh 20 $(WS)/build/test_results/e2dc
+	-/usr/bin/python3 scripts/readme_recipes_test.py $(WS)/build/test_results/e2dc
 	@/usr/bin/python3 scripts/test_summary.py $(WS)/build/test_results
+
+# make test with a busy loop on one of the two cores beside it (scripts/with_cpu_hog.sh), so that
+# a test bound to timing fails here rather than by chance in CI.
+test-stress:
+	bash scripts/with_cpu_hog.sh $(MAKE) test
 
 # libFuzzer with ASan and UBSan over the file readers, the config parser and the message
 # conversions, FUZZ_SECONDS per target (fuzz/, scripts/fuzz.sh).

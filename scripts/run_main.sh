@@ -11,7 +11,7 @@
 # and how to continue it.
 set -eo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-WS="${E2DC_WS:-$ROOT/.ws}"
+WS="${E2DC_WS:-$ROOT/build}"
 
 if [[ ! -f "$WS/devel/setup.bash" ]]; then
   echo "run_main.sh: no catkin workspace at $WS (run 'make build' first)" >&2
