@@ -55,6 +55,7 @@ if(E2DC_WITH_ROS)
                  CATKIN_DEPENDS roscpp std_msgs geometry_msgs tf2 tf2_ros message_runtime
                                 diagnostic_updater dynamic_reconfigure
                  CFG_EXTRAS e2dc-extras.cmake)
+  include(cmake/bind_to_ros_ip.cmake)
   set(E2DC_BIN_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
   # The core finds its models beside its library, in <prefix>/share/e2dc/models (sim/task.h): in
   # the devel space that is a link to the source tree's.

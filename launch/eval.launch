@@ -4,7 +4,7 @@
      roslaunch e2dc eval.launch checkpoint:=/path/learner.ckpt [task:=cartpole] [variant:=e2dc]
          [seed:=0] [actors:=1] [sim:=mujoco|python|external] [obs_dim:=N act_dim:=M]
          [task_config:=/path/task.yaml] [mode:=lockstep|realtime]
-         [selection:=cvar] [risk_level:=0.25]
+         [selection:=cvar] [risk_level:=0.25] [ros_ip:=ADDRESS] [bind_shim:=PATH|none]
      The agent reads <checkpoint>.weights (written beside every learner checkpoint), or the whole
      checkpoint when there is none. -->
 <launch>
@@ -26,9 +26,13 @@
        0600, when absent; copy it to every machine of a multi-machine run). auto =
        $ROS_HOME/e2dc.key, else ~/.ros/e2dc.key; '' = unauthenticated. -->
   <arg name="key_file" default="auto"/>
-  <!-- Loopback unless the environment names an address: every node advertises 127.0.0.1 (see
-       docs/security.md). -->
-  <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>
+  <!-- Loopback unless the environment (or ros_ip) names an address, and each node listens on
+       that address only (bind_shim, as train.launch's; docs/security.md). -->
+  <arg name="ros_ip" default="$(optenv ROS_IP 127.0.0.1)"/>
+  <env name="ROS_IP" value="$(arg ros_ip)"/>
+  <arg name="bind_shim" default="$(find e2dc)/libe2dc_bind_to_ros_ip.so"/>
+  <env name="LD_PRELOAD" value="$(eval ('' if bind_shim == 'none' else bind_shim + ' ') +
+      optenv('LD_PRELOAD', ''))"/>
   <arg name="selection" default=""/>   <!-- '': tanh(mu); ucb | mean | cvar: best of L samples -->
   <arg name="risk_level" default=""/>  <!-- cvar's level ('': the setting's, 0.25) -->
 
@@ -50,5 +54,6 @@
     <arg name="key_file" value="$(arg key_file)"/>
     <arg name="selection" value="$(arg selection)"/>
     <arg name="risk_level" value="$(arg risk_level)"/>
+    <arg name="bind_shim" value="$(arg bind_shim)"/>
   </include>
 </launch>

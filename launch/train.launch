@@ -3,6 +3,7 @@
          [sim:=mujoco|python|external] [obs_dim:=N act_dim:=M] [task_config:=/path/task.yaml]
          [mode:=lockstep|realtime] [checkpoint:=auto|/path/learner.ckpt|'']
          [resume:=false|true|latest] [learner:=true] [first_actor:=0] [overrides:=/path/extra.yaml]
+         [ros_ip:=ADDRESS] [bind_shim:=/path/libe2dc_bind_to_ros_ip.so|none]
      Checkpoints by default: $ROS_HOME/e2dc/checkpoints/<task>-<variant>-seed<seed>-<start>.ckpt
      (else ~/.ros/...), the newest checkpoint_keep runs of each kept; resume:=latest continues the
      newest. Every node respawns: a learner started again resumes this launch's newest checkpoint.
@@ -40,9 +41,17 @@
        0600, when absent; copy it to every machine of a multi-machine run). auto =
        $ROS_HOME/e2dc.key, else ~/.ros/e2dc.key; '' = unauthenticated. -->
   <arg name="key_file" default="auto"/>
-  <!-- Loopback unless the environment names an address: every node advertises 127.0.0.1 (see
-       docs/security.md). -->
-  <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>
+  <!-- Loopback unless the environment (or ros_ip) names an address: every node advertises
+       127.0.0.1 and, through bind_shim, listens there only (docs/security.md, "Listening
+       sockets"). -->
+  <arg name="ros_ip" default="$(optenv ROS_IP 127.0.0.1)"/>
+  <env name="ROS_IP" value="$(arg ros_ip)"/>
+  <!-- Preloaded into every node: a socket bound to any address is bound to the node's ROS
+       address instead. Found in the package's lib folder of the devel or install space; none (or
+       '') = not preloaded: the nodes' XML-RPC servers then listen on every interface. -->
+  <arg name="bind_shim" default="$(find e2dc)/libe2dc_bind_to_ros_ip.so"/>
+  <env name="LD_PRELOAD" value="$(eval ('' if bind_shim == 'none' else bind_shim + ' ') +
+      optenv('LD_PRELOAD', ''))"/>
 
   <!-- The learner uses every core (threads: auto) at nice 10, so the simulators and agents on
        this machine preempt it and stay responsive (make bench measures the decision latency).
@@ -81,5 +90,6 @@
     <arg name="overrides" value="$(arg overrides)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="key_file" value="$(arg key_file)"/>
+    <arg name="bind_shim" value="$(arg bind_shim)"/>
   </include>
 </launch>

@@ -11,7 +11,7 @@
 # and how to continue it.
 set -eo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-WS="${E2DC_WS:-$ROOT/build}"
+WS="${E2DC_WS:-$ROOT/build/.ws}"
 
 if [[ ! -f "$WS/devel/setup.bash" ]]; then
   echo "run_main.sh: no catkin workspace at $WS (run 'make build' first)" >&2
@@ -80,8 +80,12 @@ fi
 # Ctrl-C reaches roslaunch (which stops its nodes, the learner writing its final checkpoint) and
 # this shell, which then goes on to say where the checkpoint is.
 trap 'true' INT
+# roslaunch with the bind shim, as the workspace's roslaunch function runs it (timeout bypasses
+# shell functions): the master, roslaunch's server and rosout listen on ROS_IP only.
+shim="$WS/devel/lib/e2dc/libe2dc_bind_to_ros_ip.so"
 if [[ -n "$duration" ]]; then
-  timeout -s INT -k 30 "$duration" roslaunch e2dc train.launch "${args[@]}" || rc=$?
+  timeout -s INT -k 30 "$duration" env LD_PRELOAD="$shim${LD_PRELOAD:+ $LD_PRELOAD}" \
+    roslaunch e2dc train.launch "${args[@]}" || rc=$?
   [[ ${rc:-0} == 124 ]] && rc=0
 else
   roslaunch e2dc train.launch "${args[@]}" || rc=$?

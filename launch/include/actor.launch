@@ -17,8 +17,13 @@
   <arg name="risk_level" default=""/>
   <arg name="obs_dim" default=""/>     <!-- a simulator outside the core: its sizes -->
   <arg name="act_dim" default=""/>
+  <!-- Preloaded into both nodes: sockets bound to any address are bound to the node's ROS address
+       (train.launch; docs/security.md, "Listening sockets"); none or '' = not preloaded. -->
+  <arg name="bind_shim" default="$(find e2dc)/libe2dc_bind_to_ros_ip.so"/>
 
   <group ns="actor_$(arg index)">
+    <env name="LD_PRELOAD" value="$(eval ('' if bind_shim == 'none' else bind_shim + ' ') +
+        optenv('LD_PRELOAD', ''))"/>
     <node if="$(eval sim == 'mujoco')" name="sim" pkg="e2dc" type="sim_node"
           output="$(arg output)" respawn="true" respawn_delay="1">
       <rosparam if="$(eval task_config != '')" command="load" file="$(arg task_config)"/>
