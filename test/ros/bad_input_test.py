@@ -2,7 +2,6 @@
 """Bad input is refused with a logged reason, no node dies, and nothing bad enters the replay."""
 import math
 import sys
-import time
 import unittest
 
 import rosnode
@@ -11,7 +10,7 @@ import rostest
 from e2dc.msg import Action, LearnerStats, Observation, Progress, QuantileSummary, Transition
 from e2dc.srv import SetWeights, SetWeightsRequest
 
-from e2dc_rostest import Collector, RosoutWatch, wait_for
+from e2dc_rostest import Collector, RosoutWatch, delivers, wait_for
 
 AGENT, SIM, LEARNER = "/actor_0/agent", "/sim_check/sim", "/learner"
 
@@ -46,7 +45,17 @@ class BadInputTest(unittest.TestCase):
                       cls.tr_pub.get_num_connections() > 0 and
                       cls.stats.last is not None and cls.sim_obs.count > 0, 30)
         assert ok, "the nodes did not come up"
-        time.sleep(0.5)
+        # Every link a test relies on, up before the first message: a message published while
+        # a subscriber is still connecting is lost, and the refusals are logged once each.
+        me = rospy.get_name()
+        links = [(node, "/rosout", me) for node in (AGENT, SIM, LEARNER)] + [
+            (AGENT, "/actor_0/action", me), (AGENT, "/actor_0/quantiles", me),
+            (AGENT, "/learner/transitions", me), (AGENT, "/learner/transitions", LEARNER),
+            (SIM, "/sim_check/observation", me), (LEARNER, "/learner/stats", me),
+            (me, "/actor_0/observation", AGENT), (me, "/sim_check/action", SIM),
+            (me, "/learner/transitions", LEARNER)]
+        ok = wait_for(lambda: all(delivers(*link) for link in links), 30, period=0.1)
+        assert ok, "links not up: %s" % [link for link in links if not delivers(*link)]
 
     def stats_after(self, pred, timeout=5.0):
         return wait_for(lambda: self.stats.last is not None and pred(self.stats.last), timeout)
@@ -71,13 +80,22 @@ class BadInputTest(unittest.TestCase):
         self.obs_pub.publish(observation(0, 2, good, reward=float("nan")))
         self.assertTrue(self.rosout.wait(AGENT, "reward is nan"),
                         "NaN reward not logged: %s" % self.rosout.logs)
-        time.sleep(0.5)
-        self.assertEqual(self.actions.count, n_act, "acted on a refused observation")
-        self.assertEqual(self.transitions.count, n_tr, "a transition from a refused observation")
 
-        # The agent goes on with good observations.
+        # The agent goes on with good observations. Its answer to this one is the marker: the
+        # agent handles observations in order, one at a time, and an action or transition for
+        # a refused one would have been sent before the marker's on the same connection. So
+        # once the marker's transition and action are in, whatever the refused observations
+        # caused is in too, and nothing more can come of them.
         self.obs_pub.publish(observation(0, 2, good))
-        self.assertTrue(wait_for(lambda: self.transitions.count == n_tr + 1, 5))
+        self.assertTrue(wait_for(lambda: self.transitions.count > n_tr, 10),
+                        "no transition for the good observation after the refused ones")
+        marker = self.transitions.snapshot()[-1].header.stamp
+        self.assertTrue(wait_for(lambda: [m for m in self.actions.snapshot()[n_act:]
+                                          if m.header.stamp >= marker], 10),
+                        "no action for the good observation after the refused ones")
+        self.assertEqual(self.transitions.count, n_tr + 1,
+                         "a transition from a refused observation")
+        self.assertEqual(self.actions.count, n_act + 1, "acted on a refused observation")
         last = self.transitions.last
         self.assertTrue(all(math.isfinite(x) for x in last.observation + last.next_observation))
         self.assertTrue(math.isfinite(last.reward))
@@ -118,11 +136,15 @@ class BadInputTest(unittest.TestCase):
         self.act_pub.publish(Action(episode=first.episode, step=first.step, action=[float("inf")]))
         self.assertTrue(self.rosout.wait(SIM, "action[0] is inf"),
                         "Inf action not logged: %s" % self.rosout.logs)
-        time.sleep(0.3)
-        self.assertEqual(self.sim_obs.count, n, "the simulator stepped on a refused action")
-        # It still steps on a good one.
+        # It still steps on a good one, the marker: the simulator takes actions in order, and
+        # a step on a refused action would have published its observation first (and made this
+        # action, for step 0, a stale one that does not step). Observations come on one
+        # connection in order: once the marker's step is in, so is any other.
         self.act_pub.publish(Action(episode=first.episode, step=first.step, action=[0.5]))
-        self.assertTrue(wait_for(lambda: self.sim_obs.count > n, 5), "no step on a good action")
+        self.assertTrue(wait_for(lambda: self.sim_obs.count > n, 10), "no step on a good action")
+        stepped = self.sim_obs.snapshot()[n:]
+        self.assertEqual([(m.step, list(m.applied_action)) for m in stepped], [(1, [0.5])],
+                         "the simulator stepped on a refused action")
         self.assertEqual(self.sim_obs.last.step, 1)
         self.assertEqual(list(self.sim_obs.last.applied_action), [0.5])
         self.assert_alive()

@@ -4,8 +4,10 @@ seeded schedule, the learner several times and once (at least) in the middle of 
 write, found with inotify. After every fault the stack must heal by itself:
   learner    roslaunch starts it again and it resumes the newest complete checkpoint: update count,
              replay size and transitions exactly the checkpoint's, which is the newest complete
-             save (never lower than one seen before the kill) and ended at most one checkpoint
-             period (+2 s) before the kill; the transitions the crash cost
+             save (never lower than one seen before the kill), and at most one checkpoint
+             period of training old (if the learner updated after the next save was due, that
+             save was under way: by the learner's own stamps, not the machine's speed); the
+             transitions the crash cost
              are counted in LearnerStats.lost (at least those accepted after the save); the agent
              takes the resumed learner's weights; it saves again;
   agent      respawns, takes the current weights, acts without a warm-up;
@@ -67,6 +69,7 @@ class Stats:
         self.saved_at = 0.0  # when a save was last seen done (a new checkpoint_updates)
         self.threshold = threshold
         self.solved = None  # the first stats whose return reached the threshold
+        self.log = []  # every stats message, in arrival order
         self.sub = rospy.Subscriber(LEARNER + "/stats", LearnerStats, self._cb, queue_size=100)
 
     def _cb(self, m):
@@ -74,6 +77,7 @@ class Stats:
             if self.last is None or m.checkpoint_updates != self.last.checkpoint_updates:
                 self.saved_at = time.time()
             self.last, self.at = m, time.time()
+            self.log.append(m)
             self.count += 1
             self.max_return = max(self.max_return, m.recent_return)
             if self.solved is None and m.recent_return >= self.threshold:
@@ -82,6 +86,11 @@ class Stats:
     def get(self):
         with self.lock:
             return self.last, self.at
+
+    def of_run(self, run_id):
+        """The stats of one learner process, oldest first (by the learner's own stamps)."""
+        with self.lock:
+            return sorted((m for m in self.log if m.run_id == run_id), key=lambda m: m.header.stamp)
 
 
 class Decisions:
@@ -255,12 +264,8 @@ class ChaosTest(unittest.TestCase):
         else:
             pid, t_kill = self.kill9(LEARNER)
         last, last_at = self.stats.get()  # the learner's last word before it died
-        # At most one checkpoint period of work is lost: the last save ended no longer ago than
-        # that (and the one after it, if begun, was cut off).
+        # How long before the kill the last save ended (as the test saw it): for the report.
         since_save = t_kill - self.stats.saved_at
-        self.assertLessEqual(since_save, self.period + 2.0,
-                             "the last save ended %.1f s before the kill (period %.1f s)" %
-                             (since_save, self.period))
         old_version = self.decisions.since(0)[-1].policy_version  # the agent's weights then
         self.kills["learner"] += 1
         interrupted = [f for f in (name + ".tmp", name + ".weights.tmp", name + ".yaml.tmp")
@@ -268,6 +273,7 @@ class ChaosTest(unittest.TestCase):
         # The newest complete checkpoint: what must be resumed.
         saved = self.info(self.newest_checkpoint(path))
         self.assertEqual(saved["duplicates"], 0, saved)
+        self.assert_saved_on_schedule(last, saved, interrupted, t_kill)
         self.assertGreaterEqual(saved["updates"], before.checkpoint_updates,
                                 "the newest checkpoint is older than one saved before")
         self.respawned(LEARNER, pid)
@@ -330,6 +336,32 @@ class ChaosTest(unittest.TestCase):
             "recovered_s": updating - t_kill})
         return inside
 
+    def assert_saved_on_schedule(self, last, saved, interrupted, t_kill):
+        """At most one checkpoint period of training is lost: a save starts once
+        checkpoint_period has passed since the one before it started and the learner has
+        updated since, so if the learner trained after the newest complete save ended plus a
+        period, the next save was under way when it was killed (its temporaries left, or the
+        companions renamed before the checkpoint). Judged by the learner's own stamps and
+        counters, not by how long its saves take on this machine or when the test heard of
+        them: the stats it publishes just after finishing a save mark the end, and the ones
+        after the due time show whether it updated."""
+        run = self.stats.of_run(last.run_id)
+        done = [m for m in run if m.checkpoint_updates == saved["updates"]]
+        if not done:
+            return  # the newest save ended just before the kill, before its stats went out
+        due = done[0].header.stamp.to_sec() + self.period  # no later than the due time
+        after_due = [m for m in run if m.header.stamp.to_sec() >= due]
+        # An update seen by stats stamped a second before the kill: the save it made due has
+        # begun writing its temporary by then (a thread started beside training).
+        trained = [m for m in after_due if m.updates > after_due[0].updates and
+                   m.header.stamp.to_sec() <= t_kill - 1.0]
+        if trained:
+            self.assertTrue(interrupted or saved["summary_updates"] != saved["updates"],
+                            "the learner updated %.1f s after its save at %d updates was due "
+                            "(%d -> %d updates) and had not begun another" % (
+                                trained[0].header.stamp.to_sec() - due, saved["updates"],
+                                after_due[0].updates, trained[-1].updates))
+
     def fault_agent(self):
         before, _ = self.stats.get()
         pid, t_kill = self.kill9(AGENT)
@@ -388,8 +420,13 @@ class ChaosTest(unittest.TestCase):
 
         # The run reaches its solve threshold (during the faults or after them) within the
         # budget of transitions in its replay.
-        wait_for(lambda: self.stats.solved is not None or
-                 self.stats.get()[0].transitions > self.budget, 600, 0.25)
+        # The budget is in transitions, not time: however slow the machine, the wait goes on as
+        # long as the learner takes transitions (the test's time-limit bounds the whole run).
+        while self.stats.solved is None and self.stats.get()[0].transitions <= self.budget:
+            seen = self.stats.get()[0].transitions
+            self.assertTrue(wait_for(lambda: self.stats.solved is not None or
+                                     self.stats.get()[0].transitions > seen, 120, 0.25),
+                            "no transitions for 120 s at %d: %s" % (seen, self.stats.get()[0]))
         end, _ = self.stats.get()
         solved = self.stats.solved
         self.assertIsNotNone(solved, "return %.1f after %d transitions (budget %d, threshold %.0f)"

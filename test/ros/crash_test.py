@@ -10,8 +10,9 @@ import signal
 import subprocess
 import sys
 import tempfile
-import time
 
+import roslib.packages
+import rospkg
 import rospy
 import rostest
 from e2dc.msg import LearnerStats, QuantileSummary
@@ -42,6 +43,22 @@ class CrashTest(StackTestCase):
             except subprocess.TimeoutExpired:
                 cls.proc.kill()
         shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def saved_updates(self):
+        """The update count of the newest complete checkpoint on disk (what a learner relaunched
+        with resume takes), from e2dc_checkpoint_info; None while there is none."""
+        if not os.path.exists(self.ckpt):
+            return None
+        share = rospkg.RosPack().get_path("e2dc")
+        args = [roslib.packages.find_node("e2dc", "e2dc_checkpoint_info")[0]]
+        for f in ("config/variants/e2dc.yaml", "config/tasks/cartpole.yaml", "config/ros.yaml",
+                  "test/ros/small.yaml"):
+            args += ["--config", os.path.join(share, f)]
+        out = subprocess.run(args + ["--checkpoint", self.ckpt], stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, universal_newlines=True, timeout=60)
+        self.assertEqual(out.returncode, 0, out.stdout)
+        kv = dict(line.split(" ", 1) for line in out.stdout.splitlines() if " " in line)
+        return int(kv["updates"])
 
     @classmethod
     def start(cls, resume):
@@ -95,26 +112,46 @@ class CrashTest(StackTestCase):
             s, m = self.stats.last, self.sums.last
             return (s.checkpoint_updates >= 400 and m.policy_version > s.checkpoint_updates and
                     s.updates - s.checkpoint_updates < 300)
-        self.assertTrue(wait_for(lambda: lost_on_kill(), 60, period=0.01),
-                        "no moment with the agent past the last checkpoint: %s" % self.stats.last)
-        os.kill(self.proc.pid, signal.SIGKILL)
+        # The stats above are up to a stats period old, and the learner goes on between a look
+        # and a kill: they only say when to look closer. The learner is stopped (SIGSTOP: no
+        # update, save or push until SIGCONT) and the newest complete checkpoint read from the
+        # disk; it is killed only if the agent acts on weights newer than that checkpoint (the
+        # agent's version only rises until a learner resumes), else it goes on and the test
+        # looks again.
+        pid, saved, before = self.proc.pid, None, None
+        deadline = rospy.get_time() + 120
+        while before is None and rospy.get_time() < deadline:
+            self.assertTrue(wait_for(lambda: lost_on_kill(), max(0.0, deadline - rospy.get_time()),
+                                     period=0.01),
+                            "no moment with the agent past the last checkpoint: %s" %
+                            self.stats.last)
+            os.kill(pid, signal.SIGSTOP)
+            saved = self.saved_updates()
+            if saved is not None and self.sums.last.policy_version > saved:
+                os.kill(pid, signal.SIGKILL)
+                before = self.sums.last.policy_version
+            os.kill(pid, signal.SIGCONT)  # a killed process stays dead
+        self.assertIsNotNone(before, "no moment with the agent past the newest checkpoint on "
+                             "disk (%s): %s" % (saved, self.stats.last))
         self.proc.wait()
-        time.sleep(1.0)
-        before = self.sums.last.policy_version
-        n, decided = self.stats.count, self.sums.count
+        n = self.stats.count
+        relaunched = rospy.Time.now()  # decisions stamped later are the relaunched learner's
         self.start(True)
         self.assertTrue(wait_for(lambda: self.stats.count > n and self.stats.last.resumed, 30),
                         "the relaunched learner publishes no stats")
         resumed = self.stats.last.resumed_updates
         rospy.loginfo("crash_test: the agent was at version %d; the learner resumed at %d",
                       before, resumed)
+        self.assertEqual(resumed, saved, "it did not resume the newest complete checkpoint")
         self.assertLess(resumed, before, "nothing was lost: the test proves nothing")
         # The agent takes the resumed learner's weights at once, though their version is lower:
         # some decision after the relaunch was made with them (a fast learner pushes past
         # `before` within a tenth of a second, so every decision is looked at, not the latest).
+        # Decisions stamped before the relaunch are the old weights', at `before` or below it
+        # (the agent's version only rose until then): they are not looked at.
         def took_lower():
-            return [m.policy_version for m in self.sums.snapshot()[decided:]
-                    if m.policy_version < before]
+            return [m.policy_version for m in self.sums.snapshot()
+                    if m.header.stamp > relaunched and m.policy_version < before]
         self.assertTrue(wait_for(took_lower, 30),
                         "the agent refused the resumed learner's weights (not newer)")
         v = took_lower()[0]

@@ -115,6 +115,20 @@ class RosoutWatch:
         return wait_for(lambda: self.find(node, text), timeout)
 
 
+def delivers(pub_node, topic, sub_node):
+    """Whether pub_node's publisher of topic is connected to sub_node's subscriber, as pub_node
+    itself reports (getBusInfo lists a publisher's connections once the subscriber's header is
+    in): every message it publishes from then on reaches sub_node. A publisher reached only
+    through a connection still being set up would drop what it publishes meanwhile."""
+    caller = rospy.get_name()
+    try:
+        uri = rosgraph.Master(caller).lookupNode(pub_node)
+        code, _, info = xmlrpc.client.ServerProxy(uri).getBusInfo(caller)
+    except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
+        return False
+    return code == 1 and any(c[2] == "o" and c[4] == topic and c[1] == sub_node for c in info)
+
+
 def pid_of(node, caller="/e2dc_rostest"):
     """The process id of a ROS node, from the node itself (None when it does not answer)."""
     try:

@@ -2,7 +2,6 @@
 """Learner and actors on different addresses (127.0.0.1, .2, .3): the actor with the stack's key
 trains; the one with another key has its transitions refused and gets no weights."""
 import sys
-import time
 import unittest
 
 import rosgraph

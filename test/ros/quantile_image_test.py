@@ -7,6 +7,7 @@ refused at start with exit status 2.
 Private parameters: width, height (what the node was given), rate (its ~rate, Hz).
 """
 import os
+import re
 import subprocess
 import sys
 import time
@@ -19,11 +20,14 @@ import rostest
 from e2dc.msg import QuantileSummary
 from sensor_msgs.msg import Image
 
-from e2dc_rostest import Collector, RosoutWatch, wait_for
+from e2dc_rostest import Collector, RosoutWatch, delivers, wait_for
 
 NODE = "/quantile_image"
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts",
                       "quantile_image_node.py")
+
+
+THROTTLE = 5.0  # s: the node's refusal warning is logwarn_throttle(5.0): one per 5 s at most
 
 
 def summary(stamp, L=3, N=8, chosen=1, values=None):
@@ -56,18 +60,20 @@ class QuantileImageTest(unittest.TestCase):
         cls.arrival_sub = rospy.Subscriber(NODE + "/image", Image, lambda m: cls.arrivals.append(
             (time.time(), m.header.stamp.to_sec())), queue_size=100)
         cls.pub = rospy.Publisher("/test/quantiles", QuantileSummary, queue_size=100)
-        ok = wait_for(lambda: cls.pub.get_num_connections() > 0 and
-                      cls.images.sub.get_num_connections() > 0 and
-                      cls.arrival_sub.get_num_connections() > 0, 30)
-        assert ok, "the image node did not come up"
-        time.sleep(0.5)
+        # Each link up before the first message: a message published while a subscriber is still
+        # connecting is lost (the node's warnings on /rosout included).
+        me = rospy.get_name()
+        links = [(me, "/test/quantiles", NODE), (NODE, NODE + "/image", me), (NODE, "/rosout", me)]
+        ok = wait_for(lambda: all(delivers(*link) for link in links), 30, period=0.1)
+        assert ok, "the image node did not come up: %s" % [
+            link for link in links if not delivers(*link)]
         cls.next_stamp = 100
 
     def stamp(self):
         QuantileImageTest.next_stamp += 1
         return rospy.Time(self.next_stamp)
 
-    def image_of(self, stamp, timeout=5.0):
+    def image_of(self, stamp, timeout=20.0):
         def find():
             return [m for m in self.images.snapshot() if m.header.stamp == stamp]
         found = wait_for(find, timeout)
@@ -98,23 +104,42 @@ class QuantileImageTest(unittest.TestCase):
         saturated = (px.max(axis=2).astype(int) - px.min(axis=2)) > 100
         self.assertGreater(np.sum(saturated), 100)
 
+    def refused_so_far(self, why, timeout=20.0):
+        """The node's count in its warning about a refused summary for reason `why`."""
+        found = self.rosout.wait(NODE, why, timeout)
+        self.assertTrue(found, "no warning: %s in %s" % (why, self.rosout.logs))
+        counts = re.findall(r"\((\d+) refused so far\)", found[-1])
+        self.assertTrue(counts, found[-1])
+        return int(counts[-1])
+
     def test_2_malformed_refused(self):
-        bad = [summary(self.stamp(), values=[1.0] * 5),
-               summary(self.stamp(), values=[float("nan")] * 24),
-               summary(self.stamp(), chosen=3)]
-        for m in bad:
+        # The node takes summaries through a subscriber queue of one (the newest wins), so two
+        # sent close together may reach it as one: each is sent alone, after the one before it
+        # was seen refused. Its warning, which names the reason and counts the refusals, is
+        # throttled to one per THROTTLE s: the next one is sent only once that has passed since
+        # the warning was seen (it was logged no later), so each is seen refused. A malformed
+        # summary taken for drawing would be drawn at the next tick (1/rate = 0.5 s) while the
+        # test waits out the throttle: ten ticks pass before the next summary.
+        bad = [(summary(self.stamp(), values=[1.0] * 5), "values has 5 values, expected 24"),
+               (summary(self.stamp(), values=[float("nan")] * 24), "values is not finite"),
+               (summary(self.stamp(), chosen=3), "chosen 3 is not below candidates 3")]
+        first = None
+        for i, (m, why) in enumerate(bad):
             self.pub.publish(m)
-            time.sleep(0.05)
-        self.assertTrue(self.rosout.wait(NODE, "values has 5 values, expected 24"),
-                        "no warning about the wrong size: %s" % self.rosout.logs)
-        time.sleep(1.5)
-        stamps = {m.header.stamp for m in bad}
+            count = self.refused_so_far(why)
+            if first is None:
+                first = count
+            self.assertEqual(count, first + i, "a malformed summary not counted as refused")
+            time.sleep(THROTTLE + 0.2)  # the throttle's window, not an event (see above)
+        stamps = {m.header.stamp for m, _ in bad}
         self.assertFalse([m for m in self.images.snapshot() if m.header.stamp in stamps],
                          "a malformed summary was drawn")
         self.assert_alive()
         s = self.stamp()
         self.pub.publish(summary(s))
         self.assertIsNotNone(self.image_of(s), "no image after the malformed summaries")
+        self.assertFalse([m for m in self.images.snapshot() if m.header.stamp in stamps],
+                         "a malformed summary was drawn")
 
     def test_3_scalar_critic(self):
         s = self.stamp()
@@ -124,25 +149,37 @@ class QuantileImageTest(unittest.TestCase):
         self.assert_picture(img)
 
     def test_4_rate_bounded(self):
-        time.sleep(1.0)
-        start = time.time()
-        stamps = []
-        for _ in range(50):
+        # The node draws on the ticks of a rospy.Rate(rate): after a stall a Rate runs late ticks
+        # at once to catch up, at most 2 periods behind (it resets beyond that), so any k
+        # images it publishes need k - 3 periods at least; none come from work queued up. The
+        # images are counted, not timed: image j is published after summary i was (i <= j),
+        # and received after it was published, so images i..j (one each per tick at most)
+        # come from ticks within [sent(i), received(j)], however loaded the machine is.
+        sent, stamps = [], []
+        for _ in range(50):  # far more than the node's queue of 1: a burst, newest wins
             stamps.append(self.stamp())
+            sent.append(time.time())
             self.pub.publish(summary(stamps[-1]))
             time.sleep(0.01)
-        last = self.image_of(stamps[-1], timeout=3.0)
-        time.sleep(1.0)
-        span = time.time() - start
-        got = [(t, st) for t, st in self.arrivals if t >= start]
+        last = self.image_of(stamps[-1])
         self.assertIsNotNone(last, "the newest summary of the burst was not drawn")
+        # A marker after the burst: once its image is in, any image of the burst drawn after
+        # the newest one would be in before it (one connection, in order).
+        marker = self.stamp()
+        self.pub.publish(summary(marker))
+        self.assertIsNotNone(self.image_of(marker), "no image of a summary after the burst")
+        index = {st.to_sec(): i for i, st in enumerate(stamps)}
+        got = [(t, st) for t, st in list(self.arrivals) if st in index]
         self.assertGreaterEqual(len(got), 1)
-        self.assertLessEqual(len(got), int(span * self.rate) + 2,
-                             "%d images in %.1f s at ~rate %g" % (len(got), span, self.rate))
-        times = [t for t, _ in got]
-        gaps = np.diff(times)
-        self.assertTrue(np.all(gaps > 0.5 / self.rate), "images %s s apart" % gaps)
         self.assertEqual(got[-1][1], stamps[-1].to_sec(), "the last image is not of the newest")
+        self.assertEqual([st for _, st in got], sorted(st for _, st in got),
+                         "images of the burst out of order")
+        for i in range(len(got)):
+            for j in range(i + 1, len(got)):
+                span = got[j][0] - sent[index[got[i][1]]]
+                self.assertLessEqual(j - i + 1, int(span * self.rate) + 3,
+                                     "%d images in %.2f s at ~rate %g: %s" % (
+                                         j - i + 1, span, self.rate, got))
         self.assert_alive()
 
     def test_5_absurd_sizes_refused(self):

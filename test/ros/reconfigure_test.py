@@ -7,14 +7,13 @@ Each test after the first starts from the agent's initial settings (restore()), 
 depend on what the tests before it changed.
 """
 import sys
-import time
 
 import rospy
 import rostest
 from dynamic_reconfigure.client import Client
 from e2dc.msg import QuantileSummary, Transition
 
-from e2dc_rostest import Collector, RosoutWatch, StackTestCase, wait_for
+from e2dc_rostest import Collector, RosoutWatch, StackTestCase, delivers, wait_for
 
 AGENT, SAC_AGENT = "/actor_0/agent", "/sac_actor/agent"
 
@@ -25,8 +24,13 @@ class ReconfigureTest(StackTestCase):
         rospy.init_node("reconfigure_test")
         cls.rosout = RosoutWatch()
         cls.sums = Collector("/actor_0/quantiles", QuantileSummary)
-        cls.transitions = Collector("/learner/transitions", Transition, keep=False)
+        cls.transitions = Collector("/learner/transitions", Transition)
         assert wait_for(lambda: cls.sums.count > 0, 60), "no quantile summaries"
+        # The refusals are logged once each: /rosout of both agents connected first.
+        me = rospy.get_name()
+        links = [(AGENT, "/rosout", me), (SAC_AGENT, "/rosout", me)]
+        assert wait_for(lambda: all(delivers(*link) for link in links), 30, period=0.1), \
+            "not connected: %s" % [link for link in links if not delivers(*link)]
         cls.client = Client(AGENT, timeout=30)
         cls.initial = cls.client.get_configuration(timeout=10)
 
@@ -95,31 +99,35 @@ class ReconfigureTest(StackTestCase):
             self.assertEqual(m.rule, "deterministic")
             self.assertFalse(m.random)
         # No transitions while the agent keeps acting (and is not held: the learner gets none).
-        time.sleep(0.5)
-        before, decisions = self.transitions.count, self.sums.count
-        time.sleep(1.5)
-        self.assertEqual(self.transitions.count, before, "eval published transitions")
-        self.assertGreater(self.sums.count, decisions + 10, "eval stopped acting")
+        # Counted, not timed: the agent stamps a transition when it sends it, so one stamped
+        # after the change was sent in eval (those stamped before may still be arriving). After
+        # 60 decisions in eval, a transition per step would have been sent and nearly all of
+        # them received by now.
+        self.after(stamp, n=60, timeout=30.0)  # "eval stopped acting" when they do not come
+        self.assertEqual([t.seq for t in self.transitions.snapshot() if t.header.stamp > stamp],
+                         [], "eval published transitions")
         config, stamp = self.change(agent_mode="train", selection="ucb")
         self.assertEqual((config["agent_mode"], config["selection"]), ("train", "ucb"))
         for m in self.after(stamp):
             self.assertEqual(m.rule, "ucb")
             self.assertAlmostEqual(m.lambda_, self.initial["ucb_lambda"], places=5)
-        self.assertTrue(wait_for(lambda: self.transitions.count > before + 10, 20),
+        self.assertTrue(wait_for(lambda: len([t for t in self.transitions.snapshot()
+                                              if t.header.stamp > stamp]) > 10, 20),
                         "train mode publishes transitions again")
 
     def test_5_impossible_changes_are_refused(self):
         self.restore()
         config, _ = self.change(selection="median")
         self.assertEqual(config["selection"], "ucb", "the server keeps the current value")
-        self.assertTrue(self.rosout.wait(AGENT, "selection = 'median' is not one of"),
+        self.assertTrue(self.rosout.wait(AGENT, "selection = 'median' is not one of", 15),
                         "no refusal logged")
         self.assertEqual(self.client.get_configuration(timeout=10)["selection"], "ucb")
         sac = Client(SAC_AGENT, timeout=30)
         config = sac.update_configuration({"selection": "ucb", "ucb_lambda": 2.0})
         self.assertEqual(config["selection"], "sample", "a scalar critic cannot score by ucb")
         self.assertNotAlmostEqual(config["ucb_lambda"], 2.0, msg="refused whole")
-        self.assertTrue(self.rosout.wait(SAC_AGENT, "needs a quantile critic"), "no refusal logged")
+        self.assertTrue(self.rosout.wait(SAC_AGENT, "needs a quantile critic", 15),
+                        "no refusal logged")
 
 
 if __name__ == "__main__":

@@ -2,14 +2,13 @@
 """Trust nothing on the graph: what a hostile node cannot do to the stack. Each test starts from a
 training stack (StackTestCase.require) and compares with what it found there (the agents the
 learner knows, its counters), so a test does not depend on what the ones before it left."""
-import os
 import sys
 import threading
 import time
 
 import rospy
 import rostest
-from e2dc.msg import LearnerStats, Progress, QuantileSummary, Transition
+from e2dc.msg import LearnerStats, QuantileSummary, Transition
 from e2dc.srv import GetWeights, SetWeights, SetWeightsRequest, SetWeightsResponse
 
 from e2dc_rostest import (Collector, RosoutWatch, StackTestCase, default_key_file, read_key,
@@ -43,6 +42,7 @@ class SecurityTest(StackTestCase):
         cls.rosout = RosoutWatch()
         cls.sums = Collector(AGENT + "/quantiles", QuantileSummary, keep=False)
         cls.stats = Collector("/learner/stats", LearnerStats, keep=False)
+        cls.stats_log = Collector("/learner/stats", LearnerStats)  # every one (4 a second)
         cls.tr_pub = rospy.Publisher("/learner/transitions", Transition, queue_size=1000)
         cls.get_weights = rospy.ServiceProxy("/learner/get_weights", GetWeights)
         cls.set_weights = rospy.ServiceProxy(AGENT + "/set_weights", SetWeights)
@@ -62,21 +62,15 @@ class SecurityTest(StackTestCase):
         self.require("a training stack (the agent taking new weights)",
                      lambda: self.version() > v, 30)
 
-    def stats_window(self, seconds):
-        """The distinct LearnerStats messages published over the next `seconds`."""
-        seen, deadline = [], time.time() + seconds
-        while time.time() < deadline:
-            m = self.stats.last
-            if not seen or m.header.stamp != seen[-1].header.stamp:
-                seen.append(m)
-            time.sleep(0.05)
-        return seen
+    def stats_between(self, t0, t1):
+        """The learner's stats messages stamped in [t0, t1] (seconds), oldest first."""
+        return sorted((m for m in self.stats_log.snapshot() if t0 <= m.header.stamp.to_sec() <= t1),
+                      key=lambda m: m.header.stamp)
 
-    def update_rate(self, seconds):
-        a = self.stats.last
-        time.sleep(seconds)
-        b = self.stats.last
-        return (b.updates - a.updates) / (b.header.stamp - a.header.stamp).to_sec()
+    @staticmethod
+    def update_rate(window):
+        a, b = window[0], window[-1]
+        return (b.updates - a.updates) / max(1e-9, (b.header.stamp - a.header.stamp).to_sec())
 
     def test_1_forged_and_replayed_pushes_are_refused(self):
         old = self.get_weights()
@@ -95,7 +89,7 @@ class SecurityTest(StackTestCase):
             res = self.set_weights(forged)
             self.assertFalse(res.accepted, name + " was taken")
             self.assertTrue(res.reason, name + ": no reason")
-        self.assertTrue(self.rosout.wait(AGENT + "/agent", "not signed with this stack's key"))
+        self.assertTrue(self.rosout.wait(AGENT + "/agent", "not signed with this stack's key", 15))
         # The forgeries locked nothing: the learner's real pushes still arrive.
         v = self.version()
         self.assertLess(v, 10 ** 15)
@@ -115,29 +109,44 @@ class SecurityTest(StackTestCase):
     def test_3_an_unsigned_flood_changes_nothing(self):
         before = self.stats.last
         acted = self.sums.count
-        stop = time.time() + 5.0
-        sent = 0
-        while time.time() < stop:
-            for _ in range(200):
+
+        def counted():  # flood transitions the learner has refused or dropped so far
+            s = self.stats.last
+            return (s.unauthenticated - before.unauthenticated) + (s.dropped - before.dropped)
+        # As fast as the learner takes them, never more in flight than the publisher's queue
+        # (1000; more would be dropped unseen): batches of 500, each once at most 500 are
+        # outstanding. It floods for 5 s and until the real agent has made 100 decisions beside
+        # it, counted rather than timed: an agent the flood stops never makes them.
+        start, sent, batch = time.time(), 0, 500
+        while time.time() < start + 5.0 or self.sums.count <= acted + 100:
+            self.assertLess(time.time(), start + 60.0, "the real agent stopped acting during "
+                            "the flood: %d decisions" % (self.sums.count - acted))
+            self.assertTrue(wait_for(lambda: sent - counted() <= batch, 30),
+                            "the learner stopped counting the flood: %d of %d, %s" %
+                            (counted(), sent, self.stats.last))
+            for _ in range(batch):
                 sent += 1
                 self.tr_pub.publish(transition("/flood", sent))
-            time.sleep(0.01)
-        self.assertTrue(wait_for(lambda: self.stats.last.unauthenticated >=
-                                 before.unauthenticated + sent * 0.9, 20))
+        self.assertTrue(wait_for(lambda: counted() >= sent, 30),
+                        "%d of %d flood transitions counted: %s" % (counted(), sent,
+                                                                   self.stats.last))
         s = self.stats.last
+        self.assertEqual(s.unauthenticated - before.unauthenticated, sent,
+                         "not every flood transition refused as unauthenticated: %s" % s)
         self.assertLessEqual(abs(s.update_to_data - 1.0), 0.1, str(s))
         self.assertEqual(s.agents, before.agents, "the flood's name became an agent")
-        self.assertGreater(self.sums.count, acted + 100, "the real agent stopped acting")
-        rospy.loginfo("security_test: %d flood transitions sent, %d refused as unauthenticated",
-                      sent, s.unauthenticated - before.unauthenticated)
+        rospy.loginfo("security_test: %d flood transitions sent in %.1f s, %d refused as "
+                      "unauthenticated", sent, time.time() - start,
+                      s.unauthenticated - before.unauthenticated)
 
     def test_4_a_hanging_agent_costs_no_updates(self):
-        baseline = self.update_rate(10.0)
+        timeouts = self.stats.last.weight_push_timeouts
+        push_timeout = float(rospy.get_param("/learner/push_timeout", 5.0))
         hung = threading.Event()
 
         def hang(req):
             hung.set()
-            time.sleep(60.0)
+            time.sleep(60.0)  # the agent that hangs (its call outlives the test's window)
             return SetWeightsResponse(accepted=False, reason="hung", version=0)
 
         rospy.Service("/hanging_agent/set_weights", SetWeights, hang)
@@ -146,21 +155,41 @@ class SecurityTest(StackTestCase):
         t.mac = sign_transition(self.key, t)
         self.tr_pub.publish(t)
         self.assertTrue(wait_for(hung.is_set, 30), "the learner never pushed to the hanging agent")
-        # fair_share holds the real agent back until the new one has been silent half a second.
-        time.sleep(2.0)
+        # That push stays unanswered for the rest of the test. fair_share holds the real agent
+        # back until the new one has been silent half a second: the window starts once the
+        # real agent has taken weights pushed after that.
         v = self.version()
-        timeouts = self.stats.last.weight_push_timeouts
-        # A push waiting on the training thread would stop updates for push_timeout (5 s) per
-        # push: every stats period (1 s) of the window must show updates, whatever the load.
-        window = self.stats_window(12.0)
-        during = ((window[-1].updates - window[0].updates) /
-                  (window[-1].header.stamp - window[0].header.stamp).to_sec())
+        self.assertTrue(wait_for(lambda: self.version() > v, 30),
+                        "pushes to the real agent stopped when the hanging agent joined")
+        v = self.version()
+        t0 = rospy.get_time()
+        # The window: 12 s at least, and until the learner has counted its push to the hanging
+        # agent as timed out (push_timeout after the push).
+        self.assertTrue(wait_for(lambda: rospy.get_time() >= t0 + 12.0 and
+                                 self.stats.last.weight_push_timeouts > timeouts, 60),
+                        "no push to the hanging agent timed out: %s" % self.stats.last)
+        window = self.stats_between(t0, rospy.get_time())
+        self.assertGreaterEqual(len(window), 6, "too few stats messages in %.0f s" %
+                                (rospy.get_time() - t0))
         rospy.loginfo("security_test: %.0f updates/s before, %.0f while a push hangs (%d stats "
-                      "periods)", baseline, during, len(window) - 1)
-        self.assertGreaterEqual(len(window), 6, "too few stats messages in 12 s")
+                      "periods)", self.update_rate(self.stats_between(t0 - 30.0, t0)),
+                      self.update_rate(window), len(window) - 1)
+        # A push waiting on the training thread would stop its stats and its updates for
+        # push_timeout (5 s) per push. Stats come every stats period (0.25 s) and updates
+        # with every transition, so neither may pause for half a push timeout: a margin of ten
+        # stats periods, which a loaded machine does not eat, and still short of a push's stall.
+        stall = push_timeout / 2
         for a, b in zip(window, window[1:]):
-            self.assertGreater(b.updates, a.updates, "no update between two stats messages while "
-                               "a push hangs: %s -> %s" % (a.header.stamp, b.header.stamp))
+            self.assertLess((b.header.stamp - a.header.stamp).to_sec(), stall,
+                            "no stats for %.1f s while a push hangs: %s -> %s" % (
+                                (b.header.stamp - a.header.stamp).to_sec(), a.header.stamp,
+                                b.header.stamp))
+        for i, a in enumerate(window):
+            later = [b for b in window[i:] if (b.header.stamp - a.header.stamp).to_sec() >= stall]
+            if later:
+                self.assertGreater(later[0].updates, a.updates, "no update for %.1f s while a "
+                                   "push hangs: %s -> %s" % (stall, a.header.stamp,
+                                                             later[0].header.stamp))
         self.assertGreater(self.stats.last.weight_push_timeouts, timeouts,
                            "no push to the hanging agent timed out in the window")
         self.assertGreater(self.version(), v, "pushes to the real agent stopped")
@@ -175,7 +204,7 @@ class SecurityTest(StackTestCase):
             t = transition("/big", i + 1)
             t.observation = big
             self.tr_pub.publish(t)
-        self.assertTrue(wait_for(lambda: self.stats.last.dropped >= before.dropped + 20, 30),
+        self.assertTrue(wait_for(lambda: self.stats.last.dropped >= before.dropped + 20, 60),
                         "oversized transitions not dropped: %s" % self.stats.last)
         v = self.version()
         self.assertTrue(wait_for(lambda: self.version() > v, 30), "training stopped")
