@@ -70,25 +70,35 @@ class PointMass:
         return terms, arrived
 
 
+def random_policy(task, rng):
+    return rng.uniform(-1.0, 1.0, 2)
+
+
+def episodes_of(policy, episodes, seed=0):
+    """(returns, lengths, arrivals) of `episodes` episodes of policy(task, rng)."""
+    rng, task = np.random.default_rng(seed), PointMass()
+    returns, lengths, arrived = [], [], 0
+    for _ in range(episodes):
+        task.reset(rng)
+        ret, steps, done = 0.0, 0, False
+        while steps < task.MAX_STEPS and not done:
+            terms, done = task.step(np.clip(policy(task, rng), -1.0, 1.0))
+            ret += sum(terms)
+            steps += 1
+        returns.append(ret)
+        lengths.append(steps)
+        arrived += done
+    return returns, lengths, arrived
+
+
 def baselines(episodes, seed=0):
     """Prints mean and std of the return, mean length and arrival rate of two fixed policies."""
     policies = [
-        ("uniform random actions", lambda t, rng: rng.uniform(-1.0, 1.0, 2)),
+        ("uniform random actions", random_policy),
         ("3 * (goal - position) - velocity", lambda t, rng: 3.0 * (t.goal - t.p) - t.v),
     ]
     for name, policy in policies:
-        rng, task = np.random.default_rng(seed), PointMass()
-        returns, lengths, arrived = [], [], 0
-        for _ in range(episodes):
-            task.reset(rng)
-            ret, steps, done = 0.0, 0, False
-            while steps < task.MAX_STEPS and not done:
-                terms, done = task.step(np.clip(policy(task, rng), -1.0, 1.0))
-                ret += sum(terms)
-                steps += 1
-            returns.append(ret)
-            lengths.append(steps)
-            arrived += done
+        returns, lengths, arrived = episodes_of(policy, episodes, seed)
         print("%-34s return %8.2f +- %6.2f  length %6.2f  arrived %5.1f%%  (%d episodes)" % (
             name, np.mean(returns), np.std(returns), np.mean(lengths), 100.0 * arrived / episodes,
             episodes))

@@ -27,15 +27,17 @@ import threading
 import time
 
 import rosbag
+import rosgraph
 import rospy
 import rostest
 from e2dc.msg import Action, LearnerStats, Progress
 
-from e2dc_rostest import (Collector, StackTestCase, default_key_file, read_key,
+from e2dc_rostest import (Collector, StackTestCase, default_key_file, delivers, read_key,
                           sign_transition, wait_for)
 
 AGENT = "/actor_0"
-RECORD_UPDATES = 6000  # record until the learner has made this many updates
+RECORD_UPDATES = 6000  # record until the learner has made this many updates ...
+RECORD_TRANSITIONS = 2000  # ... and this many transitions reached it while the recorder listened
 PLAY_RATE = 5          # rosbag play -r: 5x the recorded pace (see docs/operations.md, "Bags")
 EARLIER = 1000         # transitions of the "earlier run" bag ...
 SEQ_SHIFT = 10 ** 6    # ... whose seqs are shifted beyond the live agent's (and signed again)
@@ -104,10 +106,15 @@ class BagsTest(StackTestCase):
             ["rosbag", "record", "-O", cls.bag, "/learner/transitions", AGENT + "/quantiles",
              "/learner/stats"], stdout=cls.record_log, stderr=subprocess.STDOUT,
             stdin=subprocess.DEVNULL, start_new_session=True)
-        cls.recorded = wait_for(lambda: cls.stats.last is not None and
-                                cls.stats.last.updates >= RECORD_UPDATES and
-                                cls.actions.last is not None and
-                                cls.actions.last.policy_version > 0, 60)
+        # The stack may have run a while before the recorder subscribed (a loaded machine starts
+        # this test late): record from the moment the agent delivers its transitions to the
+        # recorder, until RECORD_TRANSITIONS more have reached the learner.
+        cls.subscribed = wait_for(lambda: cls.recorder_listens(), 60)
+        start = cls.stats.last.transitions if cls.subscribed and cls.stats.last else 0
+        cls.recorded = cls.subscribed and wait_for(
+            lambda: cls.stats.last.updates >= RECORD_UPDATES and
+            cls.stats.last.transitions >= start + RECORD_TRANSITIONS and
+            cls.actions.last is not None and cls.actions.last.policy_version > 0, 60)
         cls.recorder_rc = cls.stop(cls.recorder)
         cls.record_log.close()
         # `rosbag record` is a Python wrapper around the recorder, which may still be writing the
@@ -117,6 +124,20 @@ class BagsTest(StackTestCase):
         with open(os.path.join(cls.dir, "record.log")) as f:
             rospy.loginfo("bags_test: recorded %.1f s; rosbag record exited with %s: %s",
                           time.time() - cls.start, cls.recorder_rc, f.read()[-300:])
+
+    @classmethod
+    def recorder_listens(cls):
+        """Whether /actor_0's agent delivers /learner/transitions to rosbag record's node, and the
+        learner's stats have been heard."""
+        if cls.stats.last is None:
+            return False
+        try:
+            _, subscribers, _ = rosgraph.Master(rospy.get_name()).getSystemState()
+        except (OSError, rosgraph.MasterError):
+            return False
+        recorders = [n for topic, nodes in subscribers if topic == "/learner/transitions"
+                     for n in nodes if n.startswith("/record")]
+        return any(delivers(AGENT + "/agent", "/learner/transitions", r) for r in recorders)
 
     @classmethod
     def tearDownClass(cls):
@@ -159,8 +180,10 @@ class BagsTest(StackTestCase):
         self.require("the recorded bag", lambda: self.recorded and self.closed)
 
     def test_1_record(self):
-        self.assertTrue(self.recorded, "no %d updates with weights at the agent in 60 s: %s" %
-                        (RECORD_UPDATES, self.stats.last))
+        self.assertTrue(self.subscribed, "rosbag record did not subscribe to /learner/transitions "
+                        "in 60 s")
+        self.assertTrue(self.recorded, "no %d updates and %d transitions with weights at the agent "
+                        "in 60 s: %s" % (RECORD_UPDATES, RECORD_TRANSITIONS, self.stats.last))
         self.assertTrue(self.closed, "the bag was not closed: %s" % os.listdir(self.dir))
         with rosbag.Bag(self.bag) as bag:
             counts = {t: bag.get_message_count(topic_filters=[t]) for t in

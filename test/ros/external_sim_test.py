@@ -3,10 +3,14 @@
 obs_dim 6 and act_dim 2 from the launch arguments, point_mass_sim.py's observations carry its own
 reward terms, and the return of its episodes rises from a random policy's until the mean of the
 last 10 episodes passes `target` (a random policy averages about -110, one heading for the goal
-about -2.5: docs/simulators.md), within `timeout` seconds.
+about -2.5: docs/simulators.md), within `timeout` seconds. The random policy's return is measured
+by the test on the simulator's own task code (500 episodes), not read off the first episodes it
+happens to see: on a loaded machine it may subscribe after the warm-up.
 
 Private parameters: namespace (the actor's, /actor_0), target, timeout (s).
 """
+import importlib.util
+import os
 import sys
 import threading
 import unittest
@@ -17,6 +21,18 @@ import rostest
 from e2dc.msg import LearnerStats, Observation, Transition
 
 from e2dc_rostest import Collector, wait_for
+
+SIM = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts",
+                   "point_mass_sim.py")
+
+
+def random_policy_return(episodes=500):
+    """The mean return of uniform random actions on point_mass_sim.py's task (no node)."""
+    spec = importlib.util.spec_from_file_location("point_mass_sim", SIM)
+    sim = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(sim)
+    returns, _, _ = sim.episodes_of(sim.random_policy, episodes)
+    return float(np.mean(returns))
 
 
 class EpisodeReturns:
@@ -78,16 +94,18 @@ class ExternalSimTest(unittest.TestCase):
         returns, lengths = self.episodes.snapshot()
         first = np.mean(returns[:5]) if returns else float("nan")
         last = np.mean(returns[-10:]) if returns else float("nan")
+        random = random_policy_return()
         s = self.stats.last
-        rospy.loginfo("external_sim_test: %d episodes in %.0f s, first 5 %.1f, last 10 %.1f (mean "
-                      "length %.1f), %s updates", len(returns), self.seconds, first, last,
-                      np.mean(lengths[-10:]) if lengths else float("nan"),
+        rospy.loginfo("external_sim_test: %d episodes in %.0f s, first 5 seen %.1f, last 10 %.1f "
+                      "(mean length %.1f), a random policy %.1f, %s updates", len(returns),
+                      self.seconds, first, last,
+                      np.mean(lengths[-10:]) if lengths else float("nan"), random,
                       s.updates if s else "no")
         self.assertTrue(self.learned, "the mean return of the last 10 of %d episodes is %.1f, not "
                         "above %.1f after %.0f s (first 5: %.1f; learner: %s)" % (
                             len(returns), last, self.target, self.seconds, first, s))
-        self.assertGreater(last, first + 30.0, "the return did not rise: first 5 %.1f, last 10 %.1f"
-                           % (first, last))
+        self.assertGreater(last, random + 30.0, "the return did not rise: a random policy %.1f, "
+                           "the last 10 episodes %.1f" % (random, last))
 
     def test_sizes_the_core_does_not_know(self):
         msgs = self.transitions.snapshot()
