@@ -1,7 +1,7 @@
 # Two commands for a fresh Debian 12 machine: `make run` and `make test`.
-# The catkin workspace lives in build/ (ignored by git); the package is linked into build/src.
+# The catkin workspace lives in build/.ws/ (ignored by git); the package is linked into build/.ws/src.
 SHELL := /bin/bash
-WS := $(CURDIR)/build
+WS := $(CURDIR)/build/.ws
 JOBS ?= 2
 CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON
 BIN := $(WS)/devel/lib/e2dc
@@ -74,10 +74,10 @@ settings-table: build
 	bash scripts/update_settings_table.sh
 
 format:
-	clang-format -i $$(git ls-files '*.cpp' '*.h')
+	clang-format -i $$(git ls-files '*.cpp' '*.h' '*.c')
 
 format-check:
-	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.h')
+	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.h' '*.c')
 
 clean:
 	rm -rf $(WS)

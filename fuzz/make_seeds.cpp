@@ -2,7 +2,8 @@
 //   make_seeds <fuzz/corpus>
 // Run by hand after a format change, and commit the output (the other files there, inputs the
 // fuzzers once failed on, are kept as they are):
-//   cmake --build build/fuzz-build --target make_seeds && build/fuzz-build/make_seeds fuzz/corpus
+//   cmake --build build/.ws/fuzz-build --target make_seeds
+//   build/.ws/fuzz-build/make_seeds fuzz/corpus
 #include <sys/stat.h>
 
 #include <cstdio>

@@ -1,19 +1,19 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of fuzz/ (clang++, ASan + UBSan) into build/fuzz-build and runs each
+# Builds the libFuzzer targets of fuzz/ (clang++, ASan + UBSan) into build/.ws/fuzz-build and runs each
 # for a bounded time, starting from a copy of its committed seed corpus (fuzz/corpus/<target>,
-# never written to; what the fuzzer adds stays in build/fuzz-build/corpus/<target>).
+# never written to; what the fuzzer adds stays in build/.ws/fuzz-build/corpus/<target>).
 #   scripts/fuzz.sh [seconds_per_target] [junit_dir]
 # With junit_dir, writes junit_dir/fuzz.xml: one testcase per target, failed with the log's tail
 # when the target did not build, crashed, leaked, ran out of memory or hung on an input (the input
-# is kept under build/fuzz-build/artifacts/<target>/). Exit status 0 when every target ran clean.
-# To rerun a failing input: build/fuzz-build/<target>_fuzzer <file>. The messages target needs the
-# catkin workspace's generated headers (make build); E2DC_WS names another workspace than build.
+# is kept under build/.ws/fuzz-build/artifacts/<target>/). Exit status 0 when every target ran clean.
+# To rerun a failing input: build/.ws/fuzz-build/<target>_fuzzer <file>. The messages target needs the
+# catkin workspace's generated headers (make build); E2DC_WS names another workspace than build/.ws.
 set -uo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds=${1:-60}
 junit=${2:-}
-ws=${E2DC_WS:-$root/build}
+ws=${E2DC_WS:-$root/build/.ws}
 build=$ws/fuzz-build
 jobs=${JOBS:-2}
 targets=(

@@ -31,11 +31,11 @@
 # DIR/install_space.xml (scripts/test_summary.py counts them), the whole logs to DIR/install_space/,
 # and exits 1 when any check failed.
 #   bash scripts/install_space_test.sh [DIR]   (DIR: default <workspace>/build/test_results/e2dc)
-# E2DC_WS: the workspace (default build); CATKIN_ARGS: catkin_make's arguments (the Makefile's);
+# E2DC_WS: the workspace (default build/.ws); CATKIN_ARGS: catkin_make's arguments (the Makefile's);
 # JOBS: parallel jobs (default 2). About 20 s on a quiet machine when the workspace is built.
 set -uo pipefail
 ROOT="$(cd -P "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-WS="$(cd -P "${E2DC_WS:-$ROOT/build}" && pwd)" || exit 1
+WS="$(cd -P "${E2DC_WS:-$ROOT/build/.ws}" && pwd)" || exit 1
 INSTALL="$WS/install"
 OUT="${1:-$WS/build/test_results/e2dc}"
 ARGS="-DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON"

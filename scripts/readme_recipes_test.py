@@ -8,7 +8,13 @@ started in the repository, after `make build`.
   weights;
 - "plug in my own simulator": `train.launch sim:=external ...` in one shell and
   `rosrun e2dc point_mass_sim.py ...` in a second, until the learner has trained on the
-  simulator's transitions (rosrun must find exactly one script: no menu, no prompt).
+  simulator's transitions (rosrun must find exactly one script: no menu, no prompt); once with
+  the default address and once with `ROS_IP=127.0.0.2` and `ROS_MASTER_URI` on it exported in
+  both shells (as for actors on other hosts).
+
+While each stack runs, every socket that any process of the user's shells listens on (the
+master, roslaunch, rosout, the nodes, the simulator) must be on the shells' ROS address
+(127.0.0.1 by default, from the workspace's setup.sh), never on every interface.
 
 The commands are read from the README's bash blocks under those headings, so the test runs what
 the README says. ROS_HOME points at a temporary folder (nothing lands in the user's ~/.ros), and
@@ -16,7 +22,7 @@ the recipe's /tmp/cartpole.ckpt is removed before and after. Writes one JUnit te
 to DIR/readme_recipes.xml (scripts/test_summary.py counts it), the shells' output to
 DIR/readme_recipes/.
 
-    scripts/readme_recipes_test.py [DIR]   (DIR: default build/build/test_results/e2dc)
+    scripts/readme_recipes_test.py [DIR]   (DIR: default build/.ws/build/test_results/e2dc)
 """
 import glob
 import os
@@ -30,6 +36,10 @@ import time
 import xml.etree.ElementTree as ET
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "test", "ros"))
+from proc_sockets import (command, descendants, listening_sockets, same_address,  # noqa: E402
+                          socket_inodes)
+
 README = os.path.join(ROOT, "README.md")
 CHECKPOINT = "/tmp/cartpole.ckpt"  # the path the README's recipe names
 
@@ -115,10 +125,30 @@ class Shell:
             return f.read()
 
 
-def user_env(ros_home):
-    return {"HOME": os.environ.get("HOME", "/root"), "USER": os.environ.get("USER", "root"),
-            "PATH": "/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin",
-            "LANG": "C.UTF-8", "ROS_HOME": ros_home}
+def user_env(ros_home, ros_ip=None):
+    env = {"HOME": os.environ.get("HOME", "/root"), "USER": os.environ.get("USER", "root"),
+           "PATH": "/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin",
+           "LANG": "C.UTF-8", "ROS_HOME": ros_home}
+    if ros_ip:  # and the master there: Debian's profile names localhost, which is 127.0.0.1
+        env["ROS_IP"] = ros_ip
+        env["ROS_MASTER_URI"] = "http://%s:11311" % ros_ip
+    return env
+
+
+def misplaced_sockets(shells, address):
+    """A line for each socket of the shells' processes that listens elsewhere than `address`."""
+    sockets = listening_sockets()
+    bad, seen = [], 0
+    for sh in shells:
+        for pid in descendants(sh.proc.pid):
+            for proto, host, port in (sockets[i] for i in socket_inodes(pid) if i in sockets):
+                seen += 1
+                if not same_address(host, address):
+                    bad.append("%s (pid %d, %s shell): %s %s:%d" % (command(pid), pid, sh.name,
+                                                                    proto, host, port))
+    if seen == 0:
+        bad.append("no listening socket found in the shells' processes")
+    return bad
 
 
 def watch(source, what, need, timeout, env, logdir, name):
@@ -143,7 +173,7 @@ def recipe_by_hand(text, env, logdir):
     if not source.startswith("source ") or "train.launch" not in train:
         return "unexpected recipe: %s" % cmds
     remove_checkpoint()
-    sh = Shell("by_hand_train", source + "\nexec " + train, env, logdir)
+    sh = Shell("by_hand_train", source + "\n" + train, env, logdir)
     try:
         ok, seen = watch(source, "updates", 200, 120, env, logdir, "by_hand_watch_train")
         if not ok:
@@ -153,11 +183,14 @@ def recipe_by_hand(text, env, logdir):
             time.sleep(0.5)  # the learner's first save comes 10 s after its start
         if not os.path.exists(CHECKPOINT):
             return "no checkpoint %s within 60 s:\n%s" % (CHECKPOINT, sh.output()[-3000:])
+        bad = misplaced_sockets([sh], "127.0.0.1")
+        if bad:
+            return "sockets not on 127.0.0.1:\n  " + "\n  ".join(bad)
     finally:
         rc = sh.interrupt()
     if rc != 0:
         return "train.launch exited with %s after Ctrl-C:\n%s" % (rc, sh.output()[-3000:])
-    ev = Shell("by_hand_eval", source + "\nexec " + evaluate, env, logdir)
+    ev = Shell("by_hand_eval", source + "\n" + evaluate, env, logdir)
     try:
         ok, seen = watch(source, "version", 1, 90, env, logdir, "by_hand_watch_eval")
         if not ok:
@@ -169,7 +202,7 @@ def recipe_by_hand(text, env, logdir):
     return None
 
 
-def recipe_own_simulator(text, env, logdir):
+def recipe_own_simulator(text, env, logdir, address="127.0.0.1", tag="own_sim"):
     block = section_blocks(text, "...plug in my own simulator")[0]
     cmds = commands(block)
     source = cmds[0][0]
@@ -177,16 +210,16 @@ def recipe_own_simulator(text, env, logdir):
     sim = next(c for c, comment in cmds if "second shell" in comment)
     if not source.startswith("source ") or "sim:=external" not in launch:
         return "unexpected recipe: %s" % cmds
-    first = Shell("own_sim_launch", source + "\nexec " + launch, env, logdir)
+    first = Shell(tag + "_launch", source + "\n" + launch, env, logdir)
     second = None
     try:
         # The second shell starts once the first one's stack is up (a user reads its output).
-        up, seen = watch(source, "updates", 0, 60, env, logdir, "own_sim_watch_up")
+        up, seen = watch(source, "updates", 0, 60, env, logdir, tag + "_watch_up")
         if not up:
             return "train.launch sim:=external published no stats in 60 s:\n" + \
                 first.output()[-3000:] + seen
-        second = Shell("own_sim_rosrun", source + "\n" + sim, env, logdir)
-        ok, seen = watch(source, "updates", 300, 120, env, logdir, "own_sim_watch_train")
+        second = Shell(tag + "_rosrun", source + "\n" + sim, env, logdir)
+        ok, seen = watch(source, "updates", 300, 120, env, logdir, tag + "_watch_train")
         if second.proc.poll() is not None:
             return "rosrun exited with %s:\n%s" % (second.proc.returncode, second.output()[-3000:])
         if "non-unique executable" in second.output():
@@ -194,6 +227,9 @@ def recipe_own_simulator(text, env, logdir):
         if not ok:
             return "the learner made no 300 updates on the simulator's transitions in 120 s:\n" + \
                 first.output()[-2000:] + second.output()[-2000:] + seen
+        bad = misplaced_sockets([first, second], address)
+        if bad:
+            return "sockets not on %s:\n  %s" % (address, "\n  ".join(bad))
     finally:
         if second is not None:
             second.interrupt()
@@ -202,7 +238,7 @@ def recipe_own_simulator(text, env, logdir):
 
 
 def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build", "build",
+    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build", ".ws", "build",
                                                              "test_results", "e2dc")
     logdir = os.path.join(out, "readme_recipes")
     shutil.rmtree(logdir, ignore_errors=True)
@@ -211,12 +247,19 @@ def main():
         text = f.read()
     suite = ET.Element("testsuite", name="readme_recipes")
     failed = 0
-    for name, recipe in (("run_the_stack_by_hand", recipe_by_hand),
-                         ("plug_in_my_own_simulator", recipe_own_simulator)):
+    other = "127.0.0.2"  # a second address on the loopback interface: an address of its own
+    recipes = (
+        ("run_the_stack_by_hand", None,
+         lambda env: recipe_by_hand(text, env, logdir)),
+        ("plug_in_my_own_simulator", None,
+         lambda env: recipe_own_simulator(text, env, logdir)),
+        ("plug_in_my_own_simulator_ros_ip_" + other.replace(".", "_"), other,
+         lambda env: recipe_own_simulator(text, env, logdir, other, "own_sim_ros_ip")))
+    for name, ros_ip, recipe in recipes:
         ros_home = tempfile.mkdtemp(prefix="e2dc_recipes_")
         t0 = time.time()
         try:
-            why = recipe(text, user_env(ros_home), logdir)
+            why = recipe(user_env(ros_home, ros_ip))
         except Exception as exc:  # a broken README or test is a failure, named
             why = "%s: %s" % (type(exc).__name__, exc)
         finally:
@@ -229,7 +272,7 @@ def main():
             ET.SubElement(case, "failure", message=why.splitlines()[0]).text = why
         print("readme_recipes_test: %s %s (%.0f s)" % (name, "FAILED: " + why if why else "passed",
                                                       seconds), flush=True)
-    suite.set("tests", "2")
+    suite.set("tests", str(len(recipes)))
     suite.set("failures", str(failed))
     ET.ElementTree(suite).write(os.path.join(out, "readme_recipes.xml"), encoding="utf-8",
                                 xml_declaration=True)

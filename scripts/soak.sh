@@ -7,7 +7,7 @@
 # The report is also kept in <workspace>/build/test_results/e2dc/soak_report.txt.
 set -o pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-WS="${E2DC_WS:-$ROOT/build}"
+WS="${E2DC_WS:-$ROOT/build/.ws}"
 SECONDS_OF_FAULTS="${1:-1800}"
 SEED="${2:-21}"
 if ! [[ "$SECONDS_OF_FAULTS" =~ ^[0-9]+$ && "$SECONDS_OF_FAULTS" -gt 0 && "$SEED" =~ ^[0-9]+$ ]]

@@ -7,7 +7,7 @@
 # The core benchmark has 1 and 2 threads and every core (auto).
 set -eo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-WS="${E2DC_WS:-$ROOT/build}"
+WS="${E2DC_WS:-$ROOT/build/.ws}"
 threads="${1:-auto}"
 precision="${2:-float}"
 updates="${3:-20}"

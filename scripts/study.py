@@ -34,7 +34,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 def find_binary(name, given=None):
     candidates = [given] if given else []
-    candidates += [os.path.join(ROOT, "build", "devel", "lib", "e2dc", name)]
+    candidates += [os.path.join(ROOT, "build", ".ws", "devel", "lib", "e2dc", name)]
     for c in candidates:
         if c and os.path.isfile(c) and os.access(c, os.X_OK):
             return c

@@ -10,7 +10,7 @@ import xml.etree.ElementTree as ET
 
 
 def main():
-    root = sys.argv[1] if len(sys.argv) > 1 else "build/build/test_results"
+    root = sys.argv[1] if len(sys.argv) > 1 else "build/.ws/build/test_results"
     passed = failed = skipped = 0
     failures = []
     files = sorted(glob.glob(os.path.join(root, "**", "*.xml"), recursive=True))

@@ -3,7 +3,7 @@
 # table, as `e2dc_train --settings-markdown` prints it; settings_test fails until this is run.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-TRAIN="${1:-$ROOT/build/devel/lib/e2dc/e2dc_train}"
+TRAIN="${1:-$ROOT/build/.ws/devel/lib/e2dc/e2dc_train}"
 TABLE="$(mktemp)"
 "$TRAIN" --settings-markdown > "$TABLE"
 /usr/bin/python3 - "$ROOT/docs/parameters.md" "$TABLE" <<'PY'

@@ -110,8 +110,10 @@ int bind(int fd, const struct sockaddr* addr, socklen_t len) {
           int saved = errno;
           char text[INET_ADDRSTRLEN];
           inet_ntop(AF_INET, &address, text, sizeof text);
-          fprintf(stderr, "bind_to_ros_ip: an IPv6 bind to any address, moved to ::ffff:%s, "
-                  "failed: %s\n", text, strerror(saved));
+          fprintf(stderr,
+                  "bind_to_ros_ip: an IPv6 bind to any address, moved to ::ffff:%s, "
+                  "failed: %s\n",
+                  text, strerror(saved));
           errno = saved;
         }
         return rc;

@@ -1,4 +1,4 @@
-// The shape of the code, checked: every C++ file is clang-formatted with the repository's
+// The shape of the code, checked: every C and C++ file is clang-formatted with the repository's
 // .clang-format, and no core file (include/e2dc, src outside src/nodes) includes a ROS header.
 #include <gtest/gtest.h>
 
@@ -20,7 +20,8 @@ std::vector<fs::path> sources(const std::vector<std::string>& dirs) {
     if (!fs::exists(root)) continue;
     for (const auto& e : fs::recursive_directory_iterator(root)) {
       const std::string ext = e.path().extension().string();
-      if (e.is_regular_file() && (ext == ".cpp" || ext == ".h")) out.push_back(e.path());
+      if (e.is_regular_file() && (ext == ".cpp" || ext == ".h" || ext == ".c"))
+        out.push_back(e.path());
     }
   }
   return out;
