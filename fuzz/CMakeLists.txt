@@ -1,7 +1,7 @@
 # The libFuzzer targets (make fuzz, scripts/fuzz.sh): a build of its own with clang++, ASan and
 # UBSan, next to the catkin build (gcc). Only the core sources the readers need are compiled
 # (src/util, src/nn, src/rl): no MuJoCo, no ROS except for the message target.
-#   cmake -S fuzz -B build/fuzz-build -DCMAKE_CXX_COMPILER=clang++ [-DE2DC_WS=build]
+#   cmake -S fuzz -B build/.ws/fuzz-build -DCMAKE_CXX_COMPILER=clang++ [-DE2DC_WS=build/.ws]
 cmake_minimum_required(VERSION 3.18)
 project(e2dc_fuzz CXX)
 
@@ -12,7 +12,7 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
                       "configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
 get_filename_component(E2DC_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
-set(E2DC_WS ${E2DC_ROOT}/build CACHE PATH "catkin workspace whose devel/include holds e2dc's messages")
+set(E2DC_WS ${E2DC_ROOT}/build/.ws CACHE PATH "catkin workspace whose devel/include holds e2dc's messages")
 
 set(E2DC_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined)
 include(CheckCXXSourceCompiles)
