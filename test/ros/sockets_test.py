@@ -5,7 +5,7 @@ sockets"), and nothing of the stack, the master and roslaunch included, listens 
 loopback interface; an unauthenticated XML-RPC shutdown of the learner is survived.
 
 Private parameters: address (the ROS_IP the .test file gave train.launch), min_updates, timeout
-(s).
+(s), ros_home (the stack's scratch ROS_HOME, removed at the end).
 
 Which process is which is read from /proc: the processes are the launcher (rostest or roslaunch,
 this node's parent) and everything it started; their sockets are the entries of /proc/net/tcp{,6}
@@ -18,6 +18,7 @@ XML-RPC server and roscpp's own 127.0.0.1 binds there, which are the documented 
 warning, not a failure.
 """
 import os
+import shutil
 import socket
 import sys
 import xmlrpc.client
@@ -40,8 +41,14 @@ class SocketsTest(StackTestCase):
         cls.timeout = float(rospy.get_param("~timeout", 90.0))
         cls.master = rosgraph.Master(rospy.get_name())
         cls.stats = Collector("/learner/stats", LearnerStats, keep=False)
+        cls.ros_home = rospy.get_param("~ros_home", "")
         cls.trained = wait_for(lambda: cls.stats.last is not None and
                                cls.stats.last.updates >= cls.min_updates, cls.timeout)
+
+    @classmethod
+    def tearDownClass(cls):
+        if cls.ros_home.startswith("/tmp/"):  # the .test file's scratch ROS_HOME
+            shutil.rmtree(cls.ros_home, ignore_errors=True)
 
     def require_training(self):
         self.require("a learner that has made %d updates" % self.min_updates, lambda: self.trained)
@@ -154,6 +161,8 @@ class SocketsTest(StackTestCase):
 
     def test_4_xmlrpc_shutdown_survived(self):
         self.require_training()
+        saved = wait_for(lambda: self.stats.last.checkpoint_updates > 0, 30)
+        self.assertTrue(saved, "no checkpoint in 30 s: %s" % self.stats.last)
         before = self.stats.last
         old_pid = pid_of("/learner", rospy.get_name())
         self.assertTrue(old_pid, "/learner has no pid")
@@ -175,6 +184,12 @@ class SocketsTest(StackTestCase):
         first = wait_for(new_run_updates, 60)
         self.assertTrue(first, "the new learner makes no updates (last stats: %s)" %
                         self.stats.last)
+        # It resumed the run's checkpoint (one at least as new as the one saved before the call)
+        # and counts the restart.
+        self.assertEqual(first.resumes, before.resumes + 1, "the restart is not counted")
+        self.assertGreaterEqual(first.checkpoint_updates, before.checkpoint_updates)
+        self.assertGreaterEqual(first.updates, before.checkpoint_updates,
+                                "the new learner did not resume the checkpoint")
         self.assertTrue(wait_for(lambda: self.stats.last.run_id == first.run_id and
                                  self.stats.last.updates > first.updates + 50, 30),
                         "the new learner's updates do not rise past %d" % first.updates)
