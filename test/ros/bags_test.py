@@ -11,7 +11,8 @@
    /learner/progress never goes down (the replayed seqs are old), every message is counted (the
    learner's transitions grow by the bag's count plus the live agent's new seqs), the agent is
    held only while the learner catches up with the replayed data and then acts on, and the
-   update-to-data ratio is back within 10% of its target;
+   update-to-data ratio is back within 10% of its target (bags.test sets 4 updates per step: see
+   there why);
 4. a bag "of an earlier run" (seqs beyond the live agent's, same name) played into the live
    learner: the learner acknowledges the live agent's transitions again right after it (the agent
    counts on from the learner's last_seq for its name) and the agent goes on;
@@ -194,8 +195,10 @@ class BagsTest(StackTestCase):
         self.assertGreater(counts["/learner/stats"], 10)
         seqs = [m.seq for m in self.bag_transitions()]
         self.assertEqual(len(seqs), counts["/learner/transitions"])
-        self.assertEqual(seqs, list(range(seqs[0], seqs[0] + len(seqs))),
-                         "the recorder missed transitions")
+        gaps = [(a, b) for a, b in zip(seqs, seqs[1:]) if b != a + 1]
+        self.assertEqual(gaps, [], "the bag's seqs jump %s: the recorder missed %d transitions "
+                         "(with roscpp's debug log it says 'Incoming queue was full')"
+                         % (gaps[:10], sum(b - a - 1 for a, b in gaps)))
 
     def test_2_prefill_fresh_learner(self):
         self.require_bag()
@@ -242,10 +245,11 @@ class BagsTest(StackTestCase):
         gap = max(b - a for a, b in zip(stamps, stamps[1:]))
         s = self.stats.last
         ratio = s.updates / float(s.transitions - s.learning_starts)
+        target = float(rospy.get_param("/learner/updates_per_step"))
         rospy.loginfo("bags_test: %d replayed in %.1f s into the live learner: %d counted beyond "
                       "the live agent's; longest pause of the agent %.2f s; %d updates, %d "
-                      "transitions, update/data %.3f", n, (t1 - t0).to_sec(), counted(), gap,
-                      s.updates, s.transitions, ratio)
+                      "transitions, update/data %.3f (target %g)", n, (t1 - t0).to_sec(),
+                      counted(), gap, s.updates, s.transitions, ratio, target)
         rospy.loginfo("bags_test: %d Progress messages, %d delivered out of order",
                       self.progress.count, self.progress.reordered)
         self.assertEqual(self.progress.decreases, [], "the learner lowered %s's last_seq" % AGENT)
@@ -253,7 +257,8 @@ class BagsTest(StackTestCase):
         self.assertEqual(counted(), n, "transitions lost or counted twice")
         self.assertTrue(acted, "the agent did not act within 30 s of the replay's end")
         self.assertTrue(more, "the agent stopped again after the replay")
-        self.assertLessEqual(abs(ratio - 1.0), 0.1, "update-to-data ratio %.3f" % ratio)
+        self.assertLessEqual(abs(ratio / target - 1.0), 0.1,
+                             "update-to-data ratio %.3f, target %g" % (ratio, target))
 
     def test_4_replay_of_an_earlier_run(self):
         self.require_bag()
