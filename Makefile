@@ -10,7 +10,7 @@ FUZZ_SECONDS ?= 60
 SOAK_SECONDS ?= 1800
 SOAK_SEED ?= 21
 
-.PHONY: deps build run train test test-stress unit bench study fuzz soak format format-check clean settings-table
+.PHONY: deps build run train test test-stress unit bench study study-humanoid fuzz soak format format-check clean settings-table
 
 deps:
 	@bash scripts/install_deps.sh
@@ -68,6 +68,12 @@ bench: build
 # STUDY_ARGS=--report-only.
 study: build
 	bash scripts/run_study.sh $(STUDY_ARGS)
+
+# The Humanoid study of docs/results.md (scripts/run_humanoid_study.sh: 15 runs of 200K steps, one
+# at a time at nice 19, on a binary built from a pinned commit in a tree of its own; resumable;
+# each finished run committed to docs/study-humanoid/runs/). STUDY_ARGS go to scripts/study.py.
+study-humanoid:
+	bash scripts/run_humanoid_study.sh $(STUDY_ARGS)
 
 # docs/parameters.md's table, from the core's settings table (settings_test checks them).
 settings-table: build

@@ -14,7 +14,8 @@ start marker matches, else starts again. As many runs go at once as --jobs (defa
 
   study.py --out docs/study --tasks hopper,halfcheetah --variants sac,iqn,e2dc --seeds 0,1 \
            --steps 50000 [--set key=value ...] [--extra TAG:VARIANT:TASK:key=value,...]
-           [--work DIR] [--source DIR] [--report-only] [--keep-stale]
+           [--work DIR] [--source DIR] [--report-only] [--keep-stale] [--order seed]
+           [--commit-runs]
 """
 import argparse
 import hashlib
@@ -114,6 +115,87 @@ class Run:
         return m
 
 
+class CsvRun:
+    """A finished run known only by its CSV (a report's runs/TASK/ARM/seedS.csv)."""
+
+    def __init__(self, path, task, label, seed):
+        self.task, self.label, self.seed = task, label, seed
+        self.variant = label.split("-")[0]
+        self.csv = path
+        self.dir = os.path.dirname(path)
+        self.ckpt = None
+        self.quantile_critic = self.variant != "sac"
+        self.state = "done"
+
+
+def csv_runs(folder, tasks, variants):
+    """Every FOLDER/TASK/ARM/seedS.csv as a finished run: tasks and arms in the given order
+    first, then the others by name."""
+    runs = []
+    for task in sorted(os.listdir(folder)):
+        for arm in sorted(os.listdir(os.path.join(folder, task))):
+            for name in os.listdir(os.path.join(folder, task, arm)):
+                if name.startswith("seed") and name.endswith(".csv"):
+                    runs.append(CsvRun(os.path.join(folder, task, arm, name), task, arm,
+                                       int(name[4:-4])))
+    if not runs:
+        sys.exit("study: --from-runs: no TASK/ARM/seedS.csv under %s" % folder)
+
+    def rank(order, x):
+        return (order.index(x), "") if x in order else (len(order), x)
+
+    runs.sort(key=lambda r: (rank(tasks, r.task), rank(variants, r.label), r.seed))
+    return runs
+
+
+FIRST_HEADER = "The report these runs were first listed in began:"
+
+
+def first_header(path):
+    """The header of the report a recomputed one replaces (its provenance: the binary, the
+    settings, the wall times), quoted; from a recomputed report, the header it kept."""
+    try:
+        with open(path) as f:
+            text = f.read()
+    except OSError:
+        return []
+    head = text.split("\n## ", 1)[0].splitlines()
+    if FIRST_HEADER in head:
+        return head[head.index(FIRST_HEADER):]
+    if not head or head[0] != "# Study report" or not text.startswith("# Study report\n\nGen"):
+        return []
+    body = head[1:]
+    while body and not body[0].strip():
+        body = body[1:]
+    while body and not body[-1].strip():
+        body = body[:-1]
+    return [FIRST_HEADER, ""] + [("> " + l).rstrip() for l in body] + [""]
+
+
+def from_runs_header(folder, runs, previous=()):
+    commits = set()
+    for r in runs:
+        try:
+            with open(r.csv[:-len(".csv")] + ".json") as f:
+                commits.add(json.load(f)["build"]["commit"])
+        except (OSError, ValueError, KeyError):
+            commits.add(None)
+    made = ("The runs' markers beside them name the binary's commit: %s." % ", ".join(
+        "`%s`" % c for c in sorted(commits)) if None not in commits else
+        "No marker beside every CSV names the binary that made the runs%s." % (
+            " (the first report's header below does)" if previous else ""))
+    lines = ["# Study report", "",
+             "Recomputed by `scripts/study.py --from-runs %s` from the per-run CSVs there; the "
+             "runs themselves were not repeated. %s" % (os.path.relpath(folder, ROOT), made), "",
+             "| arm | task(s) | seeds |", "|---|---|---|"]
+    for arm in dict.fromkeys(r.label for r in runs):
+        mine = [r for r in runs if r.label == arm]
+        lines.append("| %s | %s | %s |" % (arm, ", ".join(dict.fromkeys(r.task for r in mine)),
+                                           ",".join(str(s) for s in sorted(set(
+                                               r.seed for r in mine)))))
+    return lines + [""] + list(previous)
+
+
 def build_info(train):
     """e2dc_train --build-info as a dict (commit, build_type, compiler, flags, ...)."""
     p = subprocess.run([train, "--build-info"], capture_output=True, text=True)
@@ -188,7 +270,7 @@ def clear(run):
                 os.remove(os.path.join(run.dir, name))
 
 
-def execute(run, train, progress):
+def execute(run, train, progress, on_done=None):
     if run.state in ("done", "stale"):
         progress("skip (%s)" % run.state, run)
         return True
@@ -210,7 +292,55 @@ def execute(run, train, progress):
     write_json(run.done, run.marker(command=cmd, wall_s=round(time.time() - t0, 1)))
     run.state = "done"
     progress("done in %.0f s" % (time.time() - t0), run)
+    if on_done:
+        on_done(run)
     return True
+
+
+class RunCommitter:
+    """Copies a finished run's CSV and done marker into the report's folder (OUT/runs/TASK/ARM/
+    seedS.csv and seedS.json) and commits the two files to the git checkout that holds OUT, so
+    that finished runs survive the loss of the work folder. Only those paths are committed;
+    a commit that fails (another git command holds the index) is tried again, and the files
+    of a run whose commit failed for good go in with the next one."""
+
+    def __init__(self, out):
+        self.out = out
+        self.lock = threading.Lock()
+        self.pending = []
+        p = subprocess.run(["git", "-C", out, "rev-parse", "--show-toplevel"],
+                           capture_output=True, text=True)
+        if p.returncode != 0:
+            sys.exit("study: --commit-runs: %s is not in a git checkout" % out)
+        self.top = p.stdout.strip()
+
+    def __call__(self, run):
+        dest = os.path.join(self.out, "runs", run.task, run.label)
+        os.makedirs(dest, exist_ok=True)
+        csv = os.path.join(dest, "seed%d.csv" % run.seed)
+        marker = os.path.join(dest, "seed%d.json" % run.seed)
+        with open(run.csv) as f, open(csv + ".tmp", "w") as g:
+            g.write(f.read())
+        os.replace(csv + ".tmp", csv)
+        with open(run.done) as f:
+            write_json(marker, json.load(f))
+        with self.lock:
+            self.pending += [os.path.relpath(csv, self.top), os.path.relpath(marker, self.top)]
+            msg = "study: %s %s seed %d finished (built from %s)" % (
+                run.task, run.label, run.seed, run.identity["build"].get("commit"))
+            for attempt in range(10):
+                add = subprocess.run(["git", "-C", self.top, "add", "--"] + self.pending,
+                                     capture_output=True, text=True)
+                commit = add.returncode == 0 and subprocess.run(
+                    ["git", "-C", self.top, "commit", "-q", "-m", msg, "--"] + self.pending,
+                    capture_output=True, text=True)
+                if commit and commit.returncode == 0:
+                    print("study: committed %s" % ", ".join(self.pending), flush=True)
+                    self.pending = []
+                    return
+                time.sleep(3 * (attempt + 1))
+            print("study: could not commit %s: %s" % (", ".join(self.pending), (
+                commit.stderr if commit else add.stderr).strip()), flush=True)
 
 
 def wall_times(runs):
@@ -248,8 +378,10 @@ def header(runs, build, args):
         lines.append("| %s | %s | %s | `%s` | %s |" % (
             arm, ", ".join(tasks), ",".join(map(str, seeds)), sets,
             "%.0f" % sorted(w)[len(w) // 2] if w else "-"))
-    lines += ["", "Wall times: two runs at a time on the 2-core machine, one thread each, while "
-              "other work shared it; they are not benchmarks.", ""]
+    lines += ["", "Wall times: %s at a time on a %d-core machine, while other work may have "
+              "shared it; they are not benchmarks." % (
+                  "one run" if args.jobs == 1 else "%d runs" % args.jobs, os.cpu_count() or 1),
+              ""]
     return lines
 
 
@@ -277,6 +409,12 @@ def main():
                          "VARIANT-TAG, or VARIANT when TAG is empty "
                          "(e.g. sampled:e2dc:hopper:ucb_fractions=sampled, :iqn_mtv:hopper:)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--order", choices=("arm", "seed"), default="arm",
+                    help="within a task: every seed of an arm in turn (arm), or every arm of a "
+                         "seed in turn (seed: a cut-off study has whole seeds)")
+    ap.add_argument("--commit-runs", action="store_true",
+                    help="commit each finished run's CSV and marker (OUT/runs/...) to the git "
+                         "checkout that holds OUT")
     ap.add_argument("--train", default=None, help="path of e2dc_train")
     ap.add_argument("--dist-match", default=None, help="path of e2dc_dist_match")
     ap.add_argument("--rollouts", type=int, default=100,
@@ -284,6 +422,10 @@ def main():
     ap.add_argument("--w1-starts", type=int, default=1,
                     help="start states per final checkpoint for the distribution matching")
     ap.add_argument("--report-only", action="store_true")
+    ap.add_argument("--from-runs", default="", metavar="DIR",
+                    help="only the report, from the per-run CSVs DIR/TASK/ARM/seedS.csv (a "
+                         "report's runs/ folder), with DIR/../random_returns.csv and "
+                         "DIR/../w1.csv when present; nothing is run and no binary is needed")
     ap.add_argument("--no-dist-match", action="store_true")
     ap.add_argument("--compare", action="append", default=[], metavar="X:Y,...",
                     help="arm pairs for the probability of improvement P(X > Y)")
@@ -294,9 +436,13 @@ def main():
                     "distribution matching (every quantile-critic arm on it)")
     ap.add_argument("--panel-reference", default="",
                     help="arms drawn beside a task's own extra arms in its second panel")
-    ap.add_argument("--bootstrap-reps", type=int, default=2000)
+    ap.add_argument("--bootstrap-reps", type=int, default=study_report.st.DEFAULT_REPS,
+                    help="random resamples of an interval whose distinct resamples are too many "
+                         "to enumerate")
     args = ap.parse_args()
 
+    if args.from_runs:
+        return report_from_runs(args)
     train = find_binary("e2dc_train", args.train)
     if not train:
         sys.exit("study: e2dc_train not found (make build, or --train PATH)")
@@ -341,7 +487,11 @@ def main():
 
     # Task by task (an extra arm beside its task), so that a cut-off study has whole tasks.
     order = list(dict.fromkeys([t for t in args.tasks.split(",") if t] + [r.task for r in runs]))
-    runs.sort(key=lambda r: order.index(r.task))
+    if args.order == "seed":
+        labels = list(dict.fromkeys(r.label for r in runs))
+        runs.sort(key=lambda r: (order.index(r.task), r.seed, labels.index(r.label)))
+    else:
+        runs.sort(key=lambda r: order.index(r.task))
 
     lock = threading.Lock()
     finished = [0]
@@ -370,21 +520,43 @@ def main():
         if note:
             print("study: %s %s seed %d: %s" % (r.task, r.label, r.seed, note), flush=True)
     if not args.report_only:
+        on_done = RunCommitter(out) if args.commit_runs else None
         with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-            ok = all(list(pool.map(lambda r: execute(r, train, progress),
+            ok = all(list(pool.map(lambda r: execute(r, train, progress, on_done),
                                    [r for r in runs if r.state != "failed"]))) and ok
     task_info = find_binary("e2dc_task_info", os.path.join(os.path.dirname(train),
                                                            "e2dc_task_info"))
-    opts = {"reps": args.bootstrap_reps, "work": work, "w1_task": args.w1_task,
+    opts = report_options(args, work)
+    study_report.report(out, runs, opts, {"task_info": task_info, "dist_match": dist_match},
+                        header(runs, build, args))
+    return 0 if ok else 1
+
+
+def report_options(args, work):
+    return {"reps": args.bootstrap_reps, "work": work, "w1_task": args.w1_task,
             "w1_starts": args.w1_starts, "rollouts": args.rollouts,
             "compare": [tuple(p.split(":", 1)) for p in ",".join(args.compare).split(",") if p],
             "reference": {k: float(v) for k, v in parse_pairs([args.reference])},
             "reference_name": args.reference_name,
             "reference_short": args.reference_name.split(",")[0],
             "panel_reference": [a for a in args.panel_reference.split(",") if a]}
-    study_report.report(out, runs, opts, {"task_info": task_info, "dist_match": dist_match},
-                        header(runs, build, args))
-    return 0 if ok else 1
+
+
+def report_from_runs(args):
+    folder = os.path.abspath(args.from_runs)
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+    runs = csv_runs(folder, [t for t in args.tasks.split(",") if t],
+                    [v for v in args.variants.split(",") if v])
+    opts = report_options(args, os.path.abspath(args.work))
+    parent = os.path.dirname(folder)
+    for key, name in (("random_csv", "random_returns.csv"), ("w1_csv", "w1.csv")):
+        if os.path.exists(os.path.join(parent, name)):
+            opts[key] = os.path.join(parent, name)
+    previous = first_header(os.path.join(out, "report.md"))
+    study_report.report(out, runs, opts, {"task_info": None, "dist_match": None},
+                        from_runs_header(folder, runs, previous))
+    return 0
 
 
 if __name__ == "__main__":

@@ -15,6 +15,11 @@ import numpy as np
 
 import study_stats as st
 
+INTERVALS = ("Intervals: 95%% percentile intervals of the stratified bootstrap, enumerated "
+             "exactly (every distinct resample of the seeds with its probability; five seeds of "
+             "one task have 126) when there are at most %d distinct resamples, else %d random "
+             "resamples." % (st.EXACT_LIMIT, st.DEFAULT_REPS))
+
 
 def read_curve(path):
     """steps -> eval mean; a resumed run may repeat a row: the last one wins."""
@@ -96,6 +101,30 @@ def w1_for(run, dist_match, starts, rollouts, work):
     return np.array(rows)  # columns: w1, rollout mean, rollout std, critic mean, critic std
 
 
+def read_random_returns(path, tasks):
+    """random_returns.csv of a report: {task: (random return, text)} for the given tasks."""
+    with open(path) as f:
+        rows = {r["task"]: float(r["random_return"]) for r in csv.DictReader(f)}
+    missing = [t for t in tasks if t not in rows]
+    if missing:
+        raise RuntimeError("%s has no random return of %s" % (path, ", ".join(missing)))
+    return {t: (rows[t], "") for t in tasks}
+
+
+def read_w1(path, task):
+    """w1.csv of a report: {(arm, seed): array of its start states' rows (w1, rollout mean,
+    rollout std, critic mean, critic std)} of one task."""
+    out = {}
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            if r["task"] != task:
+                continue
+            out.setdefault((r["arm"], int(r["seed"])), []).append(
+                [float(r[k]) for k in ("w1", "rollout_mean", "rollout_std", "critic_mean",
+                                       "critic_std")])
+    return {k: np.array(v) for k, v in out.items()}
+
+
 def report(out, runs, opts, tools, header_lines):
     """opts: reps, compare [(a, b)], reference {task: value}, reference_name, w1_task,
     w1_starts, rollouts, work. tools: task_info, dist_match (may be None)."""
@@ -116,27 +145,31 @@ def report(out, runs, opts, tools, header_lines):
         lines += ["**Stale runs kept** (their marker names another commit, build or setting): " +
                   ", ".join("%s %s seed %d" % (r.task, r.label, r.seed) for r in stale), ""]
 
-    curves, final, last5 = {}, {}, {}
+    curves, final, last5, by_seed = {}, {}, {}, {}
     for r in complete:
         c = read_curve(r.csv)
         if not c:
             continue
         dest = os.path.join(out, "runs", r.task, r.label)
         os.makedirs(dest, exist_ok=True)
-        shutil.copyfile(r.csv, os.path.join(dest, "seed%d.csv" % r.seed))
+        target = os.path.join(dest, "seed%d.csv" % r.seed)
+        if not (os.path.exists(target) and os.path.samefile(r.csv, target)):
+            shutil.copyfile(r.csv, target)
         curves.setdefault((r.task, r.label), []).append(c)
         steps = sorted(c)
         final.setdefault((r.task, r.label), []).append(c[steps[-1]])
+        by_seed.setdefault((r.task, r.label), {})[r.seed] = c[steps[-1]]
         last5.setdefault((r.task, r.label), []).append(np.mean([c[s] for s in steps[-5:]]))
 
     reps = opts["reps"]
     # Per task.
     lines += ["## Final returns per task", "",
               "Deterministic-policy return at the last evaluation (mean of its episodes), per run; "
-              "IQM over seeds with a 95% bootstrap interval, then mean +- std (the paper's form), "
-              "and the IQM of each run's mean over its last five evaluations.", ""]
+              "IQM over seeds with a 95% bootstrap interval, then mean +- sample std (n - 1; the "
+              "paper's form), and the IQM of each run's mean over its last five evaluations. " +
+              INTERVALS, ""]
     for task in tasks:
-        lines += ["### " + task, "", "| arm | runs | IQM [95% CI] | mean +- std | "
+        lines += ["### " + task, "", "| arm | runs | IQM [95% CI] | mean +- sample std | "
                   "last five, IQM [95% CI] |", "|---|---|---|---|---|"]
         for arm in arms:
             v = final.get((task, arm))
@@ -146,19 +179,26 @@ def report(out, runs, opts, tools, header_lines):
             l5 = st.bootstrap_interval(lambda d: st.iqm(d["x"]), {"x": last5[(task, arm)]},
                                        reps=reps)
             lines.append("| %s | %d | %s | %.0f +- %.0f | %s |" % (
-                arm, len(v), fmt(*iq), np.mean(v), np.std(v), fmt(*l5)))
+                arm, len(v), fmt(*iq), np.mean(v), st.sample_std(v), fmt(*l5)))
         lines.append("")
 
     # Normalised, across the tasks every arm of the comparison ran.
     reference = opts.get("reference") or {}
     all_task_arms = [a for a in arms if all((t, a) in final for t in tasks)]
-    if (reference and tools.get("task_info") and all_task_arms and
-            all(t in reference for t in tasks)):
-        rnd = random_returns(tools["task_info"], tasks, opts["work"])
-        with open(os.path.join(out, "random_returns.csv"), "w") as f:
-            f.write("task,random_return,reference_return\n")
-            for t in tasks:
-                f.write("%s,%.3f,%g\n" % (t, rnd[t][0], reference[t]))
+    rnd = None
+    if reference and all_task_arms and all(t in reference for t in tasks):
+        if opts.get("random_csv"):
+            rnd = read_random_returns(opts["random_csv"], tasks)
+        elif tools.get("task_info"):
+            rnd = random_returns(tools["task_info"], tasks, opts["work"])
+    if rnd:
+        path = os.path.join(out, "random_returns.csv")
+        if not (opts.get("random_csv") and os.path.exists(path) and
+                os.path.samefile(opts["random_csv"], path)):
+            with open(path, "w") as f:
+                f.write("task,random_return,reference_return\n")
+                for t in tasks:
+                    f.write("%s,%.3f,%g\n" % (t, rnd[t][0], reference[t]))
         lines += ["## Across tasks (normalised)", "",
                   "Each final return as (return - random) / (reference - random): 0 is a "
                   "uniform-random policy (its mean episode return over 50K steps of "
@@ -196,24 +236,42 @@ def report(out, runs, opts, tools, header_lines):
             plt.close(fig)
             lines += ["Performance profiles: [profile.png](profile.png).", ""]
 
-    # Probabilities of improvement.
+    # Probabilities of improvement, and the difference of the IQMs beside each.
     if opts.get("compare"):
         lines += ["## Probability of improvement", "",
                   "P(X > Y): the chance that a random run of X ends above a random run of Y on "
-                  "the same task (ties count half), averaged over the tasks both ran, with a "
-                  "stratified bootstrap interval. An interval that contains 0.5 does not "
-                  "separate the two.", "",
-                  "| X | Y | tasks | P(X > Y) [95% CI] | separated |", "|---|---|---|---|---|"]
+                  "the same task (ties count half), per task and, where a pair ran on several "
+                  "tasks, averaged over them; its interval resamples both arms' runs. Beside it "
+                  "the difference of the final returns' IQMs, IQM(X) - IQM(Y), whose interval "
+                  "resamples seeds paired (the same seeds for both arms) where both arms ran "
+                  "the same seeds. An interval that contains 0.5 (or 0) does not separate the "
+                  "two. " + INTERVALS, "",
+                  "| X | Y | task | P(X > Y) [95% CI] | IQM(X) - IQM(Y) [95% CI] | separated |",
+                  "|---|---|---|---|---|---|"]
         for a, b in opts["compare"]:
             ts = [t for t in tasks if (t, a) in final and (t, b) in final]
             if not ts:
-                lines.append("| %s | %s | - | (no task has both) | |" % (a, b))
+                lines.append("| %s | %s | - | (no task has both) | | |" % (a, b))
                 continue
-            p, lo, hi = st.improvement_interval({t: final[(t, a)] for t in ts},
-                                                {t: final[(t, b)] for t in ts}, reps=reps)
-            sep = "X better" if lo > 0.5 else ("Y better" if hi < 0.5 else "no")
-            lines.append("| %s | %s | %s | %.2f [%.2f, %.2f] | %s |" % (
-                a, b, ", ".join(ts), p, lo, hi, sep))
+            rows = [[t] for t in ts] + ([ts] if len(ts) > 1 else [])
+            for group in rows:
+                p, lo, hi = st.improvement_interval({t: final[(t, a)] for t in group},
+                                                    {t: final[(t, b)] for t in group},
+                                                    reps=reps)
+                sep = "X better" if lo > 0.5 else ("Y better" if hi < 0.5 else "no")
+                diff = "- (tasks' returns differ in scale: see the normalised IQMs)"
+                if len(group) == 1:
+                    t = group[0]
+                    sa, sb = by_seed[(t, a)], by_seed[(t, b)]
+                    paired = sorted(sa) == sorted(sb)
+                    d = st.difference_interval({t: [sa[k] for k in sorted(sa)]},
+                                               {t: [sb[k] for k in sorted(sb)]},
+                                               statistic=lambda s_: st.iqm(s_[t]),
+                                               paired=paired, reps=reps)
+                    diff = fmt(*d) + ("" if paired else " (unpaired)")
+                lines.append("| %s | %s | %s | %.2f [%.2f, %.2f] | %s | %s |" % (
+                    a, b, group[0] if len(group) == 1 else "mean of " + ", ".join(group),
+                    p, lo, hi, diff, sep))
         lines.append("")
 
     # Learning curves: arms that every task has in one panel, the others (with the reference
@@ -230,8 +288,7 @@ def report(out, runs, opts, tools, header_lines):
         fig, axes = plt.subplots(1, len(panels), figsize=(6.4 * len(panels), 4.2), squeeze=False)
         for ax, (title, names) in zip(axes[0], panels):
             for arm in names:
-                steps, p, lo, hi = curve_band(curves[(task, arm)], reps=max(200, reps // 4),
-                                              seed=0)
+                steps, p, lo, hi = curve_band(curves[(task, arm)], reps=reps, seed=0)
                 ax.plot(steps, p, label="%s (%d seeds)" % (arm, len(curves[(task, arm)])))
                 ax.fill_between(steps, lo, hi, alpha=0.15)
             ax.set_title("%s: %s" % (task, title))
@@ -248,10 +305,18 @@ def report(out, runs, opts, tools, header_lines):
                   ", ".join("[%s](curves_%s.png)" % (t, t) for t in drawn) + ".", ""]
 
     # Distribution matching.
-    if tools.get("dist_match") and opts.get("w1_task"):
+    if opts.get("w1_task") and (tools.get("dist_match") or opts.get("w1_csv")):
         wruns = [r for r in complete if r.task == opts["w1_task"] and r.quantile_critic]
-        if wruns:
-            table = {}
+        table = {}
+        if wruns and opts.get("w1_csv"):
+            per_run = read_w1(opts["w1_csv"], opts["w1_task"])
+            target = os.path.join(out, "w1.csv")
+            if not (os.path.exists(target) and os.path.samefile(opts["w1_csv"], target)):
+                shutil.copyfile(opts["w1_csv"], target)
+            for r in wruns:
+                if (r.label, r.seed) in per_run:
+                    table.setdefault(r.label, []).append(per_run[(r.label, r.seed)].mean(axis=0))
+        elif wruns:
             with open(os.path.join(out, "w1.csv"), "w") as f:
                 f.write("task,arm,seed,start_seed,w1,rollout_mean,rollout_std,critic_mean,"
                         "critic_std\n")
@@ -262,6 +327,7 @@ def report(out, runs, opts, tools, header_lines):
                         f.write("%s,%s,%d,%d,%s\n" % (r.task, r.label, r.seed, i,
                                                       ",".join("%.4f" % x for x in row)))
                     table.setdefault(r.label, []).append(m.mean(axis=0))
+        if table:
             lines += ["## Distribution matching (%s, final checkpoints)" % opts["w1_task"], "",
                       "Per run: the mean over %d start states (the task's reset with seeds "
                       "0-%d, first action tanh(mu)) of the 1-Wasserstein distance between %d "

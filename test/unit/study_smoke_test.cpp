@@ -155,6 +155,62 @@ TEST_F(StudySmoke, RunsReportsSkipsAndResumes) {
   EXPECT_TRUE(has(r.output, "cartpole sac seed 0: start")) << r.output;
 }
 
+std::string section(const std::string& report, const std::string& from, const std::string& to) {
+  const size_t a = report.find(from);
+  const size_t b = report.find(to, a == std::string::npos ? 0 : a);
+  if (a == std::string::npos || b == std::string::npos) return "(no '" + from + "' section)";
+  return report.substr(a, b - a);
+}
+
+// --order seed runs every arm of a seed before the next seed; --commit-runs commits each finished
+// run's CSV and marker to the checkout that holds the report; --from-runs rebuilds the report's
+// tables from those CSVs alone.
+TEST_F(StudySmoke, CommitsEachFinishedRunAndRecomputesFromItsCsvs) {
+  const fs::path repo = dir_ / "repo";
+  fs::create_directories(repo);
+  const std::string git = "git -C " + repo.string() + " ";
+  ASSERT_EQ(run(git + "init -q && " + git + "config user.name study && " + git +
+                "config user.email study@localhost && " + git + "commit -q --allow-empty -m start")
+                .status,
+            0);
+  const fs::path out = repo / "report";
+  Result r = run(cmd_ + " --out " + out.string() + " --jobs 1 --order seed --commit-runs");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const size_t lastSeed0 = r.output.rfind("seed 0: start");
+  const size_t firstSeed1 = r.output.find("seed 1: start");
+  EXPECT_TRUE(lastSeed0 != std::string::npos && firstSeed1 != std::string::npos &&
+              lastSeed0 < firstSeed1)
+      << r.output;
+  const Result log = run(git + "log --format=%s");
+  EXPECT_TRUE(has(log.output, "study: cartpole e2dc-sampled seed 1 finished (built from "))
+      << log.output;
+  const Result files = run(git + "ls-files");
+  for (const char* arm : {"sac", "e2dc", "e2dc-sampled"})
+    for (const char* ext : {".csv", ".json"}) {
+      const std::string path = std::string("report/runs/cartpole/") + arm + "/seed1" + ext;
+      EXPECT_TRUE(has(files.output, path)) << path << "\n" << files.output;
+    }
+  EXPECT_EQ(run(git + "status --porcelain report/runs").output, "");
+  EXPECT_EQ(slurp(out / "runs" / "cartpole" / "e2dc" / "seed0.csv"),
+            slurp(runPath("e2dc", 0).string() + ".csv"));
+  EXPECT_TRUE(has(slurp(out / "runs" / "cartpole" / "e2dc" / "seed0.json"), "\"commit\": \""));
+
+  const fs::path again = dir_ / "again";
+  r = run(cmd_ + " --out " + again.string() + " --from-runs " + (out / "runs").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string first = slurp(out / "report.md"), second = slurp(again / "report.md");
+  EXPECT_TRUE(has(second, "Recomputed by `scripts/study.py --from-runs")) << second;
+  EXPECT_TRUE(has(second, "The runs' markers beside them name the binary's commit")) << second;
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"## Final returns per task", "## Across tasks"},
+        {"## Across tasks", "## Probability of improvement"},
+        {"## Probability of improvement", "Learning curves"},
+        {"## Distribution matching", "Per start state"}}) {
+    EXPECT_EQ(section(second, from, to), section(first, from, to)) << from;
+    EXPECT_FALSE(has(section(first, from, to), "(no '")) << from << "\n" << first;
+  }
+}
+
 TEST_F(StudySmoke, AFailingRunIsReportedAndTheStudyFails) {
   const Result r = run(cmd_ + " --set no_such_key=1");
   EXPECT_EQ(r.status, 1) << r.output;
@@ -183,6 +239,21 @@ TEST(StudyProtocols, EveryRunResolves) {
     const std::string report = slurp(dir / "out" / "report.md");
     EXPECT_TRUE(has(report, "**Missing runs**")) << script << ":\n" << report;
     EXPECT_TRUE(has(report, "| e2dc | ")) << script << ":\n" << report;
+  }
+  // The Humanoid study, on this checkout's configs and build instead of its pinned tree.
+  fs::remove_all(dir);
+  {
+    const Result r =
+        run("STUDY_SOURCE=" + std::string(E2DC_SOURCE_DIR) + " STUDY_HOME=" + dir.string() +
+            " STUDY_OUT=" + dir.string() + "/out bash " + E2DC_SOURCE_DIR +
+            "/scripts/run_humanoid_study.sh --report-only " + "--no-dist-match --train " + bin +
+            "/e2dc_train");
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_FALSE(has(r.output, "FAILED")) << r.output;
+    const std::string report = slurp(dir / "out" / "report.md");
+    for (const char* arm : {"| iqn | humanoid | 0,1,2,3,4 |", "| e2dc | humanoid | 0,1,2,3,4 |",
+                            "| sac-w256 | humanoid | 0,1,2,3,4 |", "precision=bfloat16"})
+      EXPECT_TRUE(has(report, arm)) << arm << "\n" << report;
   }
   fs::remove_all(dir);
   // The study's protocol: 3 tasks x 3 variants, sac at width 256 on each, two ablations and a
