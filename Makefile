@@ -41,6 +41,7 @@ test: build
 	-E2DC_WS=$(WS) CATKIN_ARGS="$(CATKIN_ARGS)" JOBS=$(JOBS) bash scripts/install_space_test.sh $(WS)/build/test_results/e2dc
 	-@bash scripts/fuzz.sh 20 $(WS)/build/test_results/e2dc
 	-/usr/bin/python3 scripts/readme_recipes_test.py $(WS)/build/test_results/e2dc
+	-/usr/bin/python3 scripts/slurm_study_test.py $(WS)/build/test_results/e2dc
 	@/usr/bin/python3 scripts/test_summary.py $(WS)/build/test_results
 
 # make test with a busy loop on one of the two cores beside it (scripts/with_cpu_hog.sh), so that

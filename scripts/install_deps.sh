@@ -14,6 +14,7 @@ pkgs=(
   libdiagnostic-updater-dev libdiagnostic-msgs-dev python3-diagnostic-msgs ros-diagnostic-msgs
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   python3-rosbag librosbag-dev libsensor-msgs-dev python3-sensor-msgs ros-sensor-msgs
+  slurm-wlm munge
 )
 missing=()
 for p in "${pkgs[@]}"; do

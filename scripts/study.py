@@ -29,6 +29,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import study_report  # noqa: E402
+import study_slurm  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -49,16 +50,18 @@ NOT_FINGERPRINTED = ("csv", "checkpoint", "resume", "overwrite", "log_every")
 class Run:
     def __init__(self, work, source, preset, task, variant, seed, tag, settings):
         self.task, self.variant, self.seed, self.tag = task, variant, seed, tag
+        self.work = work
         self.source, self.preset = source, preset
         self.settings = settings  # ordered (key, value): the protocol's, then the extra's
         self.label = variant + ("-" + tag if tag else "")
         self.dir = os.path.join(work, "runs", task, self.label)
         base = os.path.join(self.dir, "seed%d" % seed)
-        self.csv, self.ckpt, self.log, self.started, self.done = (
-            base + e for e in (".csv", ".ckpt", ".log", ".started", ".done"))
+        self.csv, self.ckpt, self.log, self.started, self.done, self.failed = (
+            base + e for e in (".csv", ".ckpt", ".log", ".started", ".done", ".failed"))
         self.quantile_critic = variant != "sac"
         self.identity = None  # set by identify()
-        self.state = "new"    # new | done | stale | resumable | failed
+        self.state = "new"    # new | done | stale | resumable | failed | stopped
+        self.key = "%s/%s/seed%d" % (task, self.label, seed)
 
     def base_command(self, train):
         cmd = [train, "--config", os.path.join(self.source, "config", "variants",
@@ -256,7 +259,7 @@ def classify(run, keep_stale):
 
 
 def clear(run):
-    for path in (run.csv, run.ckpt, run.log, run.started, run.done):
+    for path in (run.csv, run.ckpt, run.log, run.started, run.done, run.failed):
         if os.path.exists(path):
             os.remove(path)
     for companion in (".weights", ".yaml", ".tmp"):
@@ -270,11 +273,30 @@ def clear(run):
                 os.remove(os.path.join(run.dir, name))
 
 
+# e2dc_train's exit status after SIGTERM or SIGINT: it stopped with its checkpoint written.
+STOPPED = 3
+_children = set()
+_children_lock = threading.Lock()
+
+
+def forward_signal(sig, _frame=None):
+    """Passes a stop signal on to the runs' e2dc_train processes: each saves its checkpoint and
+    exits with STOPPED (a repeated SIGTERM changes nothing)."""
+    with _children_lock:
+        for proc in list(_children):
+            try:
+                proc.send_signal(sig)
+            except OSError:
+                pass
+
+
 def execute(run, train, progress, on_done=None):
     if run.state in ("done", "stale"):
         progress("skip (%s)" % run.state, run)
         return True
     os.makedirs(run.dir, exist_ok=True)
+    if os.path.exists(run.failed):
+        os.remove(run.failed)
     resume = run.state == "resumable"
     cmd = run.command(train, resume)
     if not resume:
@@ -284,9 +306,21 @@ def execute(run, train, progress, on_done=None):
     with open(run.log, "a") as log:
         log.write("# %s\n" % " ".join(cmd))
         log.flush()
-        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT)
+        with _children_lock:
+            _children.add(proc)
+        try:
+            rc = proc.wait()
+        finally:
+            with _children_lock:
+                _children.discard(proc)
+    if rc == STOPPED:
+        run.state = "stopped"
+        progress("stopped by a signal with its checkpoint written (it resumes)", run)
+        return False
     if rc != 0:
         run.state = "failed"
+        write_json(run.failed, run.marker(command=cmd, exit_status=rc, log=run.log))
         progress("FAILED (exit %d, see %s)" % (rc, run.log), run)
         return False
     write_json(run.done, run.marker(command=cmd, wall_s=round(time.time() - t0, 1)))
@@ -378,14 +412,79 @@ def header(runs, build, args):
         lines.append("| %s | %s | %s | `%s` | %s |" % (
             arm, ", ".join(tasks), ",".join(map(str, seeds)), sets,
             "%.0f" % sorted(w)[len(w) // 2] if w else "-"))
-    lines += ["", "Wall times: %s at a time on a %d-core machine, while other work may have "
-              "shared it; they are not benchmarks." % (
-                  "one run" if args.jobs == 1 else "%d runs" % args.jobs, os.cpu_count() or 1),
-              ""]
+    if args.backend == "slurm":
+        where = "each run an element of a SLURM job array (the batch scripts are in WORK/slurm/)"
+    else:
+        where = "%s at a time on a %d-core machine" % (
+            "one run" if args.jobs == 1 else "%d runs" % args.jobs, os.cpu_count() or 1)
+    lines += ["", "Wall times: %s, while other work may have shared it; they are not "
+              "benchmarks." % where, ""]
     return lines
 
 
+def element_main(spec_path, index):
+    """study.py --slurm-element SPEC INDEX: one element of a SLURM job array."""
+    def make_run(spec):
+        return Run(spec["work"], spec["source"], spec["preset"], spec["task"], spec["variant"],
+                   spec["seed"], spec["tag"], [tuple(kv) for kv in spec["settings"]])
+    return study_slurm.element(spec_path, index, make_run, classify, execute, forward_signal)
+
+
+def run_slurm(args, runs, train, build, out, work, dist_match):
+    """--backend slurm: submit what is neither done nor queued, and with --wait the report."""
+    jobs = study_slurm.load_jobs(work)
+    held = study_slurm.queue_states([j["job"].split("_")[0] for j in jobs.values()])
+    for r in runs:
+        if r.state == "failed":  # its settings do not resolve
+            continue
+        if jobs.get(r.key, {}).get("job") in held:
+            r.state = "queued"  # its element owns its files now: leave them alone
+        elif args.status:
+            r.state = "done" if os.path.exists(r.done) and r.difference(r.done) is None else "new"
+        else:
+            note = classify(r, args.keep_stale)
+            if note:
+                print("study: %s %s seed %d: %s" % (r.task, r.label, r.seed, note), flush=True)
+    if not args.status:
+        def say(r, what):
+            print("study: %s %s seed %d: %s" % (r.task, r.label, r.seed, what), flush=True)
+        if not study_slurm.submit(runs, train, task_info_for(train), args, work,
+                                  os.path.abspath(__file__), say):
+            return 1
+        if args.wait:
+            last = [0.0]
+
+            def tick(held_now):
+                if time.time() - last[0] >= 60:
+                    last[0] = time.time()
+                    print("study: waiting for %d element(s) in SLURM's queue" % len(held_now),
+                          flush=True)
+            study_slurm.wait(runs, work, on_poll=tick)
+    for r in runs:
+        if r.state == "failed" and not os.path.exists(r.started):
+            continue
+        done = os.path.exists(r.done)
+        r.state = "done" if done and r.difference(r.done) is None else (
+            "stale" if done and args.keep_stale else r.state if not args.wait else "missing")
+    lines, summary = study_slurm.status(runs, work)
+    for line in lines:
+        print("study status: " + line, flush=True)
+    print("study status: " + summary, flush=True)
+    if args.status or not args.wait:
+        return 0
+    study_report.report(out, runs, report_options(args, work),
+                        {"task_info": task_info_for(train), "dist_match": dist_match},
+                        header(runs, build, args))
+    return 0 if all(r.state in ("done", "stale") for r in runs) else 1
+
+
+def task_info_for(train):
+    return find_binary("e2dc_task_info", os.path.join(os.path.dirname(train), "e2dc_task_info"))
+
+
 def main():
+    if len(sys.argv) == 4 and sys.argv[1] == "--slurm-element":
+        return element_main(sys.argv[2], int(sys.argv[3]))
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", required=True, help="the report's folder (tables, figures, CSVs)")
     ap.add_argument("--work", default=os.path.join(ROOT, ".study"),
@@ -412,6 +511,23 @@ def main():
     ap.add_argument("--order", choices=("arm", "seed"), default="arm",
                     help="within a task: every seed of an arm in turn (arm), or every arm of a "
                          "seed in turn (seed: a cut-off study has whole seeds)")
+    ap.add_argument("--backend", choices=("local", "slurm"), default="local",
+                    help="local: --jobs runs at once on this machine; slurm: one job array per "
+                         "resource shape, one element per run (sbatch)")
+    ap.add_argument("--partition", default="", help="slurm: the partition")
+    ap.add_argument("--account", default="", help="slurm: the account")
+    ap.add_argument("--time", default="", help="slurm: each element's time limit (e.g. 04:00:00); "
+                    "the element is signalled --signal-lead s before it, checkpoints and is "
+                    "requeued")
+    ap.add_argument("--signal-lead", type=int, default=study_slurm.SIGNAL_LEAD_S,
+                    help="slurm: seconds between the stop signal and the time limit")
+    ap.add_argument("--sbatch-arg", action="append", default=[], metavar="OPTION",
+                    help="slurm: an sbatch option for every array (e.g. --qos=long)")
+    ap.add_argument("--slurm-job-name", default="e2dc-study")
+    ap.add_argument("--wait", action="store_true",
+                    help="slurm: wait until SLURM has run every element, then report")
+    ap.add_argument("--status", action="store_true",
+                    help="slurm: what is pending, running, done and failed; nothing is submitted")
     ap.add_argument("--commit-runs", action="store_true",
                     help="commit each finished run's CSV and marker (OUT/runs/...) to the git "
                          "checkout that holds OUT")
@@ -511,6 +627,10 @@ def main():
             r.state = "failed"
             progress("FAILED (settings: %s)" % why, r)
             ok = False
+    if args.backend == "slurm" and not args.report_only:
+        return max(run_slurm(args, runs, train, build, out, work, dist_match), 0 if ok else 1)
+    for r in runs:
+        if r.state == "failed":
             continue
         if args.report_only:
             r.state = "done" if (os.path.exists(r.done) and r.difference(r.done) is None) else (
@@ -524,8 +644,7 @@ def main():
         with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
             ok = all(list(pool.map(lambda r: execute(r, train, progress, on_done),
                                    [r for r in runs if r.state != "failed"]))) and ok
-    task_info = find_binary("e2dc_task_info", os.path.join(os.path.dirname(train),
-                                                           "e2dc_task_info"))
+    task_info = task_info_for(train)
     opts = report_options(args, work)
     study_report.report(out, runs, opts, {"task_info": task_info, "dist_match": dist_match},
                         header(runs, build, args))

@@ -2,8 +2,14 @@
 // config/*.yaml and of train/settings.h's table); `--config FILE` applies a YAML file, in order.
 // `--settings-markdown` prints the table of every program's settings (docs/parameters.md's);
 // `--build-info` what this program was built from; `--print-settings` (anywhere among the flags)
-// prints every resolved setting as flat YAML instead of training.
+// prints every resolved setting as flat YAML instead of training. SIGTERM or SIGINT ends a run
+// after the step in progress with its checkpoint written (exit status 3, resumable with
+// `--resume true`); a second SIGINT ends it at once.
+#include <unistd.h>
+
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -15,6 +21,23 @@
 #include "e2dc/util/threads.h"
 
 using e2dc::train::Progress;
+
+namespace {
+
+std::atomic<bool> stopRequested{false};
+volatile std::sig_atomic_t stopSignal = 0;
+
+// Batch schedulers ask a job to end with SIGTERM before they kill it (SLURM's --signal, scancel,
+// preemption), sometimes to every process of the job and through a wrapper too: the run saves
+// and ends, and a repeated SIGTERM changes nothing. A second SIGINT (Ctrl-C twice) ends it at
+// once, without waiting for the save.
+extern "C" void onStopSignal(int sig) {
+  if (sig == SIGINT && stopRequested.load()) _exit(128 + sig);
+  if (!stopRequested.load()) stopSignal = sig;
+  stopRequested.store(true);
+}
+
+}  // namespace
 
 static void usage() {
   std::printf(
@@ -90,6 +113,8 @@ int main(int argc, char** argv) {
       e2dc::rl::selectionName(c.actor.selection).c_str(), c.actor.candidates, c.actor.lambda,
       c.learner.threads > 0 ? c.learner.threads : e2dc::hardwareThreads());
   std::fflush(stdout);
+  std::signal(SIGTERM, onStopSignal);
+  std::signal(SIGINT, onStopSignal);
   const bool ok = trainer->run(
       [](const Progress& p) {
         char eval[64] = "   -";
@@ -102,10 +127,26 @@ int main(int argc, char** argv) {
             p.stats.policyLoss, p.stats.alpha, p.stats.zStd);
         std::fflush(stdout);
       },
-      &error);
+      &error, &stopRequested);
   if (!ok) {
     std::fprintf(stderr, "e2dc_train: %s\n", error.c_str());
     return 1;
+  }
+  if (trainer->stopped()) {
+    const auto& p = trainer->progress();
+    if (c.loop.checkpoint.empty())
+      std::printf(
+          "e2dc_train: stopped by signal %d at %lld steps, %lld updates; no checkpoint "
+          "was asked for\n",
+          static_cast<int>(stopSignal), static_cast<long long>(p.steps),
+          static_cast<long long>(trainer->learner().updates()));
+    else
+      std::printf(
+          "e2dc_train: stopped by signal %d at %lld steps, %lld updates; checkpoint '%s' "
+          "written (continue with --resume true)\n",
+          static_cast<int>(stopSignal), static_cast<long long>(p.steps),
+          static_cast<long long>(trainer->learner().updates()), c.loop.checkpoint.c_str());
+    return 3;
   }
   const auto& evals = trainer->evaluations();
   if (!evals.empty())

@@ -166,9 +166,15 @@ void Trainer::writeCsvRow(const Evaluation& e) const {
       << '\n';
 }
 
-bool Trainer::run(const std::function<void(const Progress&)>& onProgress, std::string* error) {
+bool Trainer::run(const std::function<void(const Progress&)>& onProgress, std::string* error,
+                  const std::atomic<bool>* stop) {
   const RunSettings& run = config_.run;
+  stopped_ = false;
   while (progress_.steps < run.steps) {
+    if (stop && stop->load(std::memory_order_relaxed)) {
+      stopped_ = true;
+      break;
+    }
     if (!step(error)) return false;
     const double t = now();
     const double elapsed = std::max(1e-9, t - startTime_);

@@ -2,12 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <atomic>
+#include <climits>
 #include <cstdio>
 #include <fstream>
 #include <string>
 #include <tuple>
 
 #include "e2dc/train/settings.h"
+#include "run_command.h"
 
 namespace e2dc {
 namespace train {
@@ -152,6 +157,78 @@ TEST(Trainer, RefusesACheckpointOfAnotherConfiguration) {
   EXPECT_FALSE(Trainer::create(other, &error));
   EXPECT_NE(error.find("hidden"), std::string::npos) << error;
   std::remove(path.c_str());
+}
+
+// A stop request (e2dc_train's SIGTERM) ends the run after the step in progress with its
+// checkpoint written; the resumed run ends where an uninterrupted one does, bit for bit.
+TEST(Trainer, AStopRequestSavesAndTheResumeContinuesBitIdentically) {
+  std::string error;
+  auto a = Trainer::create(smallConfig("e2dc"), &error);
+  ASSERT_TRUE(a) << error;
+  ASSERT_TRUE(a->run(nullptr, &error)) << error;
+  EXPECT_FALSE(a->stopped());
+
+  const std::string path = tempPath("stopped.ckpt");
+  TrainerConfig first = smallConfig("e2dc");
+  first.loop.checkpoint = path;
+  first.loop.overwrite = true;
+  first.run.logEvery = 1;
+  std::atomic<bool> stop{false};
+  auto b = Trainer::create(first, &error);
+  ASSERT_TRUE(b) << error;
+  // Requested while step 117 is reported: the steps already begun finish, none after.
+  ASSERT_TRUE(b->run([&](const Progress& p) { stop = stop || p.steps == 117; }, &error, &stop))
+      << error;
+  EXPECT_TRUE(b->stopped());
+  EXPECT_EQ(b->progress().steps, 117);
+
+  TrainerConfig second = smallConfig("e2dc");
+  second.loop.checkpoint = path;
+  second.loop.resume = true;
+  auto c = Trainer::create(second, &error);
+  ASSERT_TRUE(c) << error;
+  EXPECT_EQ(c->progress().steps, 117);
+  EXPECT_EQ(c->learner().updates(), b->learner().updates());
+  ASSERT_TRUE(c->run(nullptr, &error)) << error;
+  EXPECT_FALSE(c->stopped());
+  EXPECT_EQ(c->progress().steps, a->progress().steps);
+  EXPECT_EQ(c->learner().updates(), a->learner().updates());
+  const auto sa = a->learner().snapshot(), sc = c->learner().snapshot();
+  ASSERT_EQ(sa.data.size(), sc.data.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < sa.data.size(); ++i) differ += sa.data[i] != sc.data[i];
+  EXPECT_EQ(differ, 0u) << "of " << sa.data.size() << " weights";
+  std::remove(path.c_str());
+}
+
+std::string binDir() {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  buf[n] = 0;
+  const std::string self(buf);
+  return self.substr(0, self.rfind('/'));
+}
+
+// e2dc_train itself: SIGTERM while it trains ends it with status 3 and a checkpoint that resumes.
+TEST(TrainerProgram, SigtermSavesItsCheckpointAndExitsWithStatus3) {
+  const std::string ckpt = tempPath("sigterm.ckpt"), log = tempPath("sigterm.log");
+  const std::string train = binDir() + "/e2dc_train --config " + std::string(E2DC_SOURCE_DIR) +
+                            "/config/presets/smoke.yaml --stop_return 100000 --log_every 100"
+                            " --checkpoint " +
+                            ckpt;
+  // Signalled once it reports progress (its handler is in place by then), never before.
+  const auto r = e2dc::testing::runCommand(
+      train + " --steps 1000000 --overwrite true > " + log + " 2>&1 & pid=$!; " +
+      "for i in $(seq 600); do grep -q '^steps' " + log + " && break; sleep 0.1; done; " +
+      "kill -TERM $pid; wait $pid; echo status=$?; cat " + log);
+  EXPECT_TRUE(e2dc::testing::contains(r.output, "status=3")) << r.output;
+  EXPECT_TRUE(e2dc::testing::contains(r.output, "stopped by signal 15 at ")) << r.output;
+  EXPECT_TRUE(e2dc::testing::contains(r.output, "checkpoint '" + ckpt + "' written")) << r.output;
+  const auto again = e2dc::testing::runCommand(train + " --steps 2000 --resume true");
+  EXPECT_EQ(again.status, 0) << again.output;
+  for (const char* companion : {"", ".weights", ".yaml"}) std::remove((ckpt + companion).c_str());
+  std::remove(log.c_str());
 }
 
 TEST(Trainer, WritesEvaluationsToCsv) {

@@ -5,6 +5,7 @@
 // continue bit for bit.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -49,8 +50,12 @@ class Trainer {
   static std::unique_ptr<Trainer> create(const TrainerConfig& config, std::string* error);
 
   // Runs until config.steps (or stopReturn); calls onProgress every logEvery steps and after each
-  // evaluation. Returns false with *error if a step or checkpoint fails.
-  bool run(const std::function<void(const Progress&)>& onProgress, std::string* error);
+  // evaluation. Returns false with *error if a step or checkpoint fails. A set *stop (a signal
+  // handler's flag) ends the run after the step in progress, with its checkpoint written as at
+  // the end of a run: stopped() is then true, and a resume continues bit for bit.
+  bool run(const std::function<void(const Progress&)>& onProgress, std::string* error,
+           const std::atomic<bool>* stop = nullptr);
+  bool stopped() const { return stopped_; }
 
   // One environment step (plus its updates after warm-up).
   bool step(std::string* error);
@@ -85,6 +90,7 @@ class Trainer {
   std::vector<Evaluation> evals_;
   double startTime_ = 0;
   int64_t startSteps_ = 0, startUpdates_ = 0;
+  bool stopped_ = false;
 };
 
 }  // namespace train
