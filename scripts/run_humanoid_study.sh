@@ -18,7 +18,7 @@
 # or built (the unit tests resolve the protocol that way).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-pinned="${STUDY_COMMIT:-432d806}"
+pinned="${STUDY_COMMIT:-a68f711}"
 home="${STUDY_HOME:-$(dirname "$ROOT")/e2dc-studies/humanoid-$pinned}"
 out="${STUDY_OUT:-$ROOT/docs/study-humanoid}"
 tools=()
