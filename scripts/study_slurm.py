@@ -99,9 +99,10 @@ def ended_state(job):
 
 
 def resources(run, train, task_info):
-    """(cpus, memory in MiB) for a run: its threads, and its replay buffer's floats (observation
-    and next observation, action, reward, terminal) plus room for the networks and a checkpoint
-    being written."""
+    """(cpus, memory in MiB) for a run: its threads; its replay buffer, which holds
+    replay_capacity transitions (observation and next observation, action, reward, terminal as
+    floats) from the start, plus a checkpoint being written (the transitions it has then, at most
+    the run's steps) and 512 MiB for the networks, the batches and the program."""
     p = subprocess.run(run.base_command(train) + ["--print-settings"], capture_output=True,
                        text=True)
     settings = dict(line.split(": ", 1) for line in p.stdout.splitlines() if ": " in line)
@@ -115,10 +116,10 @@ def resources(run, train, task_info):
         q = subprocess.run([task_info, "--task", run.task], capture_output=True, text=True)
         info = dict(line.split(None, 1) for line in q.stdout.splitlines() if len(line.split()) > 1)
         obs, act = int(info.get("obs_dim", obs)), int(info.get("act_dim", act))
-    transitions = min(int(settings.get("replay_capacity", "1000000")),
-                      int(settings.get("steps", "1000000")))
-    replay = transitions * (2 * obs + act + 2) * 4
-    mem_mb = int(2 * replay / 2 ** 20) + 512
+    capacity = int(settings.get("replay_capacity", "1000000"))
+    saved = min(capacity, int(settings.get("steps", "1000000")))
+    per_transition = (2 * obs + act + 2) * 4
+    mem_mb = int((capacity + saved) * per_transition / 2 ** 20) + 512
     return int(threads), mem_mb
 
 
