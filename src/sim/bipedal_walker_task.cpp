@@ -77,6 +77,14 @@ void fingerprint(const b2Body* hull, double* out) {
   std::copy(f, f + kFingerprint, out);
 }
 
+// Lidar ray i of the hull at pos: 1.5 * i / 10 rad from straight down, kLidarRange long.
+void lidarSegment(const b2Vec2& pos, int i, double from[2], double to[2]) {
+  from[0] = pos.x;
+  from[1] = pos.y;
+  to[0] = pos.x + std::sin(1.5 * i / 10.0) * BipedalWalkerTask::kLidarRange;
+  to[1] = pos.y - std::cos(1.5 * i / 10.0) * BipedalWalkerTask::kLidarRange;
+}
+
 }  // namespace
 
 // One episode's world. Its contact listener is Gymnasium's ContactDetector: the hull touching
@@ -124,6 +132,7 @@ const BipedalTerrain& BipedalWalkerTask::terrain() const {
 
 void BipedalWalkerTask::buildEpisode(uint64_t seed) {
   seed_ = seed;
+  ++sceneVersion_;
   actions_.clear();
   // A fresh world every episode: Box2D's broad phase keeps history (proxy ids, tree shape) that
   // orders its contacts, so only a world built the same way from scratch replays the same bits.
@@ -316,9 +325,8 @@ void BipedalWalkerTask::observe(double* obs) const {
     o[4] = ep.groundContact[leg] ? 1.0 : 0.0;
   }
   for (int i = 0; i < kLidarRays; ++i) {
-    const double from[2] = {pos.x, pos.y};
-    const double to[2] = {pos.x + std::sin(1.5 * i / 10.0) * kLidarRange,
-                          pos.y - std::cos(1.5 * i / 10.0) * kLidarRange};
+    double from[2], to[2];
+    lidarSegment(pos, i, from, to);
     obs[14 + i] = castRay(from, to);
   }
 }
@@ -335,6 +343,118 @@ void BipedalWalkerTask::rootPose(double pos[3], double quat[4]) const {
   quat[1] = 0.0;
   quat[2] = -std::sin(angle / 2);
   quat[3] = 0.0;
+}
+
+namespace {
+
+constexpr const char* kBodyNames[5] = {"hull", "leg1_upper", "leg1_lower", "leg2_upper",
+                                       "leg2_lower"};
+
+// A Box2D body's pose in the world: (x, y, angle) in the x-z plane, as rootPose.
+Pose planarPose(double x, double y, double angle) {
+  Pose p;
+  p.pos[0] = x;
+  p.pos[2] = y;
+  p.quat[0] = std::cos(angle / 2);
+  p.quat[2] = -std::sin(angle / 2);
+  return p;
+}
+
+// A polygon drawn in a body's x-z plane at depth y: its (x, y) plane turned onto x-z.
+SceneShape planarPolygon(std::string name, int body, double depth, double halfThickness,
+                         const float rgb[3]) {
+  SceneShape s;
+  s.name = std::move(name);
+  s.body = body;
+  s.kind = ShapeKind::kPolygon;
+  s.size[0] = halfThickness;
+  s.local.pos[1] = depth;
+  s.local.quat[0] = s.local.quat[1] = std::sqrt(0.5);  // +90 degrees about x: y -> z
+  for (int i = 0; i < 3; ++i) s.rgba[i] = rgb[i] / 255.0f;
+  return s;
+}
+
+// Appends the outline (x, y pairs) counter-clockwise, reversing a clockwise one.
+void appendOutline(const double (*v)[2], int n, std::vector<double>* out) {
+  double area = 0;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    area += v[i][0] * v[j][1] - v[j][0] * v[i][1];
+  }
+  for (int k = 0; k < n; ++k) {
+    const int i = area >= 0 ? k : n - 1 - k;
+    out->push_back(v[i][0]);
+    out->push_back(v[i][1]);
+  }
+}
+
+}  // namespace
+
+void BipedalWalkerTask::sceneLayout(SceneLayout* layout) const {
+  const Episode& ep = *episode_;
+  layout->bodies.assign(kBodyNames, kBodyNames + 5);
+  layout->shapes.clear();
+  // Gymnasium's colours; the walker's fill colours (color1).
+  const float hull[3] = {127, 51, 229};
+  const float legs[2][3] = {{178 + 25, 101 + 25, 152 + 25}, {178 - 25, 101 - 25, 152 - 25}};
+  const float ground[3] = {102, 153, 76}, obstacle[3] = {255, 255, 255};
+  const b2Body* bodies[5] = {ep.hull, ep.legs[0], ep.legs[1], ep.legs[2], ep.legs[3]};
+  for (int b = 0; b < 5; ++b) {
+    const b2PolygonShape* poly =
+        static_cast<const b2PolygonShape*>(bodies[b]->GetFixtureList()->GetShape());
+    const int leg = (b - 1) / 2;
+    // Leg 1 behind the hull, leg 2 in front of it, as Gymnasium draws them.
+    SceneShape s = b == 0
+                       ? planarPolygon("hull", 0, 0.0, 0.12, hull)
+                       : planarPolygon(kBodyNames[b], b, leg == 0 ? 0.18 : -0.18, 0.05, legs[leg]);
+    for (int k = 0; k < poly->m_count; ++k) {
+      s.vertices.push_back(poly->m_vertices[k].x);
+      s.vertices.push_back(poly->m_vertices[k].y);
+    }
+    layout->shapes.push_back(std::move(s));
+  }
+  const BipedalTerrain& t = ep.terrain;
+  for (int i = 0; i + 1 < kTerrainLength; ++i) {
+    const double quad[4][2] = {
+        {t.x[i], t.y[i]}, {t.x[i + 1], t.y[i + 1]}, {t.x[i + 1], 0.0}, {t.x[i], 0.0}};
+    SceneShape s = planarPolygon("ground_" + std::to_string(i), -1, 0.0, 1.0, ground);
+    appendOutline(quad, 4, &s.vertices);
+    layout->shapes.push_back(std::move(s));
+  }
+  for (size_t i = 0; i < t.polygons.size(); ++i) {
+    double quad[4][2];
+    for (int k = 0; k < 4; ++k)
+      for (int c = 0; c < 2; ++c) quad[k][c] = t.polygons[i].vertices[k][c];
+    SceneShape s = planarPolygon("obstacle_" + std::to_string(i), -1, 0.0, 1.0, obstacle);
+    appendOutline(quad, 4, &s.vertices);
+    layout->shapes.push_back(std::move(s));
+  }
+}
+
+void BipedalWalkerTask::bodyPoses(std::vector<Pose>* poses) const {
+  const Episode& ep = *episode_;
+  const b2Body* bodies[5] = {ep.hull, ep.legs[0], ep.legs[1], ep.legs[2], ep.legs[3]};
+  poses->resize(5);
+  for (int b = 0; b < 5; ++b) {
+    const b2Vec2 p = bodies[b]->GetPosition();
+    (*poses)[b] = planarPose(p.x, p.y, bodies[b]->GetAngle());
+  }
+}
+
+void BipedalWalkerTask::sceneRays(std::vector<SceneRay>* rays) const {
+  const b2Vec2 pos = episode_->hull->GetPosition();
+  rays->resize(kLidarRays);
+  for (int i = 0; i < kLidarRays; ++i) {
+    double from[2], to[2];
+    lidarSegment(pos, i, from, to);
+    const double f = castRay(from, to);
+    SceneRay& r = (*rays)[i];
+    r.from[0] = from[0];
+    r.from[1] = r.to[1] = 0.0;
+    r.from[2] = from[1];
+    r.to[0] = from[0] + f * (to[0] - from[0]);
+    r.to[2] = from[1] + f * (to[1] - from[1]);
+  }
 }
 
 std::vector<double> BipedalWalkerTask::getState() const {

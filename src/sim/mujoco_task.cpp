@@ -147,6 +147,99 @@ void MujocoTask::rootPose(double pos[3], double quat[4]) const {
   for (int i = 0; i < 4; ++i) quat[i] = d->xquat[4 * b + i];
 }
 
+namespace {
+
+// The colour mjv_updateScene gives a geom: its material's when the geom keeps the default rgba.
+void geomColour(const mjModel* m, int g, float rgba[4]) {
+  const float* own = m->geom_rgba + 4 * g;
+  const int mat = m->geom_matid[g];
+  const bool isDefault = own[0] == 0.5f && own[1] == 0.5f && own[2] == 0.5f && own[3] == 1.0f;
+  const float* c = (mat >= 0 && isDefault) ? m->mat_rgba + 4 * mat : own;
+  for (int i = 0; i < 4; ++i) rgba[i] = c[i];
+}
+
+bool shapeKind(int geomType, ShapeKind* kind) {
+  switch (geomType) {
+    case mjGEOM_PLANE:
+      *kind = ShapeKind::kPlane;
+      return true;
+    case mjGEOM_SPHERE:
+      *kind = ShapeKind::kSphere;
+      return true;
+    case mjGEOM_CAPSULE:
+      *kind = ShapeKind::kCapsule;
+      return true;
+    case mjGEOM_ELLIPSOID:
+      *kind = ShapeKind::kEllipsoid;
+      return true;
+    case mjGEOM_CYLINDER:
+      *kind = ShapeKind::kCylinder;
+      return true;
+    case mjGEOM_BOX:
+      *kind = ShapeKind::kBox;
+      return true;
+    case mjGEOM_MESH:
+      *kind = ShapeKind::kMesh;
+      return true;
+    default:
+      return false;  // height fields are not drawn
+  }
+}
+
+std::string objectName(const mjModel* m, int type, int id, const std::string& fallback) {
+  const char* name = mj_id2name(m, type, id);
+  return name && *name ? std::string(name) : fallback;
+}
+
+}  // namespace
+
+void MujocoTask::sceneLayout(SceneLayout* layout) const {
+  const mjModel* m = model_.get();
+  layout->bodies.clear();
+  layout->shapes.clear();
+  for (int b = 1; b < m->nbody; ++b)
+    layout->bodies.push_back(objectName(m, mjOBJ_BODY, b, "body" + std::to_string(b)));
+  std::vector<int> perBody(m->nbody, 0);
+  for (int g = 0; g < m->ngeom; ++g) {
+    ShapeKind kind;
+    float rgba[4];
+    geomColour(m, g, rgba);
+    if (m->geom_group[g] > 2 || rgba[3] <= 0.0f || !shapeKind(m->geom_type[g], &kind)) continue;
+    const int body = m->geom_bodyid[g];
+    SceneShape s;
+    const std::string owner = body == 0 ? "world" : layout->bodies[body - 1];
+    s.name = objectName(m, mjOBJ_GEOM, g, owner + "_" + std::to_string(perBody[body]));
+    ++perBody[body];
+    s.body = body - 1;
+    s.kind = kind;
+    for (int i = 0; i < 3; ++i) s.size[i] = m->geom_size[3 * g + i];
+    for (int i = 0; i < 3; ++i) s.local.pos[i] = m->geom_pos[3 * g + i];
+    for (int i = 0; i < 4; ++i) s.local.quat[i] = m->geom_quat[4 * g + i];
+    for (int i = 0; i < 4; ++i) s.rgba[i] = rgba[i];
+    if (kind == ShapeKind::kMesh) {
+      const int mesh = m->geom_dataid[g];
+      const float* vert = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
+      const int* face = m->mesh_face + 3 * m->mesh_faceadr[mesh];
+      s.vertices.reserve(9 * m->mesh_facenum[mesh]);
+      for (int f = 0; f < m->mesh_facenum[mesh]; ++f)
+        for (int c = 0; c < 3; ++c)
+          for (int i = 0; i < 3; ++i) s.vertices.push_back(vert[3 * face[3 * f + c] + i]);
+    }
+    layout->shapes.push_back(std::move(s));
+  }
+}
+
+void MujocoTask::bodyPoses(std::vector<Pose>* poses) const {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  poses->resize(m->nbody - 1);
+  for (int b = 1; b < m->nbody; ++b) {
+    Pose& p = (*poses)[b - 1];
+    for (int i = 0; i < 3; ++i) p.pos[i] = d->xpos[3 * b + i];
+    for (int i = 0; i < 4; ++i) p.quat[i] = d->xquat[4 * b + i];
+  }
+}
+
 std::vector<double> MujocoTask::getState() const {
   const mjModel* m = model_.get();
   const mjData* d = data_.get();

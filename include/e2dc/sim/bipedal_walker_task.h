@@ -55,6 +55,14 @@ class BipedalWalkerTask : public Task {
   int episodeStep() const override { return static_cast<int>(actions_.size() / kActDim); }
   // The hull's origin at (x, 0, y) and its angle as a rotation about the y axis (x-z plane).
   void rootPose(double pos[3], double quat[4]) const override;
+  // Bodies hull, leg1_upper, leg1_lower, leg2_upper, leg2_lower in the x-z plane (as rootPose),
+  // each fixture a polygon in Gymnasium's colours (leg 2 nearer a camera on -y), and the terrain
+  // fixed in the world: the ground filled down to 0 and the obstacles. A new episode's terrain is
+  // a new sceneVersion. sceneRays: the 10 lidar rays from the hull to what each hits.
+  void sceneLayout(SceneLayout* layout) const override;
+  uint64_t sceneVersion() const override { return sceneVersion_; }
+  void bodyPoses(std::vector<Pose>* poses) const override;
+  void sceneRays(std::vector<SceneRay>* rays) const override;
   // engine box2d, fps, terrain (grass, or hardcore's obstacles).
   std::vector<std::pair<std::string, std::string>> details() const override;
 
@@ -89,6 +97,7 @@ class BipedalWalkerTask : public Task {
   TaskSpec spec_;
   bool hardcore_;
   uint64_t seed_ = 0;
+  uint64_t sceneVersion_ = 0;  // counts the episodes built
   std::unique_ptr<Episode> episode_;
   std::vector<double> actions_;  // every action of the episode, as given (the replay log)
 };

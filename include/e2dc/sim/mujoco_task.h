@@ -68,6 +68,11 @@ class MujocoTask : public Task {
             std::string* error) override;
   int episodeStep() const override { return episodeStep_; }
   void rootPose(double pos[3], double quat[4]) const override;
+  // Bodies 1 .. nbody - 1 by their model names ("body<i>" when unnamed), in model order; a shape
+  // per visual geom (groups 0-2, as MuJoCo's viewer shows by default, and not fully transparent)
+  // in the colour MuJoCo draws it with; geoms of the world body are fixed in the world.
+  void sceneLayout(SceneLayout* layout) const override;
+  void bodyPoses(std::vector<Pose>* poses) const override;  // xpos, xquat
   std::vector<double> getState() const override;
   bool setState(const std::vector<double>& state, std::string* error) override;
 

@@ -5,11 +5,13 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "e2dc/sim/scene.h"
 #include "e2dc/util/rng.h"
 
 namespace e2dc {
@@ -72,6 +74,23 @@ class Task {
     quat[0] = 1.0;
     quat[1] = quat[2] = quat[3] = 0.0;
   }
+
+  // What the task looks like (sim/scene.h): its bodies and their visual shapes. A task with
+  // nothing to show leaves the layout empty.
+  virtual void sceneLayout(SceneLayout* layout) const {
+    layout->bodies.clear();
+    layout->shapes.clear();
+  }
+
+  // Changes whenever sceneLayout would describe something else (new terrain); 0 for a layout
+  // fixed for the task's lifetime.
+  virtual uint64_t sceneVersion() const { return 0; }
+
+  // The world pose of every body of the layout, in its order (resizes poses to match).
+  virtual void bodyPoses(std::vector<Pose>* poses) const { poses->clear(); }
+
+  // Segments worth drawing that are not bodies, e.g. lidar rays (empty by default).
+  virtual void sceneRays(std::vector<SceneRay>* rays) const { rays->clear(); }
 
   // The full simulation state (engine state, episode step, anything the next step reads) as a
   // flat vector, so that a checkpoint resumes an episode bit for bit. setState refuses a vector of
