@@ -82,6 +82,20 @@ target_compile_definitions(e2dc_core PUBLIC
   E2DC_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 set_target_properties(e2dc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The rendering library: frames of a task (MuJoCo's renderer on an OSMesa context; cairo for the
+# 2-D walkers) and videos through Debian's ffmpeg program, for e2dc_record and the simulator
+# node. A library of its own, so that the core links no GL or cairo.
+find_path(E2DC_OSMESA_INCLUDE GL/osmesa.h REQUIRED)
+find_library(E2DC_OSMESA_LIBRARY OSMesa REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(E2DC_CAIRO REQUIRED IMPORTED_TARGET cairo)
+file(GLOB E2DC_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+add_library(e2dc_render ${E2DC_RENDER_SOURCES})
+target_include_directories(e2dc_render SYSTEM PRIVATE ${E2DC_OSMESA_INCLUDE})
+target_link_libraries(e2dc_render PUBLIC e2dc_core
+                      PRIVATE ${E2DC_OSMESA_LIBRARY} PkgConfig::E2DC_CAIRO)
+set_target_properties(e2dc_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # What a tool was built from (e2dc_train --build-info): the commit, regenerated at every build,
 # and the compiler, build type and flags. The study's run markers record it.
 execute_process(COMMAND ${CMAKE_CXX_COMPILER} --version OUTPUT_VARIABLE E2DC_CXX_VERSION
@@ -118,12 +132,16 @@ foreach(src ${E2DC_TOOL_SOURCES})
   set_target_properties(e2dc_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${E2DC_BIN_DIR})
   list(APPEND E2DC_TOOLS e2dc_${name})
 endforeach()
+# e2dc_record draws and encodes frames.
+if(TARGET e2dc_record)
+  target_link_libraries(e2dc_record e2dc_render)
+endif()
 
 # The install space (catkin_make install; scripts/install_space_test.sh checks it): the core and
 # its headers for other packages (cmake/e2dc-extras.cmake.in), the tools beside the nodes, and the
 # models the core reads at run time from share/e2dc/models.
 if(E2DC_WITH_ROS)
-  install(TARGETS e2dc_core
+  install(TARGETS e2dc_core e2dc_render
           ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
           LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
           RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -158,6 +176,8 @@ if(E2DC_WITH_ROS AND CATKIN_ENABLE_TESTING)
   # Tests that go through the nodes' message conversions (src/nodes/conversions.h) as the nodes
   # do; messages are plain structs, so they need the node library but no ROS master.
   set(E2DC_NODE_UNIT_TESTS authentication_test conversions_test)
+  # Tests of the rendering library (frames, videos, e2dc_record).
+  set(E2DC_RENDER_UNIT_TESTS frame_renderer_test video_writer_test record_test)
   foreach(src ${E2DC_UNIT_TESTS})
     get_filename_component(name ${src} NAME_WE)
     list(FIND E2DC_NODE_UNIT_TESTS ${name} through_nodes)
@@ -168,6 +188,10 @@ if(E2DC_WITH_ROS AND CATKIN_ENABLE_TESTING)
     target_link_libraries(${name} e2dc_core GTest::gtest_main)
     if(through_nodes GREATER -1)
       target_link_libraries(${name} e2dc_nodes)
+    endif()
+    list(FIND E2DC_RENDER_UNIT_TESTS ${name} renders)
+    if(renders GREATER -1)
+      target_link_libraries(${name} e2dc_render)
     endif()
     target_compile_definitions(${name} PRIVATE E2DC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()

@@ -24,6 +24,12 @@
   <depend>mujoco</depend>
   <depend>libdnnl-dev</depend>  <!-- oneDNN, the Debian package (scripts/install_deps.sh) -->
   <depend>libbox2d-dev</depend>  <!-- Box2D 2.4, the Debian package: the bipedal walker tasks -->
+  <!-- The rendering library (e2dc_render, e2dc_record): MuJoCo's renderer on OSMesa, cairo for
+       the 2-D walkers, Debian's ffmpeg program for the videos (and ffprobe in the tests). -->
+  <depend>libosmesa6-dev</depend>
+  <depend>libcairo2-dev</depend>
+  <build_depend>pkg-config</build_depend>
+  <exec_depend>ffmpeg</exec_depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>

@@ -15,6 +15,7 @@ pkgs=(
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   python3-rosbag librosbag-dev libsensor-msgs-dev python3-sensor-msgs ros-sensor-msgs
   slurm-wlm munge
+  libosmesa6-dev libcairo2-dev ffmpeg pkg-config
 )
 missing=()
 for p in "${pkgs[@]}"; do

@@ -30,8 +30,8 @@ std::vector<fs::path> sources(const std::vector<std::string>& dirs) {
 TEST(Style, CoreIncludesNoRosHeader) {
   const std::regex ros("#include\\s*[<\"](ros/|tf2_ros/|tf2/|std_msgs/|geometry_msgs/|e2dc/[A-Z])");
   int checked = 0;
-  for (const auto& p : sources(
-           {"include/e2dc", "src/nn", "src/rl", "src/sim", "src/util", "src/train", "src/tools"})) {
+  for (const auto& p : sources({"include/e2dc", "src/nn", "src/rl", "src/sim", "src/util",
+                                "src/train", "src/tools", "src/render"})) {
     std::ifstream in(p);
     std::string line;
     int n = 0;
