@@ -17,7 +17,7 @@ void TextOverlay::draw(const std::string& text, uint8_t* rgb) {
   if (!f.ok() || text.empty()) return;
   f.fromRgb(rgb);
   cairo_t* cr = f.cr();
-  const double size = std::max(10.0, height_ / 20.0), pad = size / 3;
+  const double size = std::max(10.0, std::min(width_, height_) / 24.0), pad = size / 3;
   cairo_select_font_face(cr, "monospace", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
   cairo_set_font_size(cr, size);
   cairo_text_extents_t ext;

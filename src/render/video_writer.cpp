@@ -170,6 +170,9 @@ bool VideoWriter::open(const std::string& path, int width, int height, double fp
                                      "gif"}
           : std::vector<std::string>{"-plays", "0", "-f", "apng"};
   args.insert(args.end(), encoder.begin(), encoder.end());
+  // The output's rate too: else the MP4 muxer may guess another one and drop a frame.
+  args.push_back("-r");
+  args.push_back(fpsText(fps));
   args.push_back("-y");
   args.push_back("file:" + path);
   std::vector<char*> argv;

@@ -1,7 +1,10 @@
-// Runs a shell command for a test and returns its exit status and its output (stdout and stderr).
+// Runs a shell command for a test and returns its exit status and its output (stdout and stderr);
+// where the built programs are.
 #pragma once
 
+#include <limits.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <string>
@@ -24,6 +27,16 @@ inline CommandResult runCommand(const std::string& cmd) {
   const int s = pclose(p);
   r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
   return r;
+}
+
+// The folder of the running test program, where the built tools are too (devel/lib/e2dc).
+inline std::string binDir() {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  buf[n] = 0;
+  const std::string self(buf);
+  return self.substr(0, self.rfind('/'));
 }
 
 inline bool contains(const std::string& text, const std::string& part) {

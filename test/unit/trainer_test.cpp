@@ -201,14 +201,7 @@ TEST(Trainer, AStopRequestSavesAndTheResumeContinuesBitIdentically) {
   std::remove(path.c_str());
 }
 
-std::string binDir() {
-  char buf[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  buf[n] = 0;
-  const std::string self(buf);
-  return self.substr(0, self.rfind('/'));
-}
+using testing::binDir;
 
 // e2dc_train itself: SIGTERM while it trains ends it with status 3 and a checkpoint that resumes.
 TEST(TrainerProgram, SigtermSavesItsCheckpointAndExitsWithStatus3) {

@@ -11,8 +11,8 @@ namespace render {
 class CairoFrame;
 
 // Draws one line of text at the frame's top left, white on a translucent dark box, its height
-// a twentieth of the frame's (at least 10 pixels). rgb: width * height * 3 bytes, rows top-down.
-// Uses a scratch surface of its own: call it from one thread at a time per overlay.
+// a 24th of the frame's smaller side (at least 10 pixels). rgb: width * height * 3 bytes, rows
+// top-down. Uses a scratch surface of its own: call it from one thread at a time per overlay.
 class TextOverlay {
  public:
   TextOverlay(int width, int height);
