@@ -122,7 +122,7 @@ log="$TMP/layout.log"
 if [[ $INSTALLED == 1 ]]; then
   : > "$log"
   shopt -s nullglob
-  want=(lib/libe2dc_core.so share/e2dc/package.xml share/e2dc/LICENSE
+  want=(lib/libe2dc_core.so lib/libe2dc_render.so share/e2dc/package.xml share/e2dc/LICENSE
         share/e2dc/cmake/e2dcConfig.cmake share/e2dc/cmake/e2dc-extras.cmake
         include/e2dc/Transition.h)
   for f in "$ROOT"/include/e2dc/*/*.h; do want+=("include/e2dc/${f#"$ROOT"/include/e2dc/}"); done
@@ -131,8 +131,8 @@ if [[ $INSTALLED == 1 ]]; then
     want+=("share/e2dc/${f#"$ROOT"/}")
   done
   want+=(lib/e2dc/sim_contract.py)
-  programs=(e2dc_train e2dc_task_info e2dc_dist_match e2dc_checkpoint_info sim_node agent_node
-            learner_node cartpole_sim.py point_mass_sim.py plot_quantiles.py plot_dist_match.py)
+  programs=(e2dc_train e2dc_task_info e2dc_dist_match e2dc_checkpoint_info e2dc_record sim_node
+            agent_node learner_node cartpole_sim.py point_mass_sim.py plot_quantiles.py plot_dist_match.py)
   shopt -u nullglob
   missing=0
   for f in "${want[@]}"; do
