@@ -12,7 +12,8 @@ constexpr int kMaxSide = 8192;
 }
 
 std::unique_ptr<FrameRenderer> FrameRenderer::create(const sim::Task& task, int width, int height,
-                                                     std::string* error) {
+                                                     std::string* error,
+                                                     const RenderOptions& options) {
   const std::string& name = task.spec().name;
   if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide) {
     if (error)
@@ -22,7 +23,7 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(const sim::Task& task, int 
     return nullptr;
   }
   if (const auto* mujoco = dynamic_cast<const sim::MujocoTask*>(&task))
-    return MujocoRenderer::create(*mujoco, width, height, error);
+    return MujocoRenderer::create(*mujoco, width, height, options, error);
   sim::SceneLayout layout;
   task.sceneLayout(&layout);
   std::string why;

@@ -30,7 +30,8 @@ bool hasExtension(const char* all, const char* name) {
 }  // namespace
 
 std::unique_ptr<FrameRenderer> MujocoRenderer::create(const sim::MujocoTask& task, int width,
-                                                      int height, std::string* error) {
+                                                      int height, const RenderOptions& options,
+                                                      std::string* error) {
   auto fail = [&](const std::string& why) {
     if (error) *error = "cannot render task '" + task.spec().name + "': " + why;
     return nullptr;
@@ -75,6 +76,7 @@ std::unique_ptr<FrameRenderer> MujocoRenderer::create(const sim::MujocoTask& tas
   mjv_defaultScene(&r->scene_);
   mjv_makeScene(m, &r->scene_, m->ngeom + kExtraGeoms);
   r->haveScene_ = true;
+  r->scene_.flags[mjRND_SHADOW] = options.shadows ? 1 : 0;
   mjr_defaultContext(&r->context_);
   mjr_makeContext(m, &r->context_, mjFONTSCALE_100);
   r->haveContext_ = true;

@@ -21,7 +21,7 @@ class MujocoRenderer : public FrameRenderer {
   // MuJoCo's renderer needs OpenGL 1.5 and framebuffer objects; an older context is refused
   // here, since MuJoCo would end the process.
   static std::unique_ptr<FrameRenderer> create(const sim::MujocoTask& task, int width, int height,
-                                               std::string* error);
+                                               const RenderOptions& options, std::string* error);
   ~MujocoRenderer() override;
 
   bool render(sim::Task& task, uint8_t* rgb, std::string* error) override;

@@ -50,6 +50,8 @@ const char* kUsage =
     "  --fps F             the video's frames per second (default: 1 / (K x the task's dt), real\n"
     "                      time)\n"
     "  --text BOOL         draw the episode, step and return on each frame (default true)\n"
+    "  --shadows BOOL      MuJoCo tasks: draw the shadows (default true; false renders about\n"
+    "                      twice as fast)\n"
     "  --ffmpeg PATH       the encoder program (default: ffmpeg on PATH)\n"
     "A frame is drawn after each reset and after every K-th step. Each episode prints\n"
     "'episode i: return R, steps n (terminated|truncated|stopped)'; the last line is\n"
@@ -105,6 +107,7 @@ int main(int argc, char** argv) {
   long long episodes = 1, width = 480, height = 480, every = 0, maxSteps = 0;
   double fps = 0;
   bool text = true;
+  render::RenderOptions look;
   // The tool's own flags here; every other one goes to the settings table (variant first).
   train::SettingsBuilder settings(train::kTrainer | train::kAgentNode);
   for (int i = 1; i < argc; ++i) {
@@ -147,6 +150,8 @@ int main(int argc, char** argv) {
         ok = false, error = "fps = " + value + " is invalid: must be in (0, 1000]";
     } else if (key == "text") {
       ok = parseBool(key, value, &text, &error);
+    } else if (key == "shadows") {
+      ok = parseBool(key, value, &look.shadows, &error);
     } else if (key == "config") {
       ok = settings.addFile(value, &error);
     } else {
@@ -201,7 +206,7 @@ int main(int argc, char** argv) {
                                                      : Policy::kDeterministic;
 
   auto renderer = render::FrameRenderer::create(*task, static_cast<int>(width),
-                                                static_cast<int>(height), &error);
+                                                static_cast<int>(height), &error, look);
   if (!renderer) return fail(error, 1);
   const double stepRate = 1.0 / spec.dt;
   if (every == 0) every = format == render::VideoFormat::kGif ? std::ceil(stepRate / 50) : 1;

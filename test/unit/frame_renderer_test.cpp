@@ -84,14 +84,21 @@ std::unique_ptr<sim::Task> makeTask(const std::string& name) {
   return task;
 }
 
+// The task after a reset from Rng(seed).
+std::unique_ptr<sim::Task> resetTask(const std::string& name, uint64_t seed) {
+  auto task = makeTask(name);
+  if (!task) return nullptr;
+  Rng rng(seed);
+  std::vector<double> obs(task->spec().obsDim);
+  task->reset(rng, obs.data());
+  return task;
+}
+
 class RootColour : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(RootColour, RootShapeShowsWhereItProjects) {
-  auto task = makeTask(GetParam());
+  auto task = resetTask(GetParam(), 3);
   ASSERT_TRUE(task);
-  Rng rng(3);
-  std::vector<double> obs(task->spec().obsDim);
-  task->reset(rng, obs.data());
   std::string error;
   auto renderer = render::FrameRenderer::create(*task, kW, kH, &error);
   ASSERT_TRUE(renderer) << error;
@@ -225,14 +232,37 @@ TEST(FrameRenderer, RefusesWhatItCannotDraw) {
       << error;
 }
 
+// Shadows off: another frame of the same state (MuJoCo's lighting differs beyond the shadow on
+// the floor), still with the root's colour at the root.
+TEST(MujocoRenderer, ShadowsOff) {
+  auto task = resetTask("hopper", 0);
+  ASSERT_TRUE(task);
+  std::string error;
+  render::RenderOptions plain;
+  plain.shadows = false;
+  auto lit = render::FrameRenderer::create(*task, kW, kH, &error);
+  auto flat = render::FrameRenderer::create(*task, kW, kH, &error, plain);
+  ASSERT_TRUE(lit && flat) << error;
+  Frame a, b;
+  ASSERT_TRUE(lit->render(*task, a.rgb.data(), &error)) << error;
+  ASSERT_TRUE(flat->render(*task, b.rgb.data(), &error)) << error;
+  long differ = 0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) differ += a.rgb[i] != b.rgb[i];
+  EXPECT_GT(differ, 1000);
+  double world[3], x, y;
+  const float* rgba = nullptr;
+  sim::SceneLayout layout;
+  rootShape(*task, world, &rgba, &layout);
+  ASSERT_TRUE(rgba && flat->project(world, &x, &y));
+  EXPECT_GE(hueCount(b, static_cast<int>(std::lround(x)), static_cast<int>(std::lround(y)), rgba),
+            41);
+}
+
 // Frames larger than the model's offscreen buffer (640 x 480 unless the model says) and of any
 // shape: the offscreen buffer grows.
 TEST(MujocoRenderer, AnySize) {
-  auto task = makeTask("hopper");
+  auto task = resetTask("hopper", 0);
   ASSERT_TRUE(task);
-  Rng rng(0);
-  std::vector<double> obs(11);
-  task->reset(rng, obs.data());
   for (const auto& size : std::vector<std::pair<int, int>>{{1280, 720}, {33, 17}}) {
     std::string error;
     auto r = render::FrameRenderer::create(*task, size.first, size.second, &error);

@@ -16,6 +16,12 @@
 namespace e2dc {
 namespace render {
 
+struct RenderOptions {
+  // MuJoCo tasks: the lights' shadows (MuJoCo's default, and Gymnasium's look). Without them a
+  // frame takes about half the time in software OpenGL.
+  bool shadows = true;
+};
+
 class FrameRenderer {
  public:
   virtual ~FrameRenderer() = default;
@@ -24,7 +30,8 @@ class FrameRenderer {
   // naming why: a task it cannot draw (neither a MuJoCo model nor a planar scene), a bad size, or
   // no GL context (OSMesa missing or failing, or offering too old an OpenGL for MuJoCo).
   static std::unique_ptr<FrameRenderer> create(const sim::Task& task, int width, int height,
-                                               std::string* error);
+                                               std::string* error,
+                                               const RenderOptions& options = RenderOptions());
 
   int width() const { return width_; }
   int height() const { return height_; }
