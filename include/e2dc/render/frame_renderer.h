@@ -38,7 +38,8 @@ class FrameRenderer {
 
   // Draws the task's current state into rgb (width * height * 3 bytes, rows top-down, R G B).
   // `task` must be the task (or one of the same model) the renderer was made for; false with
-  // *error otherwise. Allocates nothing after the first frame.
+  // *error otherwise. Allocates nothing after the first frame, except when the scene's layout
+  // changes (a walker's episode with new terrain).
   virtual bool render(sim::Task& task, uint8_t* rgb, std::string* error) = 0;
 
   // Where a world point (metres; Box2D units as (x, 0, y) for the walkers) appears in the last
