@@ -34,7 +34,7 @@ find_library(E2DC_DNNL_LIBRARY dnnl REQUIRED)
 
 # ROS is optional for the core: without catkin only the core, tools, tests and benchmarks build.
 find_package(catkin QUIET COMPONENTS roscpp std_msgs geometry_msgs tf2 tf2_ros message_generation
-             diagnostic_updater dynamic_reconfigure)
+             diagnostic_updater dynamic_reconfigure visualization_msgs)
 set(E2DC_WITH_ROS ${catkin_FOUND})
 
 if(E2DC_WITH_ROS)
@@ -53,7 +53,7 @@ if(E2DC_WITH_ROS)
   generate_dynamic_reconfigure_options(cfg/Agent.cfg)
   catkin_package(INCLUDE_DIRS include LIBRARIES e2dc_core
                  CATKIN_DEPENDS roscpp std_msgs geometry_msgs tf2 tf2_ros message_runtime
-                                diagnostic_updater dynamic_reconfigure
+                                diagnostic_updater dynamic_reconfigure visualization_msgs
                  CFG_EXTRAS e2dc-extras.cmake)
   include(cmake/bind_to_ros_ip.cmake)
   set(E2DC_BIN_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -157,7 +157,7 @@ if(E2DC_WITH_ROS AND CATKIN_ENABLE_TESTING)
   file(GLOB E2DC_UNIT_TESTS CONFIGURE_DEPENDS test/unit/*_test.cpp)
   # Tests that go through the nodes' message conversions (src/nodes/conversions.h) as the nodes
   # do; messages are plain structs, so they need the node library but no ROS master.
-  set(E2DC_NODE_UNIT_TESTS authentication_test conversions_test)
+  set(E2DC_NODE_UNIT_TESTS authentication_test conversions_test scene_markers_test)
   foreach(src ${E2DC_UNIT_TESTS})
     get_filename_component(name ${src} NAME_WE)
     list(FIND E2DC_NODE_UNIT_TESTS ${name} through_nodes)

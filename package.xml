@@ -20,6 +20,7 @@
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
   <depend>dynamic_reconfigure</depend>
+  <depend>visualization_msgs</depend>
   <depend>eigen</depend>
   <depend>mujoco</depend>
   <depend>libdnnl-dev</depend>  <!-- oneDNN, the Debian package (scripts/install_deps.sh) -->
@@ -27,6 +28,7 @@
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>
+  <exec_depend>rviz</exec_depend>  <!-- launch/*.launch rviz:=true -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
@@ -34,4 +36,6 @@
   <test_depend>rosnode</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>xvfb</test_depend>  <!-- the RViz test's display -->
+  <test_depend>imagemagick</test_depend>  <!-- its screenshots -->
 </package>

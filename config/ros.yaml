@@ -13,4 +13,6 @@ throttle: true            # hold actions while the learner is behind its update-
 actor_threads: 1          # threads of the actor's forward passes
 # sim_node and cartpole_sim.py
 resend_period: 1.0        # s: a lockstep simulator repeats its observation while no action came
-tf_period: 0.02           # s: least time between two tf transforms of the root body
+tf_period: 0.02           # s: least time between two tf transforms of the bodies
+scene_markers: true       # every body on tf and a latched marker per visual shape (RViz)
+ray_markers: false        # the walkers' lidar rays as a marker on scene_rays

@@ -4,7 +4,7 @@
      roslaunch e2dc eval.launch checkpoint:=/path/learner.ckpt [task:=cartpole] [variant:=e2dc]
          [seed:=0] [actors:=1] [sim:=mujoco|python|external] [obs_dim:=N act_dim:=M]
          [task_config:=/path/task.yaml] [mode:=lockstep|realtime]
-         [selection:=cvar] [risk_level:=0.25] [ros_ip:=ADDRESS] [bind_shim:=PATH|none]
+         [selection:=cvar] [risk_level:=0.25] [rviz:=true] [ros_ip:=ADDRESS] [bind_shim:=PATH|none]
      The agent reads <checkpoint>.weights (written beside every learner checkpoint), or the whole
      checkpoint when there is none. -->
 <launch>
@@ -31,6 +31,8 @@
   <arg name="ros_ip" default="$(optenv ROS_IP 127.0.0.1)"/>
   <env name="ROS_IP" value="$(arg ros_ip)"/>
   <arg name="bind_shim" default="$(find e2dc)/libe2dc_bind_to_ros_ip.so"/>
+  <!-- RViz showing the first actor's robot and its quantile image (launch/include/rviz.launch) -->
+  <arg name="rviz" default="false"/>
   <env name="LD_PRELOAD" value="$(eval ('' if bind_shim == 'none' else bind_shim + ' ') +
       optenv('LD_PRELOAD', ''))"/>
   <arg name="selection" default=""/>   <!-- '': tanh(mu); ucb | mean | cvar: best of L samples -->
@@ -55,5 +57,9 @@
     <arg name="selection" value="$(arg selection)"/>
     <arg name="risk_level" value="$(arg risk_level)"/>
     <arg name="bind_shim" value="$(arg bind_shim)"/>
+  </include>
+  <include if="$(arg rviz)" file="$(find e2dc)/launch/include/rviz.launch">
+    <arg name="actor" value="$(arg first_actor)"/>
+    <arg name="task" value="$(arg task)"/>
   </include>
 </launch>

@@ -3,7 +3,7 @@
          [sim:=mujoco|python|external] [obs_dim:=N act_dim:=M] [task_config:=/path/task.yaml]
          [mode:=lockstep|realtime] [checkpoint:=auto|/path/learner.ckpt|'']
          [resume:=false|true|latest] [learner:=true] [first_actor:=0] [overrides:=/path/extra.yaml]
-         [ros_ip:=ADDRESS] [bind_shim:=/path/libe2dc_bind_to_ros_ip.so|none]
+         [rviz:=true] [ros_ip:=ADDRESS] [bind_shim:=/path/libe2dc_bind_to_ros_ip.so|none]
      Checkpoints by default: $ROS_HOME/e2dc/checkpoints/<task>-<variant>-seed<seed>-<start>.ckpt
      (else ~/.ros/...), the newest checkpoint_keep runs of each kept; resume:=latest continues the
      newest. Every node respawns: a learner started again resumes this launch's newest checkpoint.
@@ -50,6 +50,8 @@
        address instead. Found in the package's lib folder of the devel or install space; none (or
        '') = not preloaded: the nodes' XML-RPC servers then listen on every interface. -->
   <arg name="bind_shim" default="$(find e2dc)/libe2dc_bind_to_ros_ip.so"/>
+  <!-- RViz showing the first actor's robot and its quantile image (launch/include/rviz.launch) -->
+  <arg name="rviz" default="false"/>
   <env name="LD_PRELOAD" value="$(eval ('' if bind_shim == 'none' else bind_shim + ' ') +
       optenv('LD_PRELOAD', ''))"/>
 
@@ -91,5 +93,9 @@
     <arg name="output" value="$(arg output)"/>
     <arg name="key_file" value="$(arg key_file)"/>
     <arg name="bind_shim" value="$(arg bind_shim)"/>
+  </include>
+  <include if="$(arg rviz)" file="$(find e2dc)/launch/include/rviz.launch">
+    <arg name="actor" value="$(arg first_actor)"/>
+    <arg name="task" value="$(arg task)"/>
   </include>
 </launch>

@@ -15,6 +15,8 @@ pkgs=(
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   python3-rosbag librosbag-dev libsensor-msgs-dev python3-sensor-msgs ros-sensor-msgs
   slurm-wlm munge
+  libvisualization-msgs-dev python3-visualization-msgs ros-visualization-msgs
+  rviz xvfb imagemagick
 )
 missing=()
 for p in "${pkgs[@]}"; do

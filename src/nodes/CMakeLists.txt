@@ -4,6 +4,7 @@ add_library(e2dc_nodes
   conversions.cpp
   weight_pusher.cpp
   sim_node.cpp
+  scene_markers.cpp
   agent_node.cpp
   learner_node.cpp
   learner_node_io.cpp

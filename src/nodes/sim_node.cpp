@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "conversions.h"
+#include "scene_markers.h"
 
 namespace e2dc {
 namespace nodes {
@@ -28,7 +29,19 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   worldFrame_ = sim.worldFrame;
   std::string ns = ros::this_node::getNamespace();
   while (!ns.empty() && ns.front() == '/') ns.erase(ns.begin());
-  baseFrame_ = sim.baseFrame.empty() ? (ns.empty() ? "" : ns + "/") + "base" : sim.baseFrame;
+  framePrefix_ = ns.empty() ? "" : ns + "/";
+  baseFrame_ = sim.baseFrame.empty() ? framePrefix_ + "base" : sim.baseFrame;
+  sceneMarkers_ = sim.sceneMarkers;
+  rayMarkers_ = sim.rayMarkers;
+  transforms_.resize(1);
+  transforms_[0].header.frame_id = worldFrame_;
+  transforms_[0].child_frame_id = baseFrame_;
+  if (sceneMarkers_)
+    markersPub_ = nh_.advertise<visualization_msgs::MarkerArray>("scene_markers", 1, true);
+  if (rayMarkers_) {
+    raysPub_ = nh_.advertise<visualization_msgs::Marker>("scene_rays", 1);
+    rayMarker(rays_, worldFrame_, framePrefix_, &rayMarker_);
+  }
 
   const sim::TaskSpec& spec = task_->spec();
   obs_.resize(spec.obsDim);
@@ -120,7 +133,27 @@ void SimNode::startEpisode() {
   appliedAction_.clear();
   std::fill(action_.begin(), action_.end(), 0.0);
   publish(nullptr);
+  publishScene();
   publishPose(true);
+}
+
+void SimNode::publishScene() {
+  if (!sceneMarkers_) return;
+  const uint64_t version = task_->sceneVersion();
+  if (sceneShown_ && version == layoutVersion_) return;
+  sceneShown_ = true;
+  layoutVersion_ = version;
+  task_->sceneLayout(&layout_);
+  const std::vector<std::string> frames = bodyFrames(layout_, framePrefix_);
+  transforms_.resize(1 + frames.size());
+  for (size_t b = 0; b < frames.size(); ++b) {
+    transforms_[1 + b].header.frame_id = worldFrame_;
+    transforms_[1 + b].child_frame_id = frames[b];
+  }
+  visualization_msgs::MarkerArray markers;
+  sceneMarkers(layout_, frames, worldFrame_, framePrefix_, &markers);
+  // Stamp 0: RViz draws them at the frames' latest transforms, which frame_locked then follows.
+  markersPub_.publish(markers);
 }
 
 void SimNode::publish(const sim::StepResult* r) {
@@ -147,20 +180,27 @@ void SimNode::publishPose(bool force) {
   const ros::WallTime now = ros::WallTime::now();
   if (!force && (now - lastTf_).toSec() < tfPeriod_) return;
   lastTf_ = now;
-  double p[3], q[4];
-  task_->rootPose(p, q);
-  geometry_msgs::TransformStamped t;
-  t.header.stamp = ros::Time::now();
-  t.header.frame_id = worldFrame_;
-  t.child_frame_id = baseFrame_;
-  t.transform.translation.x = p[0];
-  t.transform.translation.y = p[1];
-  t.transform.translation.z = p[2];
-  t.transform.rotation.w = q[0];
-  t.transform.rotation.x = q[1];
-  t.transform.rotation.y = q[2];
-  t.transform.rotation.z = q[3];
-  tf_.sendTransform(t);
+  const ros::Time stamp = ros::Time::now();
+  sim::Pose root;
+  task_->rootPose(root.pos, root.quat);
+  setTransform(root, stamp, &transforms_[0]);
+  if (sceneMarkers_) {
+    task_->bodyPoses(&poses_);
+    // A task whose body count disagrees with its layout shows its root only.
+    if (poses_.size() + 1 == transforms_.size())
+      for (size_t b = 0; b < poses_.size(); ++b)
+        setTransform(poses_[b], stamp, &transforms_[1 + b]);
+    else
+      ROS_WARN_THROTTLE(10, "sim_node: task %s reports %zu body poses for %zu bodies",
+                        task_->spec().name.c_str(), poses_.size(), transforms_.size() - 1);
+  }
+  tf_.sendTransform(transforms_);
+  if (rayMarkers_) {
+    task_->sceneRays(&rays_);
+    rayMarker(rays_, worldFrame_, framePrefix_, &rayMarker_);
+    rayMarker_.header.stamp = stamp;
+    raysPub_.publish(rayMarker_);
+  }
 }
 
 }  // namespace nodes

@@ -10,7 +10,7 @@ set(E2DC_ROSTEST_DEPS sim_node agent_node learner_node e2dc_bind_to_ros_ip
     ${PROJECT_NAME}_generate_messages_py)
 foreach(t stack stack_python two_actors bad_input resume checkpoint_failure quantile_image
           plot_curves bags security hosts diagnostics reconfigure crash external_sim chaos sockets
-          sockets_ros_ip)
+          sockets_ros_ip scene rviz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.test)
     add_rostest(${t}.test DEPENDENCIES ${E2DC_ROSTEST_DEPS})
   endif()

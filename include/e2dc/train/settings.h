@@ -105,7 +105,9 @@ struct SimSettings {
   double resendPeriod = 1.0;  // s
   double tfPeriod = 0.02;     // s
   std::string worldFrame = "world";
-  std::string baseFrame;  // empty: <namespace>/base
+  std::string baseFrame;     // empty: <namespace>/base
+  bool sceneMarkers = true;  // every body on tf, and a latched marker per visual shape
+  bool rayMarkers = false;   // the task's rays (the walkers' lidar) as a marker, with tf
 };
 
 // The OK / WARN / ERROR thresholds of the nodes' /diagnostics (train/health.h). Times are
