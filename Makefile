@@ -61,6 +61,7 @@ soak: build
 
 bench: build
 	$(BIN)/e2dc_bench --benchmark_counters_tabular=true $(BENCH_ARGS)
+	$(BIN)/e2dc_scene_bench --benchmark_counters_tabular=true
 	@bash scripts/stack_bench.sh auto float
 	@bash scripts/stack_bench.sh auto bfloat16
 

@@ -28,6 +28,15 @@ foreach(node sim agent learner)
   install(TARGETS ${node}_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endforeach()
 
+# What the simulator node's tf frames and markers cost per step (bench/nodes/, `make bench`).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(e2dc_scene_bench ${PROJECT_SOURCE_DIR}/bench/nodes/scene_bench.cpp)
+  target_link_libraries(e2dc_scene_bench e2dc_nodes benchmark::benchmark)
+  set_target_properties(e2dc_scene_bench PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
 # The Python tools run from the source tree with rosrun (they are executable); installed too.
 install(PROGRAMS
   ${PROJECT_SOURCE_DIR}/scripts/cartpole_sim.py
