@@ -64,10 +64,10 @@ std::unique_ptr<Trainer> Trainer::create(const TrainerConfig& config, std::strin
       csv << "steps,updates,eval_mean,eval_std,eval_min,eval_max,eval_length,wall_s\n";
     }
   }
-  t->startTime_ = now();
+  t->startTime_ = t->intervalStart_ = now();
   t->loop_->startClock(t->startTime_);
-  t->startSteps_ = t->progress_.steps;
-  t->startUpdates_ = t->learner().updates();
+  t->startSteps_ = t->intervalSteps_ = t->progress_.steps;
+  t->startUpdates_ = t->intervalUpdates_ = t->learner().updates();
   return t;
 }
 
@@ -180,6 +180,9 @@ bool Trainer::run(const std::function<void(const Progress&)>& onProgress, std::s
     const double elapsed = std::max(1e-9, t - startTime_);
     progress_.stepsPerSec = (progress_.steps - startSteps_) / elapsed;
     progress_.updatesPerSec = (learner().updates() - startUpdates_) / elapsed;
+    const double interval = std::max(1e-9, t - intervalStart_);
+    progress_.intervalStepsPerSec = (progress_.steps - intervalSteps_) / interval;
+    progress_.intervalUpdatesPerSec = (learner().updates() - intervalUpdates_) / interval;
     bool report = run.logEvery > 0 && progress_.steps % run.logEvery == 0;
     bool stop = false;
     if (run.evalEvery > 0 && progress_.steps % run.evalEvery == 0) {
@@ -191,6 +194,11 @@ bool Trainer::run(const std::function<void(const Progress&)>& onProgress, std::s
       stop = !std::isnan(run.stopReturn) && progress_.lastEval.mean >= run.stopReturn;
     }
     if (report && onProgress) onProgress(progress_);
+    if (report) {
+      intervalStart_ = now();
+      intervalSteps_ = progress_.steps;
+      intervalUpdates_ = learner().updates();
+    }
     if (loop_->checkpointDue(t) && !saveCheckpoint(config_.loop.checkpoint, error)) return false;
     if (stop) break;
   }

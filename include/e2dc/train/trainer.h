@@ -35,7 +35,11 @@ struct Evaluation {
 
 struct Progress {
   int64_t steps = 0, updates = 0, episodes = 0;
+  // Rates since the run (or its resume) started, warm-up and evaluations included.
   double stepsPerSec = 0, updatesPerSec = 0;
+  // Rates of the training since the previous report ended (its evaluation excluded): what the
+  // run does now.
+  double intervalStepsPerSec = 0, intervalUpdatesPerSec = 0;
   double lastEpisodeReturn = 0;
   int64_t diverged = 0;     // episodes the simulation ended by diverging
   std::string lastWarning;  // the task's message for the latest of them
@@ -90,6 +94,8 @@ class Trainer {
   std::vector<Evaluation> evals_;
   double startTime_ = 0;
   int64_t startSteps_ = 0, startUpdates_ = 0;
+  double intervalStart_ = 0;  // when the previous report (and its evaluation) ended
+  int64_t intervalSteps_ = 0, intervalUpdates_ = 0;
   bool stopped_ = false;
 };
 
