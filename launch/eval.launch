@@ -4,7 +4,8 @@
      roslaunch e2dc eval.launch checkpoint:=/path/learner.ckpt [task:=cartpole] [variant:=e2dc]
          [seed:=0] [actors:=1] [sim:=mujoco|python|external] [obs_dim:=N act_dim:=M]
          [task_config:=/path/task.yaml] [mode:=lockstep|realtime]
-         [selection:=cvar] [risk_level:=0.25] [rviz:=true] [ros_ip:=ADDRESS] [bind_shim:=PATH|none]
+         [selection:=cvar] [risk_level:=0.25] [rviz:=true] [record:=FILE]
+         [ros_ip:=ADDRESS] [bind_shim:=PATH|none]
      The agent reads <checkpoint>.weights (written beside every learner checkpoint), or the whole
      checkpoint when there is none. -->
 <launch>
@@ -33,6 +34,9 @@
   <arg name="bind_shim" default="$(find e2dc)/libe2dc_bind_to_ros_ip.so"/>
   <!-- RViz showing the first actor's robot and its quantile image (launch/include/rviz.launch) -->
   <arg name="rviz" default="false"/>
+  <!-- A video of the first actor's first episode (.mp4, .gif or .png; sim_node's record and
+       record_episodes, record_width, record_height in an overrides file), as e2dc_record draws it -->
+  <arg name="record" default=""/>
   <env name="LD_PRELOAD" value="$(eval ('' if bind_shim == 'none' else bind_shim + ' ') +
       optenv('LD_PRELOAD', ''))"/>
   <arg name="selection" default=""/>   <!-- '': tanh(mu); ucb | mean | cvar: best of L samples -->
@@ -57,6 +61,7 @@
     <arg name="selection" value="$(arg selection)"/>
     <arg name="risk_level" value="$(arg risk_level)"/>
     <arg name="bind_shim" value="$(arg bind_shim)"/>
+    <arg name="record" value="$(arg record)"/>
   </include>
   <include if="$(arg rviz)" file="$(find e2dc)/launch/include/rviz.launch">
     <arg name="actor" value="$(arg first_actor)"/>

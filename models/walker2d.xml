@@ -19,9 +19,18 @@
       <geom rgba="0.7 0.3 0.6 1"/>
     </default>
   </default>
+  <!-- Looks only (no effect on the physics): a checker floor and a gradient sky, for
+       videos (e2dc_record); without the floor's reflection, which doubles a frame's time. -->
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1=".4 .5 .6" rgb2="0 0 0" width="100"
+             height="100"/>
+    <texture name="floor_checker" type="2d" builtin="checker" rgb1=".27 .32 .37" rgb2=".32 .37 .42"
+             width="100" height="100"/>
+    <material name="floor" texture="floor_checker" texrepeat="60 60"/>
+  </asset>
   <worldbody>
     <light name="sun" pos="0 0 1.3" dir="0 0 -1.3" directional="true" diffuse="1 1 1"/>
-    <geom name="floor" type="plane" size="40 40 40" conaffinity="1" friction="0.7 0.1 0.1"
+    <geom name="floor" type="plane" material="floor" size="40 40 40" conaffinity="1" friction="0.7 0.1 0.1"
           rgba="0.8 0.9 0.8 1"/>
     <body name="torso" pos="0 0 1.25">
       <joint name="rootx" class="root" type="slide" axis="1 0 0"/>

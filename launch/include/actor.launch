@@ -20,6 +20,8 @@
   <!-- Preloaded into both nodes: sockets bound to any address are bound to the node's ROS address
        (train.launch; docs/security.md, "Listening sockets"); none or '' = not preloaded. -->
   <arg name="bind_shim" default="$(find e2dc)/libe2dc_bind_to_ros_ip.so"/>
+  <!-- A video of this simulator's episodes (sim_node's record; '' = none). -->
+  <arg name="record" default=""/>
 
   <group ns="actor_$(arg index)">
     <env name="LD_PRELOAD" value="$(eval ('' if bind_shim == 'none' else bind_shim + ' ') +
@@ -31,6 +33,7 @@
       <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
       <param name="sim_mode" value="$(arg mode)"/>
       <param name="seed" value="$(eval int(seed) * 1000 + int(index))"/>
+      <param if="$(eval record != '')" name="record" value="$(arg record)"/>
     </node>
     <node if="$(eval sim == 'python')" name="sim" pkg="e2dc" type="cartpole_sim.py"
           output="$(arg output)" respawn="true" respawn_delay="1">

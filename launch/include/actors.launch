@@ -20,6 +20,7 @@
   <arg name="obs_dim" default=""/>
   <arg name="act_dim" default=""/>
   <arg name="bind_shim" default="$(find e2dc)/libe2dc_bind_to_ros_ip.so"/>  <!-- actor.launch -->
+  <arg name="record" default=""/>  <!-- the first actor's simulator records a video (actor.launch) -->
   <!-- sim: mujoco (sim_node), python (cartpole_sim.py) or external (none: one of your own, which
        publishes on actor_<i>/observation). Anything else stops roslaunch with this message. -->
   <arg name="sim_checked" value="$(eval sim in ('mujoco', 'python', 'external') or int(
@@ -48,6 +49,7 @@
       <arg name="obs_dim" value="$(arg obs_dim)"/>
       <arg name="act_dim" value="$(arg act_dim)"/>
       <arg name="bind_shim" value="$(arg bind_shim)"/>
+      <arg name="record" value=""/>
     </include>
   </group>
 </launch>

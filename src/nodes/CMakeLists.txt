@@ -4,6 +4,7 @@ add_library(e2dc_nodes
   conversions.cpp
   weight_pusher.cpp
   sim_node.cpp
+  sim_recorder.cpp
   scene_markers.cpp
   agent_node.cpp
   learner_node.cpp
@@ -14,7 +15,7 @@ add_library(e2dc_nodes
   sim_diagnostics.cpp)
 target_include_directories(e2dc_nodes PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include
                            ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(e2dc_nodes PUBLIC e2dc_core ${catkin_LIBRARIES})
+target_link_libraries(e2dc_nodes PUBLIC e2dc_core e2dc_render ${catkin_LIBRARIES})
 add_dependencies(e2dc_nodes ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 install(TARGETS e2dc_nodes
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -54,6 +54,16 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
            spec.name.c_str(), spec.obsDim, spec.actDim, spec.dt, spec.maxSteps, mode.c_str());
 
   diagnostics_ = std::make_unique<SimDiagnostics>(nh_, pnh_, lockstep_, settings.health.period);
+  if (!sim.record.empty()) {
+    if (recorder_.open(*task_, sim.record, sim.recordWidth, sim.recordHeight, sim.recordEpisodes,
+                       &error))
+      ROS_INFO("sim_node: recording %s (%d x %d, %s)", sim.record.c_str(), sim.recordWidth,
+               sim.recordHeight,
+               sim.recordEpisodes > 0 ? (std::to_string(sim.recordEpisodes) + " episode(s)").c_str()
+                                      : "until the node stops");
+    else
+      recordFailed(error);
+  }
   startEpisode();
   if (lockstep_) {
     if (resendPeriod_ > 0)
@@ -63,6 +73,20 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
     stepTimer_ =
         nh_.createWallTimer(ros::WallDuration(spec.dt / factor), &SimNode::onStepTimer, this);
   }
+}
+
+SimNode::~SimNode() {
+  if (!recorder_.active()) return;
+  std::string error;
+  if (recorder_.close(&error))
+    ROS_INFO("sim_node: recorded %lld frames to %s", static_cast<long long>(recorder_.frames()),
+             recorder_.path().c_str());
+  else
+    recordFailed(error);
+}
+
+void SimNode::recordFailed(const std::string& error) {
+  ROS_ERROR("sim_node: recording stopped: %s", error.c_str());
 }
 
 void SimNode::onAction(const Action::ConstPtr& msg) {
@@ -122,6 +146,14 @@ void SimNode::step() {
   appliedAction_.assign(action_.begin(), action_.end());
   publish(&result);
   publishPose(false);
+  if (recorder_.active()) {
+    const bool ends = result.terminated || result.truncated;
+    if (!recorder_.afterStep(*task_, episode_, result.reward, ends, &error))
+      recordFailed(error);
+    else if (!recorder_.active())  // its last episode ended
+      ROS_INFO("sim_node: recorded %lld frames to %s", static_cast<long long>(recorder_.frames()),
+               recorder_.path().c_str());
+  }
   if (result.terminated || result.truncated) {
     ++episode_;
     startEpisode();
@@ -135,6 +167,8 @@ void SimNode::startEpisode() {
   publish(nullptr);
   publishScene();
   publishPose(true);
+  std::string error;
+  if (!recorder_.afterReset(*task_, episode_, &error)) recordFailed(error);
 }
 
 void SimNode::publishScene() {

@@ -5,7 +5,8 @@
 // body's pose as a tf2 transform (<namespace>/base) and, with scene_markers, every body's as
 // <namespace>/<body> with a latched `scene_markers` (visualization_msgs/MarkerArray) of the task's
 // shapes in those frames, republished when the layout changes (a walker's new terrain); with
-// ray_markers, the task's rays on `scene_rays`. Serves `reset` (e2dc/Reset). Episodes reset
+// ray_markers, the task's rays on `scene_rays`. With `record`, writes a video of its episodes
+// (sim_recorder.h). Serves `reset` (e2dc/Reset). Episodes reset
 // themselves at a termination or the time limit. Actions of the wrong size or with NaN/Inf are
 // refused with a warning naming the problem; the simulation is untouched. Reports on /diagnostics
 // (sim_diagnostics.h).
@@ -27,6 +28,7 @@
 #include "e2dc/util/rng.h"
 #include "params.h"
 #include "sim_diagnostics.h"
+#include "sim_recorder.h"
 
 namespace e2dc {
 namespace nodes {
@@ -35,6 +37,7 @@ class SimNode {
  public:
   // Throws std::runtime_error naming the bad parameter or task.
   SimNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~SimNode();  // closes the video, if one is open
 
  private:
   void onAction(const Action::ConstPtr& msg);
@@ -47,6 +50,8 @@ class SimNode {
   void startEpisode();
   void publish(const sim::StepResult* result);
   void publishPose(bool force);
+  // A failed recording is logged and ends; the simulation goes on.
+  void recordFailed(const std::string& error);
   // Reads the task's layout and publishes its markers, the first time and whenever the task's
   // scene version changes.
   void publishScene();
@@ -75,6 +80,8 @@ class SimNode {
   std::vector<geometry_msgs::TransformStamped> transforms_;  // base, then one per body
   visualization_msgs::Marker rayMarker_;
   ros::Publisher markersPub_, raysPub_;
+
+  SimRecorder recorder_;  // the `record` video, when asked
 
   uint64_t episode_ = 0;
   bool started_ = false;

@@ -12,6 +12,7 @@
 #include <cctype>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -80,6 +81,14 @@ const char* videoFormatName(VideoFormat f) {
       return "png";
   }
   return "unknown";
+}
+
+int64_t defaultFrameEvery(VideoFormat format, double stepRate) {
+  return format == VideoFormat::kGif ? std::max<int64_t>(1, std::ceil(stepRate / 50)) : 1;
+}
+
+double realTimeFrameRate(double stepRate, int64_t every) {
+  return std::min(1000.0, stepRate / static_cast<double>(every));
 }
 
 bool videoFormatOf(const std::string& path, VideoFormat* format, std::string* error) {

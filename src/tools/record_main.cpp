@@ -209,8 +209,8 @@ int main(int argc, char** argv) {
                                                 static_cast<int>(height), &error, look);
   if (!renderer) return fail(error, 1);
   const double stepRate = 1.0 / spec.dt;
-  if (every == 0) every = format == render::VideoFormat::kGif ? std::ceil(stepRate / 50) : 1;
-  if (fps == 0) fps = std::min(1000.0, stepRate / every);
+  if (every == 0) every = render::defaultFrameEvery(format, stepRate);
+  if (fps == 0) fps = render::realTimeFrameRate(stepRate, every);
   render::VideoWriter writer;
   if (!writer.open(out, static_cast<int>(width), static_cast<int>(height), fps, &error, ffmpeg))
     return fail(error, 1);

@@ -124,9 +124,9 @@ int main(int argc, char** argv) {
             "updates/s | episodes %6lld | eval %s | critic %.4f %.4f | policy %.4f | alpha %.4f | "
             "z_std %.3f\n",
             static_cast<long long>(p.steps), p.intervalStepsPerSec, p.intervalUpdatesPerSec,
-            p.stepsPerSec, p.updatesPerSec,
-            static_cast<long long>(p.episodes), eval, p.stats.criticLoss[0], p.stats.criticLoss[1],
-            p.stats.policyLoss, p.stats.alpha, p.stats.zStd);
+            p.stepsPerSec, p.updatesPerSec, static_cast<long long>(p.episodes), eval,
+            p.stats.criticLoss[0], p.stats.criticLoss[1], p.stats.policyLoss, p.stats.alpha,
+            p.stats.zStd);
         std::fflush(stdout);
       },
       &error, &stopRequested);

@@ -307,6 +307,17 @@ const std::vector<Entry>& table() {
             E2DC_INT(sim.sceneMarkers)),
       boolE("ray_markers", S, "the task's rays (the walkers' lidar) on scene_rays, with tf",
             E2DC_INT(sim.rayMarkers)),
+      textE("record", S,
+            "a video of the episodes stepped, drawn as e2dc_record draws them (.mp4, .gif or "
+            ".png; empty: none)",
+            E2DC_STR(sim.record)),
+      intE("record_width", "pixels", 16, 4096, S, "the video's frame width (even for .mp4)",
+           E2DC_INT(sim.recordWidth)),
+      intE("record_height", "pixels", 16, 4096, S, "the video's frame height (even for .mp4)",
+           E2DC_INT(sim.recordHeight)),
+      intE("record_episodes", "episodes", 0, kBig, S,
+           "episodes in the video, then it is closed (0: until the node stops)",
+           E2DC_INT(sim.recordEpisodes)),
       // --- /diagnostics: the period and the thresholds (train/health.h)
       dblE("diag_period", "s", 0.01, 3600, L | A | S, "period of the node's status on /diagnostics",
            E2DC_DBL(health.period)),

@@ -95,15 +95,17 @@ class StackTestCase(unittest.TestCase):
 
 
 class RosoutWatch:
-    """Warnings and errors on /rosout, to check that refusals are logged with a reason."""
+    """Messages on /rosout of `level` or above (warnings and errors by default, to check that
+    refusals are logged with a reason)."""
 
-    def __init__(self):
+    def __init__(self, level=Log.WARN):
         self.lock = threading.Lock()
         self.logs = []
+        self.level = level
         self.sub = rospy.Subscriber("/rosout", Log, self._cb, queue_size=1000)
 
     def _cb(self, msg):
-        if msg.level >= Log.WARN:
+        if msg.level >= self.level:
             with self.lock:
                 self.logs.append((msg.name, msg.msg))
 

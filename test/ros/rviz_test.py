@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""RViz shows the robot and it moves (rviz.test).
+"""RViz shows the robot and it moves, and the simulator records a video (rviz.test).
 
 On a virtual display (Xvfb, its number chosen by Xvfb itself), `roslaunch e2dc eval.launch
-checkpoint:=... task:=hopper mode:=realtime rviz:=true` with a checkpoint the test writes with
-e2dc_train. Screenshots of the display (imagemagick's `import`, as PPM, read with numpy) must
-show pixels of the hopper's colour (its MJCF rgba 0.8 0.6 0.4, lit: red > green > blue) in the 3-D
-view, and two screenshots some seconds apart must differ there: the hopper falls and restarts.
+checkpoint:=... task:=hopper mode:=realtime rviz:=true record:=FILE` with a checkpoint the test
+writes with e2dc_train. Screenshots of the display (imagemagick's `import`, as PPM, read with
+numpy) must show pixels of the hopper's colour (its MJCF rgba 0.8 0.6 0.4, lit: red > green >
+blue) in the 3-D view, and two screenshots some seconds apart must differ there: the hopper falls
+and restarts. The video of the first episode, read back with ffprobe, has the frames the
+simulator says it wrote (on /rosout), at the default 480 x 480.
 """
 import os
 import shutil
@@ -20,8 +22,9 @@ import roslib.packages
 import rospkg
 import rospy
 import rostest
+from rosgraph_msgs.msg import Log
 
-from e2dc_rostest import wait_for
+from e2dc_rostest import RosoutWatch, wait_for
 
 WIDTH, HEIGHT = 1024, 768
 ROBOT_PIXELS = 300  # of the hopper's colour in the 3-D view: it covers several thousand
@@ -61,6 +64,7 @@ class RvizTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("rviz_test")
+        cls.rosout = RosoutWatch(level=Log.INFO)
         cls.tmp = tempfile.mkdtemp(prefix="e2dc_rviz_test_")
         cls.procs = []
         share = rospkg.RosPack().get_path("e2dc")
@@ -83,10 +87,11 @@ class RvizTest(unittest.TestCase):
                        timeout=120)
         env = dict(os.environ, DISPLAY=cls.display, ROS_HOME=os.path.join(cls.tmp, "ros"))
         cls.launch_log = open(os.path.join(cls.tmp, "launch.log"), "w")
+        cls.video = os.path.join(cls.tmp, "hopper.mp4")
         cls.launch = subprocess.Popen(
             ["roslaunch", "e2dc", "eval.launch", "checkpoint:=" + ckpt, "task:=hopper",
-             "mode:=realtime", "rviz:=true", "output:=log"], env=env, stdout=cls.launch_log,
-            stderr=subprocess.STDOUT, start_new_session=True)
+             "mode:=realtime", "rviz:=true", "record:=" + cls.video, "output:=screen"], env=env,
+            stdout=cls.launch_log, stderr=subprocess.STDOUT, start_new_session=True)
 
     @classmethod
     def tearDownClass(cls):
@@ -106,9 +111,24 @@ class RvizTest(unittest.TestCase):
                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, timeout=30)
         return read_ppm(out.stdout) if out.returncode == 0 and out.stdout else None
 
-    def launch_output(self):
+    def launch_output(self, full=False):
         with open(os.path.join(self.tmp, "launch.log")) as f:
-            return f.read()[-3000:]
+            text = f.read()
+        return text if full else text[-3000:]
+
+    def test_the_first_episode_is_recorded(self):
+        done = self.rosout.wait("/actor_0/sim", "sim_node: recorded", timeout=120.0)
+        self.assertTrue(done, "no video closed after 120 s:\n" + self.launch_output())
+        frames = int(done[0].split("sim_node: recorded ")[1].split()[0])
+        probe = subprocess.run(
+            ["ffprobe", "-v", "error", "-count_frames", "-show_entries",
+             "stream=width,height,nb_read_frames", "-of", "csv=p=0", self.video],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
+        self.assertEqual(probe.returncode, 0, probe.stderr)
+        width, height, count = (int(v) for v in probe.stdout.strip().split(","))
+        self.assertEqual((width, height), (480, 480))
+        self.assertEqual(count, frames, "the file holds the frames the simulator wrote")
+        self.assertGreaterEqual(count, 2, "a frame after the reset and one per step")
 
     def test_the_robot_is_drawn_and_moves(self):
         shots = []

@@ -21,6 +21,13 @@ const char* videoFormatName(VideoFormat f);  // mp4 | gif | png
 // The format of a path by its extension (case-insensitive); false with *error for another one.
 bool videoFormatOf(const std::string& path, VideoFormat* format, std::string* error);
 
+// Of a task stepping stepRate times a simulated second: the steps per frame a video takes by
+// default (1; for .gif the fewest that keep it at 50 frames per second or fewer, GIF's delays
+// being whole hundredths of a second), and the frames per second that play it in real time
+// (at most 1000).
+int64_t defaultFrameEvery(VideoFormat format, double stepRate);
+double realTimeFrameRate(double stepRate, int64_t every);
+
 class VideoWriter {
  public:
   static constexpr int kStallSeconds = 60;  // the longest a frame or the end may wait on ffmpeg

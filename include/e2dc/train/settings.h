@@ -108,6 +108,9 @@ struct SimSettings {
   std::string baseFrame;     // empty: <namespace>/base
   bool sceneMarkers = true;  // every body on tf, and a latched marker per visual shape
   bool rayMarkers = false;   // the task's rays (the walkers' lidar) as a marker, with tf
+  std::string record;        // a video of the episodes (.mp4, .gif, .png); empty: none
+  int recordWidth = 480, recordHeight = 480;  // its frame, pixels
+  int64_t recordEpisodes = 1;                 // episodes in it (0: until the node stops)
 };
 
 // The OK / WARN / ERROR thresholds of the nodes' /diagnostics (train/health.h). Times are
