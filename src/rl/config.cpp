@@ -8,77 +8,82 @@ namespace e2dc {
 namespace rl {
 
 namespace {
-// Each named setting's values and their names, in the order error messages list them.
 template <class E>
-struct Named {
-  E value;
-  const char* name;
-};
-const Named<Variant> kVariants[] = {{Variant::kSac, "sac"},
-                                    {Variant::kIqn, "iqn"},
-                                    {Variant::kIqnMtv, "iqn_mtv"},
-                                    {Variant::kIqnUcb, "iqn_ucb"},
-                                    {Variant::kE2dc, "e2dc"}};
-const Named<Fractions> kFractions[] = {{Fractions::kFixed, "fixed"},
-                                       {Fractions::kSampled, "sampled"}};
-const Named<TemperatureLoss> kTemperatureLosses[] = {{TemperatureLoss::kDsac, "dsac"},
-                                                     {TemperatureLoss::kSac, "sac"}};
-const Named<Selection> kSelections[] = {{Selection::kSample, "sample"},
-                                        {Selection::kUcb, "ucb"},
-                                        {Selection::kMean, "mean"},
-                                        {Selection::kCvar, "cvar"}};
-const Named<nn::Precision> kPrecisions[] = {{nn::Precision::kFloat, "float"},
-                                            {nn::Precision::kBfloat16, "bfloat16"}};
-
-template <class E, size_t n>
-bool parseNamed(const Named<E> (&table)[n], const std::string& name, E* out) {
-  for (const auto& t : table) {
-    if (name == t.name) {
-      *out = t.value;
-      return true;
-    }
-  }
-  return false;
+EnumName named(E value, const char* name) {
+  return {static_cast<int>(value), name};
 }
 
-template <class E, size_t n>
-std::string nameOf(const Named<E> (&table)[n], E value) {
-  for (const auto& t : table)
-    if (t.value == value) return t.name;
-  return "?";
+template <class E>
+bool parseNamed(const EnumNames& names, const std::string& name, E* out) {
+  int value = 0;
+  if (!parseEnumName(names, name, &value)) return false;
+  *out = static_cast<E>(value);
+  return true;
+}
+
+template <class E>
+std::string nameOf(const EnumNames& names, E value) {
+  return enumNameOf(names, static_cast<int>(value));
 }
 }  // namespace
 
-bool parseVariant(const std::string& name, Variant* out) {
-  return parseNamed(kVariants, name, out);
+const EnumNames& variantNames() {
+  static const EnumNames names = {
+      named(Variant::kSac, "sac"), named(Variant::kIqn, "iqn"), named(Variant::kIqnMtv, "iqn_mtv"),
+      named(Variant::kIqnUcb, "iqn_ucb"), named(Variant::kE2dc, "e2dc")};
+  return names;
 }
-std::string variantName(Variant v) {
-  return nameOf(kVariants, v);
+const EnumNames& fractionsNames() {
+  static const EnumNames names = {named(Fractions::kFixed, "fixed"),
+                                  named(Fractions::kSampled, "sampled")};
+  return names;
 }
-bool parseFractions(const std::string& name, Fractions* out) {
-  return parseNamed(kFractions, name, out);
+const EnumNames& temperatureLossNames() {
+  static const EnumNames names = {named(TemperatureLoss::kDsac, "dsac"),
+                                  named(TemperatureLoss::kSac, "sac")};
+  return names;
 }
-std::string fractionsName(Fractions f) {
-  return nameOf(kFractions, f);
+const EnumNames& precisionNames() {
+  static const EnumNames names = {named(nn::Precision::kFloat, "float"),
+                                  named(nn::Precision::kBfloat16, "bfloat16")};
+  return names;
 }
-bool parseTemperatureLoss(const std::string& name, TemperatureLoss* out) {
-  return parseNamed(kTemperatureLosses, name, out);
-}
-std::string temperatureLossName(TemperatureLoss t) {
-  return nameOf(kTemperatureLosses, t);
-}
-bool parsePrecision(const std::string& name, nn::Precision* out) {
-  return parseNamed(kPrecisions, name, out);
-}
-std::string precisionName(nn::Precision p) {
-  return nameOf(kPrecisions, p);
+const EnumNames& selectionNames() {
+  static const EnumNames names = {named(Selection::kSample, "sample"),
+                                  named(Selection::kUcb, "ucb"), named(Selection::kMean, "mean"),
+                                  named(Selection::kCvar, "cvar")};
+  return names;
 }
 
+bool parseVariant(const std::string& name, Variant* out) {
+  return parseNamed(variantNames(), name, out);
+}
+std::string variantName(Variant v) {
+  return nameOf(variantNames(), v);
+}
+bool parseFractions(const std::string& name, Fractions* out) {
+  return parseNamed(fractionsNames(), name, out);
+}
+std::string fractionsName(Fractions f) {
+  return nameOf(fractionsNames(), f);
+}
+bool parseTemperatureLoss(const std::string& name, TemperatureLoss* out) {
+  return parseNamed(temperatureLossNames(), name, out);
+}
+std::string temperatureLossName(TemperatureLoss t) {
+  return nameOf(temperatureLossNames(), t);
+}
+bool parsePrecision(const std::string& name, nn::Precision* out) {
+  return parseNamed(precisionNames(), name, out);
+}
+std::string precisionName(nn::Precision p) {
+  return nameOf(precisionNames(), p);
+}
 bool parseSelection(const std::string& name, Selection* out) {
-  return parseNamed(kSelections, name, out);
+  return parseNamed(selectionNames(), name, out);
 }
 std::string selectionName(Selection s) {
-  return nameOf(kSelections, s);
+  return nameOf(selectionNames(), s);
 }
 
 void applyVariant(Variant v, LearnerConfig* learner, ActorConfig* actor) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "e2dc/sim/task_registry.h"
+#include "e2dc/util/enum_names.h"
 #include "e2dc/util/flat_yaml.h"
 
 namespace e2dc {
@@ -27,13 +28,13 @@ struct Entry {
   const char* key;
   Type type;
   const char* unit;
-  double lo, hi;               // kInt, kDouble: the inclusive range
-  const char* const* choices;  // kChoice: names, in the enum's order; kBool: null
-  const char* autoWord;        // a word that stands for autoValue ("auto", "off"), or null
+  double lo, hi;             // kInt, kDouble: the inclusive range
+  const EnumNames* choices;  // kChoice: the enum's names (util/enum_names.h); else null
+  const char* autoWord;      // a word that stands for autoValue ("auto", "off"), or null
   double autoValue;
   unsigned programs;
   const char* doc;
-  SetI setI = nullptr;  // kBool (0/1), kInt, kChoice (index)
+  SetI setI = nullptr;  // kBool (0/1), kInt, kChoice (the enum value)
   GetI getI = nullptr;
   SetD setD = nullptr;
   GetD getD = nullptr;
@@ -45,14 +46,22 @@ constexpr unsigned T = kTrainer, L = kLearnerNode, A = kAgentNode, S = kSimNode;
 constexpr double kBig = 1e12;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-const char* const kVariantNames[] = {"sac", "iqn", "iqn_mtv", "iqn_ucb", "e2dc", nullptr};
-const char* const kFractionNames[] = {"fixed", "sampled", nullptr};
-const char* const kTemperatureNames[] = {"dsac", "sac", nullptr};
-const char* const kPrecisionNames[] = {"float", "bfloat16", nullptr};
-const char* const kSelectionNames[] = {"sample", "ucb", "mean", "cvar", nullptr};
-const char* const kAgentModeNames[] = {"train", "eval", nullptr};
-const char* const kTristateNames[] = {"auto", "true", "false", nullptr};
-const char* const kSimModeNames[] = {"lockstep", "realtime", nullptr};
+const EnumNames& agentModeNames() {
+  static const EnumNames names = {{static_cast<int>(AgentMode::kTrain), "train"},
+                                  {static_cast<int>(AgentMode::kEval), "eval"}};
+  return names;
+}
+const EnumNames& tristateNames() {
+  static const EnumNames names = {{static_cast<int>(Tristate::kAuto), "auto"},
+                                  {static_cast<int>(Tristate::kOn), "true"},
+                                  {static_cast<int>(Tristate::kOff), "false"}};
+  return names;
+}
+const EnumNames& simModeNames() {
+  static const EnumNames names = {{static_cast<int>(SimMode::kLockstep), "lockstep"},
+                                  {static_cast<int>(SimMode::kRealtime), "realtime"}};
+  return names;
+}
 
 Entry intE(const char* key, const char* unit, double lo, double hi, unsigned progs, const char* doc,
            SetI set, GetI get, const char* autoWord = nullptr, double autoValue = 0) {
@@ -68,9 +77,9 @@ Entry dblE(const char* key, const char* unit, double lo, double hi, unsigned pro
 Entry boolE(const char* key, unsigned progs, const char* doc, SetI set, GetI get) {
   return {key, Type::kBool, "", 0, 1, nullptr, nullptr, 0, progs, doc, set, get};
 }
-Entry choiceE(const char* key, const char* const* names, unsigned progs, const char* doc, SetI set,
+Entry choiceE(const char* key, const EnumNames& names, unsigned progs, const char* doc, SetI set,
               GetI get) {
-  return {key, Type::kChoice, "", 0, 0, names, nullptr, 0, progs, doc, set, get};
+  return {key, Type::kChoice, "", 0, 0, &names, nullptr, 0, progs, doc, set, get};
 }
 Entry textE(const char* key, unsigned progs, const char* doc, SetS set, GetS get) {
   Entry e{key, Type::kText, "", 0, 0, nullptr, nullptr, 0, progs, doc};
@@ -106,7 +115,7 @@ const std::vector<Entry>& table() {
       intE("act_dim", "values", 0, 1 << 20, L | A,
            "action size of a simulator outside the core (0: the task's)", E2DC_INT(task.actDim)),
       // --- the learner
-      choiceE("variant", kVariantNames, T | L | A,
+      choiceE("variant", rl::variantNames(), T | L | A,
               "applied before every other key: critic kind, M, K, target_policy, selection, "
               "temperature_loss",
               E2DC_INT(learner.variant)),
@@ -122,7 +131,7 @@ const std::vector<Entry>& table() {
            "M: fractions per next action in the target", E2DC_INT(learner.targetQuantiles)),
       intE("target_actions", "actions", 1, 4096, T | L,
            "K: next actions per next state in the target", E2DC_INT(learner.targetActions)),
-      choiceE("fractions", kFractionNames, T | L,
+      choiceE("fractions", rl::fractionsNames(), T | L,
               "critic fractions: sampled (random per sample, IQN's) or fixed (midpoints "
               "(i + 0.5) / N)",
               E2DC_INT(learner.fractions)),
@@ -141,7 +150,7 @@ const std::vector<Entry>& table() {
            E2DC_DBL(learner.initialAlpha)),
       dblE("alpha", "", 1e-12, 1e6, T | L, "the fixed temperature when auto_alpha is false",
            E2DC_DBL(learner.alpha)),
-      choiceE("temperature_loss", kTemperatureNames, T | L,
+      choiceE("temperature_loss", rl::temperatureLossNames(), T | L,
               "dsac: -mean(alpha (log pi + H)); sac: rlkit's -mean(log_alpha (log pi + H))",
               E2DC_INT(learner.temperatureLoss)),
       dblE("target_entropy", "nats", -1e6, 1e6, T | L, "auto: -act_dim",
@@ -152,13 +161,13 @@ const std::vector<Entry>& table() {
            E2DC_DBL(learner.huberKappa)),
       intE("threads", "threads", 0, 1024, T | L, "learner threads (auto: the machine's cores)",
            E2DC_INT(learner.threads), "auto", 0),
-      choiceE("precision", kPrecisionNames, T | L,
+      choiceE("precision", rl::precisionNames(), T | L,
               "the learner's large products: float, or bfloat16 operands with f32 accumulation",
               E2DC_INT(learner.precision)),
       intE("seed", "", 0, 9.2e18, T | L | A | S,
            "networks and sampling (a simulator: its reset noise)", E2DC_INT(learner.seed)),
       // --- acting
-      choiceE("selection", kSelectionNames, T | A,
+      choiceE("selection", rl::selectionNames(), T | A,
               "how exploring decisions choose: sample (one policy sample), or the best of "
               "ucb_candidates samples by ucb (mean + ucb_lambda std), mean or cvar (risk_level)",
               E2DC_INT(actor.selection)),
@@ -173,7 +182,7 @@ const std::vector<Entry>& table() {
       intE("summary_quantiles", "fractions", 1, 4096, T | A,
            "quantiles per candidate in the scores and the QuantileSummary",
            E2DC_INT(actor.numQuantiles)),
-      choiceE("ucb_fractions", kFractionNames, T | A,
+      choiceE("ucb_fractions", rl::fractionsNames(), T | A,
               "exploring scores at fixed midpoints or at fractions sampled per decision",
               E2DC_INT(actor.fractions)),
       // --- the training loop
@@ -259,20 +268,20 @@ const std::vector<Entry>& table() {
       textE("agents", L, "agent namespaces to push weights to from the start (space separated)",
             E2DC_STR(learnerNode.agents)),
       // --- agent_node
-      choiceE("agent_mode", kAgentModeNames, A,
+      choiceE("agent_mode", agentModeNames(), A,
               "train: explore and publish transitions; eval: act deterministically",
               E2DC_INT(agent.mode)),
       intE("actor_index", "", 0, 1 << 20, A, "this agent's index (its sampling stream)",
            E2DC_INT(agent.actorIndex)),
       intE("actor_threads", "threads", 1, 256, A, "threads of the actor's forward passes",
            E2DC_INT(agent.actorThreads)),
-      choiceE("throttle", kTristateNames, A,
+      choiceE("throttle", tristateNames(), A,
               "hold actions while the learner is behind its ratio (auto: in train mode)",
               E2DC_INT(agent.throttle)),
-      choiceE("publish_transitions", kTristateNames, A,
+      choiceE("publish_transitions", tristateNames(), A,
               "publish transitions to the learner (auto: in train mode)",
               E2DC_INT(agent.publishTransitions)),
-      choiceE("log_episodes", kTristateNames, A, "log every episode's return (auto: in eval mode)",
+      choiceE("log_episodes", tristateNames(), A, "log every episode's return (auto: in eval mode)",
               E2DC_INT(agent.logEpisodes)),
       boolE("eval_candidates", A,
             "eval mode: act on the best of ucb_candidates samples by selection, not tanh(mu)",
@@ -288,7 +297,7 @@ const std::vector<Entry>& table() {
             "$ROS_HOME/e2dc.key, else ~/.ros/e2dc.key; empty: unauthenticated",
             E2DC_STR(keyFile)),
       // --- sim_node
-      choiceE("sim_mode", kSimModeNames, S,
+      choiceE("sim_mode", simModeNames(), S,
               "lockstep: one step per action; realtime: step on a clock with the latest action",
               E2DC_INT(sim.mode)),
       dblE("realtime_factor", "", 1e-3, 1e3, S, "realtime mode: simulated seconds per second",
@@ -372,12 +381,6 @@ std::string fmt(double v) {
   return s.str();
 }
 
-std::string choicesText(const char* const* names) {
-  std::string out;
-  for (int i = 0; names[i]; ++i) out += (i ? " | " : "") + std::string(names[i]);
-  return out;
-}
-
 std::string valueText(const Entry& e, const Settings& s) {
   switch (e.type) {
     case Type::kBool:
@@ -397,7 +400,7 @@ std::string valueText(const Entry& e, const Settings& s) {
     case Type::kText:
       return e.getS(s);
     case Type::kChoice:
-      return e.choices[e.getI(s)];
+      return enumNameOf(*e.choices, static_cast<int>(e.getI(s)));
   }
   return "";
 }
@@ -485,13 +488,12 @@ bool apply(const Entry& e, const SettingValue& v, Settings* s, std::string* erro
         name = v.b ? "true" : "false";  // throttle: true
       else if (v.kind != SettingValue::kText)
         name = "";
-      for (int i = 0; e.choices[i]; ++i) {
-        if (name == e.choices[i]) {
-          e.setI(*s, i);
-          return true;
-        }
+      int value = 0;
+      if (parseEnumName(*e.choices, name, &value)) {
+        e.setI(*s, value);
+        return true;
       }
-      return fail(key + " = " + shown + " is not one of " + choicesText(e.choices));
+      return fail(key + " = " + shown + " is not one of " + enumNamesText(*e.choices));
     }
   }
   return fail("unreachable");
@@ -555,7 +557,7 @@ std::vector<SettingInfo> settingsTable() {
         break;
       case Type::kChoice:
         i.type = "choice";
-        i.range = choicesText(e.choices);
+        i.range = enumNamesText(*e.choices);
         break;
     }
     if (e.autoWord) i.range += " or " + std::string(e.autoWord);
@@ -620,7 +622,7 @@ bool SettingsBuilder::add(const std::string& key, const SettingValue& value,
     if (key == r.key && value.kind == SettingValue::kText && value.text == r.old) {
       if (error)
         *error = origin + ": " + key + " = '" + r.old + "' was renamed: use '" + r.now + "' (" +
-                 key + " takes " + choicesText(e.choices) + ")";
+                 key + " takes " + enumNamesText(*e.choices) + ")";
       return false;
     }
   }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "e2dc/nn/matmul.h"
+#include "e2dc/util/enum_names.h"
 
 namespace e2dc {
 namespace rl {
@@ -24,11 +25,17 @@ enum class TemperatureLoss { kDsac, kSac };
 // by a score: the paper's mean + lambda * std (ucb), the mean alone, or the CVaR (the mean of the
 // lowest risk_level fraction of the quantiles: a risk-averse choice).
 enum class Selection { kSample, kUcb, kMean, kCvar };
-// Enum values are in the order of their names in the settings table (train/settings.cpp).
 // Whether a selection compares L candidates (every one but sample).
 inline bool scoresCandidates(Selection s) {
   return s != Selection::kSample;
 }
+
+// Each enum's names (util/enum_names.h), read by the functions below and the settings table.
+const EnumNames& variantNames();
+const EnumNames& fractionsNames();
+const EnumNames& temperatureLossNames();
+const EnumNames& precisionNames();
+const EnumNames& selectionNames();
 
 bool parseVariant(const std::string& name, Variant* out);
 std::string variantName(Variant v);
