@@ -59,33 +59,19 @@ int listRuns(const e2dc::train::Settings& s, const std::string& folderFlag, bool
 }  // namespace
 
 int main(int argc, char** argv) {
+  using e2dc::train::ProgramFlag;
   std::string checkpoint, folder, error;
-  bool runs = false, latest = false;
-  // The tool's own flags here; every other one goes to the settings table (variant first).
+  bool runs = false, latest = false, help = false;
+  // The tool's own flags; every other one goes to the settings table (variant first).
   e2dc::train::SettingsBuilder settings(e2dc::train::kTrainer);
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::printf("%s", kUsage);
-      return 0;
-    }
-    if (a == "--runs" || a == "--latest") {
-      (a == "--runs" ? runs : latest) = true;
-      continue;
-    }
-    if (a.rfind("--", 0) != 0 || i + 1 >= argc)
-      return fail("expected '--key value', got '" + a + "' (see --help)", 2);
-    const std::string key = a.substr(2), value = argv[++i];
-    bool ok = true;
-    if (key == "checkpoint")
-      checkpoint = value;
-    else if (key == "folder")
-      folder = value;
-    else if (key == "config")
-      ok = settings.addFile(value, &error);
-    else
-      ok = settings.addText(key, value, a, &error);
-    if (!ok) return fail(error, 2);
+  if (!settings.addFlags(
+          argc, argv, &help, &error,
+          {ProgramFlag::text("checkpoint", &checkpoint), ProgramFlag::text("folder", &folder),
+           ProgramFlag::toggle("runs", &runs), ProgramFlag::toggle("latest", &latest)}))
+    return fail(error, 2);
+  if (help) {
+    std::printf("%s", kUsage);
+    return 0;
   }
   const e2dc::train::Settings s = settings.build();
   if (runs == !checkpoint.empty())

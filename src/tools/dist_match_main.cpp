@@ -8,7 +8,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "e2dc/train/dist_match.h"
 #include "e2dc/train/settings.h"
@@ -55,6 +58,7 @@ int fail(const std::string& s, int status) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  using e2dc::train::ProgramFlag;
   e2dc::train::TrainerConfig config;
   e2dc::train::DistMatchOptions opt;
   std::string checkpoint, csv, png, firstAction = "deterministic";
@@ -68,54 +72,51 @@ int main(int argc, char** argv) {
   }
   std::string python = "/usr/bin/python3";
   std::string error;
-  // The tool's own flags here; every other one goes to the settings table (variant first).
+  bool help = false;
+  // An integer flag in [lo, hi] into *to (the message names the lower bound, as counts need).
+  auto integer = [](const char* name, long long lo, long long hi, auto* to) {
+    return ProgramFlag{name, true, [=](const std::string& value, std::string* why) {
+                         long long n = 0;
+                         if (!e2dc::parseInt(name, value, &n, why)) return false;
+                         if (n < lo || n > hi) {
+                           *why = std::string(name) + " = " + value +
+                                  " is invalid: must be >= " + std::to_string(lo);
+                           return false;
+                         }
+                         *to = static_cast<std::remove_pointer_t<decltype(to)>>(n);
+                         return true;
+                       }};
+  };
+  const long long kSeedMax = std::numeric_limits<long long>::max(), kCountMax = 100000000;
+  const std::vector<ProgramFlag> own = {
+      ProgramFlag::text("checkpoint", &checkpoint),
+      ProgramFlag::text("csv", &csv),
+      ProgramFlag::text("png", &png),
+      ProgramFlag::text("plot_script", &script),
+      ProgramFlag::text("python", &python),
+      {"first_action", true,
+       [&](const std::string& value, std::string* why) {
+         firstAction = value;
+         if (value == "deterministic" || value == "sample") return true;
+         *why = "first_action = " + value + " is invalid: deterministic or sample";
+         return false;
+       }},
+      {"soft", true,
+       [&](const std::string& value, std::string* why) {
+         return e2dc::parseBool("soft", value, &opt.soft, why);
+       }},
+      integer("start_seed", 0, kSeedMax, &opt.startSeed),
+      integer("rollout_seed", 0, kSeedMax, &opt.seed),
+      integer("rollouts", 1, kCountMax, &opt.rollouts),
+      integer("critic_quantiles", 0, kCountMax, &opt.criticQuantiles),
+      integer("rollout_threads", 0, kCountMax, &opt.threads),
+  };
+  // The tool's own flags first; every other one goes to the settings table (variant first).
   e2dc::train::SettingsBuilder settings(e2dc::train::kTrainer);
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::printf("%s", kUsage);
-      return 0;
-    }
-    if (a.rfind("--", 0) != 0 || i + 1 >= argc)
-      return fail("expected '--key value', got '" + a + "' (see --help)", 2);
-    const std::string key = a.substr(2), value = argv[++i];
-    long long n = 0;
-    bool ok = true;
-    if (key == "checkpoint") {
-      checkpoint = value;
-    } else if (key == "csv") {
-      csv = value;
-    } else if (key == "png") {
-      png = value;
-    } else if (key == "plot_script") {
-      script = value;
-    } else if (key == "python") {
-      python = value;
-    } else if (key == "first_action") {
-      firstAction = value;
-      if (value != "deterministic" && value != "sample")
-        return fail("first_action = " + value + " is invalid: deterministic or sample", 2);
-    } else if (key == "soft") {
-      ok = e2dc::parseBool(key, value, &opt.soft, &error);
-    } else if (key == "start_seed" || key == "rollout_seed") {
-      ok = e2dc::parseInt(key, value, &n, &error);
-      if (ok && n < 0) ok = false, error = key + " = " + value + " is invalid: must be >= 0";
-      (key == "start_seed" ? opt.startSeed : opt.seed) = static_cast<uint64_t>(n);
-    } else if (key == "rollouts" || key == "critic_quantiles" || key == "rollout_threads") {
-      ok = e2dc::parseInt(key, value, &n, &error);
-      const long long lo = key == "rollouts" ? 1 : 0;
-      if (ok && (n < lo || n > 100000000))
-        ok = false, error = key + " = " + value + " is invalid: must be >= " + std::to_string(lo);
-      int& dst = key == "rollouts"           ? opt.rollouts
-                 : key == "critic_quantiles" ? opt.criticQuantiles
-                                             : opt.threads;
-      dst = static_cast<int>(n);
-    } else if (key == "config") {
-      ok = settings.addFile(value, &error);
-    } else {
-      ok = settings.addText(key, value, a, &error);
-    }
-    if (!ok) return fail(error, 2);
+  if (!settings.addFlags(argc, argv, &help, &error, own)) return fail(error, 2);
+  if (help) {
+    std::printf("%s", kUsage);
+    return 0;
   }
   if (checkpoint.empty()) return fail("--checkpoint PATH is required (see --help)", 2);
   config = settings.build();

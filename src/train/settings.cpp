@@ -644,20 +644,46 @@ bool SettingsBuilder::addFile(const std::string& path, std::string* error) {
   return true;
 }
 
-bool SettingsBuilder::addFlags(int argc, const char* const* argv, bool* help, std::string* error) {
+ProgramFlag ProgramFlag::text(const std::string& name, std::string* to) {
+  return {name, true, [to](const std::string& value, std::string*) {
+            *to = value;
+            return true;
+          }};
+}
+
+ProgramFlag ProgramFlag::toggle(const std::string& name, bool* to) {
+  return {name, false, [to](const std::string&, std::string*) { return *to = true; }};
+}
+
+bool SettingsBuilder::addFlags(int argc, const char* const* argv, bool* help, std::string* error,
+                               const std::vector<ProgramFlag>& own) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {
       if (help) *help = true;
-      continue;
+      return true;
     }
-    if (a.rfind("--", 0) != 0 || i + 1 >= argc) {
-      if (error) *error = "expected '--key value', got '" + a + "' (see --help)";
+    const bool isFlag = a.rfind("--", 0) == 0;
+    const std::string key = isFlag ? a.substr(2) : "";
+    const auto flag = std::find_if(own.begin(), own.end(),
+                                   [&](const ProgramFlag& f) { return isFlag && f.name == key; });
+    const bool isOwn = flag != own.end();
+    if (!isOwn || flag->takesValue) {
+      if (!isFlag || i + 1 >= argc) {
+        if (error) *error = "expected '--key value', got '" + a + "' (see --help)";
+        return false;
+      }
+      ++i;
+    }
+    const std::string value = isOwn && !flag->takesValue ? "" : argv[i];
+    std::string why;
+    const bool ok = isOwn             ? flag->apply(value, &why)
+                    : key == "config" ? addFile(value, &why)
+                                      : addText(key, value, a, &why);
+    if (!ok) {
+      if (error) *error = why;
       return false;
     }
-    const std::string key = a.substr(2), value = argv[++i];
-    const bool ok = key == "config" ? addFile(value, error) : addText(key, value, a, error);
-    if (!ok) return false;
   }
   return true;
 }

@@ -133,6 +133,41 @@ TEST(Settings, UnknownKeysNameThemselvesAndWhereTheyCameFrom) {
   EXPECT_NE(error.find("typo.yaml:2"), std::string::npos) << error;
 }
 
+// A tool's own flags go through the same reading as the table's keys (e2dc_checkpoint_info,
+// e2dc_dist_match): switches and values in any order, the table's keys beside them.
+TEST(Settings, ProgramFlagsBesideTheTable) {
+  std::string path, error;
+  bool runs = false, help = false;
+  const std::vector<ProgramFlag> own = {ProgramFlag::text("checkpoint", &path),
+                                        ProgramFlag::toggle("runs", &runs),
+                                        {"even", true, [](const std::string& v, std::string* why) {
+                                           *why = "even = " + v + " is odd";
+                                           return v.size() % 2 == 0;
+                                         }}};
+  auto parse = [&](std::vector<const char*> argv) {
+    argv.insert(argv.begin(), "tool");
+    SettingsBuilder b(kTrainer);
+    error.clear();
+    const bool ok = b.addFlags(static_cast<int>(argv.size()), argv.data(), &help, &error, own);
+    return ok ? b.build().learner.hidden : -1;
+  };
+  EXPECT_EQ(parse({"--runs", "--hidden", "32", "--checkpoint", "a.ckpt", "--even", "ab"}), 32);
+  EXPECT_TRUE(runs);
+  EXPECT_EQ(path, "a.ckpt");  // the tool's, not the table's `checkpoint`
+  EXPECT_EQ(parse({"--even", "abc"}), -1);
+  EXPECT_EQ(error, "even = abc is odd");
+  EXPECT_EQ(parse({"--checkpoint"}), -1);
+  EXPECT_EQ(error, "expected '--key value', got '--checkpoint' (see --help)");
+  EXPECT_EQ(parse({"--runs", "stray"}), -1);
+  EXPECT_EQ(error, "expected '--key value', got 'stray' (see --help)");
+  EXPECT_EQ(parse({"--hiden", "3"}), -1);
+  EXPECT_NE(error.find("unknown setting 'hiden'"), std::string::npos) << error;
+  // Help ends the reading: what follows it is not looked at.
+  EXPECT_FALSE(help);
+  EXPECT_EQ(parse({"--hidden", "8", "--help", "--hiden", "3"}), 8);
+  EXPECT_TRUE(help);
+}
+
 // One key, one meaning: updates_per_step is a ratio (0.5 was refused by the trainer).
 TEST(Settings, UpdatesPerStepIsARatioEverywhere) {
   for (unsigned p : {unsigned(kTrainer), unsigned(kLearnerNode)}) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -160,6 +161,17 @@ bool isSettingKey(const std::string& key);
 // A key that was renamed: SettingsBuilder::add refuses it with a message naming what replaces it.
 bool isRenamedKey(const std::string& key);
 
+// A program's own command-line flag, beside the settings table's keys (SettingsBuilder::addFlags):
+// `--name value`, or `--name` alone for a switch. `apply` gets the value ("" for a switch) and
+// returns false with *error naming what was wrong.
+struct ProgramFlag {
+  std::string name;  // without the leading "--"
+  bool takesValue = true;
+  std::function<bool(const std::string& value, std::string* error)> apply;
+  static ProgramFlag text(const std::string& name, std::string* to);  // `--name VALUE` into *to
+  static ProgramFlag toggle(const std::string& name, bool* to);       // `--name` sets *to
+};
+
 class SettingsBuilder {
  public:
   // `programs`: the keys this program reads. Keys of other programs are accepted and ignored
@@ -175,8 +187,10 @@ class SettingsBuilder {
     return add(key, SettingValue::ofText(text), origin, error);
   }
   bool addFile(const std::string& path, std::string* error);
-  // `--key value` pairs and `--config FILE`, in order; "-h"/"--help" sets *help.
-  bool addFlags(int argc, const char* const* argv, bool* help, std::string* error);
+  // `--key value` pairs and `--config FILE`, in order, and the program's own flags (`own`, looked
+  // up first); "-h"/"--help" sets *help and ends the reading (the rest is not looked at).
+  bool addFlags(int argc, const char* const* argv, bool* help, std::string* error,
+                const std::vector<ProgramFlag>& own = {});
 
   // Defaults, then the (last) variant's defaults, then every other value in arrival order. The
   // observation and action sizes come from the task registry unless obs_dim/act_dim are set
