@@ -49,7 +49,7 @@ bool loadSettings(const ros::NodeHandle& pnh, unsigned program, train::Settings*
   }
   *out = builder.build();
   train::Settings& s = *out;
-  if (!train::resolveSizes(&s, error)) {
+  if (!train::resolveTaskSizes(s.task, &s.learner.obsDim, &s.learner.actDim, error)) {
     *error = "settings under " + pnh.getNamespace() + ": " + *error;
     return false;
   }

@@ -6,7 +6,6 @@
 #include <cstring>
 #include <sstream>
 
-#include "e2dc/sim/task_registry.h"
 #include "e2dc/util/enum_names.h"
 #include "e2dc/util/flat_yaml.h"
 
@@ -17,14 +16,14 @@ namespace {
 
 enum class Type { kBool, kInt, kDouble, kText, kChoice };
 
-using SetI = void (*)(Settings&, int64_t);
-using GetI = int64_t (*)(const Settings&);
-using SetD = void (*)(Settings&, double);
-using GetD = double (*)(const Settings&);
-using SetS = void (*)(Settings&, const std::string&);
-using GetS = std::string (*)(const Settings&);
+using IntSetter = void (*)(Settings&, int64_t);
+using IntGetter = int64_t (*)(const Settings&);
+using DoubleSetter = void (*)(Settings&, double);
+using DoubleGetter = double (*)(const Settings&);
+using TextSetter = void (*)(Settings&, const std::string&);
+using TextGetter = std::string (*)(const Settings&);
 
-struct Entry {
+struct SettingRow {
   const char* key;
   Type type;
   const char* unit;
@@ -34,15 +33,15 @@ struct Entry {
   double autoValue;
   unsigned programs;
   const char* doc;
-  SetI setI = nullptr;  // kBool (0/1), kInt, kChoice (the enum value)
-  GetI getI = nullptr;
-  SetD setD = nullptr;
-  GetD getD = nullptr;
-  SetS setS = nullptr;
-  GetS getS = nullptr;
+  IntSetter setInt = nullptr;  // kBool (0/1), kInt, kChoice (the enum value)
+  IntGetter getInt = nullptr;
+  DoubleSetter setDouble = nullptr;
+  DoubleGetter getDouble = nullptr;
+  TextSetter setText = nullptr;
+  TextGetter getText = nullptr;
 };
 
-constexpr unsigned T = kTrainer, L = kLearnerNode, A = kAgentNode, S = kSimNode;
+constexpr unsigned kAllPrograms = kTrainer | kLearnerNode | kAgentNode | kSimNode;
 constexpr double kBig = 1e12;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -63,281 +62,322 @@ const EnumNames& simModeNames() {
   return names;
 }
 
-Entry intE(const char* key, const char* unit, double lo, double hi, unsigned progs, const char* doc,
-           SetI set, GetI get, const char* autoWord = nullptr, double autoValue = 0) {
-  return {key, Type::kInt, unit, lo, hi, nullptr, autoWord, autoValue, progs, doc, set, get};
+SettingRow intSetting(const char* key, const char* unit, double lo, double hi, unsigned programs,
+                      const char* doc, IntSetter set, IntGetter get, const char* autoWord = nullptr,
+                      double autoValue = 0) {
+  return {key, Type::kInt, unit, lo, hi, nullptr, autoWord, autoValue, programs, doc, set, get};
 }
-Entry dblE(const char* key, const char* unit, double lo, double hi, unsigned progs, const char* doc,
-           SetD set, GetD get, const char* autoWord = nullptr, double autoValue = 0) {
-  Entry e{key, Type::kDouble, unit, lo, hi, nullptr, autoWord, autoValue, progs, doc};
-  e.setD = set;
-  e.getD = get;
+SettingRow doubleSetting(const char* key, const char* unit, double lo, double hi, unsigned programs,
+                         const char* doc, DoubleSetter set, DoubleGetter get,
+                         const char* autoWord = nullptr, double autoValue = 0) {
+  SettingRow e{key, Type::kDouble, unit, lo, hi, nullptr, autoWord, autoValue, programs, doc};
+  e.setDouble = set;
+  e.getDouble = get;
   return e;
 }
-Entry boolE(const char* key, unsigned progs, const char* doc, SetI set, GetI get) {
-  return {key, Type::kBool, "", 0, 1, nullptr, nullptr, 0, progs, doc, set, get};
+SettingRow boolSetting(const char* key, unsigned programs, const char* doc, IntSetter set,
+                       IntGetter get) {
+  return {key, Type::kBool, "", 0, 1, nullptr, nullptr, 0, programs, doc, set, get};
 }
-Entry choiceE(const char* key, const EnumNames& names, unsigned progs, const char* doc, SetI set,
-              GetI get) {
-  return {key, Type::kChoice, "", 0, 0, &names, nullptr, 0, progs, doc, set, get};
+SettingRow choiceSetting(const char* key, const EnumNames& names, unsigned programs,
+                         const char* doc, IntSetter set, IntGetter get) {
+  return {key, Type::kChoice, "", 0, 0, &names, nullptr, 0, programs, doc, set, get};
 }
-Entry textE(const char* key, unsigned progs, const char* doc, SetS set, GetS get) {
-  Entry e{key, Type::kText, "", 0, 0, nullptr, nullptr, 0, progs, doc};
-  e.setS = set;
-  e.getS = get;
+SettingRow textSetting(const char* key, unsigned programs, const char* doc, TextSetter set,
+                       TextGetter get) {
+  SettingRow e{key, Type::kText, "", 0, 0, nullptr, nullptr, 0, programs, doc};
+  e.setText = set;
+  e.getText = get;
   return e;
 }
 
 // Accessors of one field, as the two captureless lambdas an entry takes.
-#define E2DC_INT(f)                                                    \
+#define E2DC_INT_FIELD(f)                                              \
   [](Settings& s, int64_t v) { s.f = static_cast<decltype(s.f)>(v); }, \
       [](const Settings& s) { return static_cast<int64_t>(s.f); }
-#define E2DC_DBL(f) [](Settings& s, double v) { s.f = v; }, [](const Settings& s) { return s.f; }
-#define E2DC_STR(f) \
+#define E2DC_DOUBLE_FIELD(f) \
+  [](Settings& s, double v) { s.f = v; }, [](const Settings& s) { return s.f; }
+#define E2DC_TEXT_FIELD(f) \
   [](Settings& s, const std::string& v) { s.f = v; }, [](const Settings& s) { return s.f; }
 
-const std::vector<Entry>& table() {
-  static const std::vector<Entry> t = {
+const std::vector<SettingRow>& table() {
+  static const std::vector<SettingRow> t = {
       // --- the task
-      textE("task", T | L | A | S,
-            "registered task: the core's (e2dc_task_info --list) or one of task_library's",
-            E2DC_STR(task.task)),
-      textE("model", T | L | A | S,
-            "MJCF file replacing a MuJoCo task's own (same joints and actuators)",
-            E2DC_STR(task.model)),
-      textE("task_library", T | L | A | S,
-            "shared libraries loaded first, each registering tasks: ':'-separated paths, or "
-            "file names found on LD_LIBRARY_PATH (docs/simulators.md)",
-            E2DC_STR(task.library)),
-      intE("obs_dim", "values", 0, 1 << 20, L | A,
-           "observation size of a simulator outside the core (0: the task's)",
-           E2DC_INT(task.obsDim)),
-      intE("act_dim", "values", 0, 1 << 20, L | A,
-           "action size of a simulator outside the core (0: the task's)", E2DC_INT(task.actDim)),
+      textSetting("task", kAllPrograms,
+                  "registered task: the core's (e2dc_task_info --list) or one of task_library's",
+                  E2DC_TEXT_FIELD(task.task)),
+      textSetting("model", kAllPrograms,
+                  "MJCF file replacing a MuJoCo task's own (same joints and actuators)",
+                  E2DC_TEXT_FIELD(task.model)),
+      textSetting("task_library", kAllPrograms,
+                  "shared libraries loaded first, each registering tasks: ':'-separated paths, or "
+                  "file names found on LD_LIBRARY_PATH (docs/simulators.md)",
+                  E2DC_TEXT_FIELD(task.library)),
+      intSetting("obs_dim", "values", 0, 1 << 20, kLearnerNode | kAgentNode,
+                 "observation size of a simulator outside the core (0: the task's)",
+                 E2DC_INT_FIELD(task.obsDim)),
+      intSetting("act_dim", "values", 0, 1 << 20, kLearnerNode | kAgentNode,
+                 "action size of a simulator outside the core (0: the task's)",
+                 E2DC_INT_FIELD(task.actDim)),
       // --- the learner
-      choiceE("variant", rl::variantNames(), T | L | A,
-              "applied before every other key: critic kind, M, K, target_policy, selection, "
-              "temperature_loss",
-              E2DC_INT(learner.variant)),
-      intE("hidden", "units", 1, 65536, T | L | A, "width of every policy and critic layer",
-           E2DC_INT(learner.hidden)),
-      intE("embed_dim", "features", 1, 4096, T | L | A,
-           "cosine features cos(pi i tau) of the tau embedding", E2DC_INT(learner.embedDim)),
-      intE("batch_size", "transitions", 1, 1 << 20, T | L, "transitions per gradient step",
-           E2DC_INT(learner.batchSize)),
-      intE("num_quantiles", "fractions", 1, 4096, T | L,
-           "N: fractions of the critic's predicted distribution", E2DC_INT(learner.numQuantiles)),
-      intE("target_quantiles", "fractions", 1, 4096, T | L,
-           "M: fractions per next action in the target", E2DC_INT(learner.targetQuantiles)),
-      intE("target_actions", "actions", 1, 4096, T | L,
-           "K: next actions per next state in the target", E2DC_INT(learner.targetActions)),
-      choiceE("fractions", rl::fractionsNames(), T | L,
-              "critic fractions: sampled (random per sample, IQN's) or fixed (midpoints "
-              "(i + 0.5) / N)",
-              E2DC_INT(learner.fractions)),
-      dblE("gamma", "", 0, 1, T | L, "discount", E2DC_DBL(learner.gamma)),
-      dblE("soft_tau", "", 1e-9, 1, T | L, "target networks move this fraction per update",
-           E2DC_DBL(learner.softTau)),
-      dblE("policy_lr", "", 1e-12, 10, T | L, "Adam learning rate of the policy",
-           E2DC_DBL(learner.policyLr)),
-      dblE("critic_lr", "", 1e-12, 10, T | L, "Adam learning rate of both critics",
-           E2DC_DBL(learner.criticLr)),
-      dblE("alpha_lr", "", 1e-12, 10, T | L, "Adam learning rate of the temperature",
-           E2DC_DBL(learner.alphaLr)),
-      boolE("auto_alpha", T | L, "tune the temperature towards target_entropy",
-            E2DC_INT(learner.autoAlpha)),
-      dblE("initial_alpha", "", 1e-12, 1e6, T | L, "auto_alpha's starting temperature",
-           E2DC_DBL(learner.initialAlpha)),
-      dblE("alpha", "", 1e-12, 1e6, T | L, "the fixed temperature when auto_alpha is false",
-           E2DC_DBL(learner.alpha)),
-      choiceE("temperature_loss", rl::temperatureLossNames(), T | L,
-              "dsac: -mean(alpha (log pi + H)); sac: rlkit's -mean(log_alpha (log pi + H))",
-              E2DC_INT(learner.temperatureLoss)),
-      dblE("target_entropy", "nats", -1e6, 1e6, T | L, "auto: -act_dim",
-           E2DC_DBL(learner.targetEntropy), "auto", kNaN),
-      boolE("target_policy", T | L, "next actions from a target policy (DSAC) or the online one",
-            E2DC_INT(learner.targetPolicy)),
-      dblE("huber_kappa", "", 1e-9, 1e6, T | L, "kappa of the quantile Huber loss",
-           E2DC_DBL(learner.huberKappa)),
-      intE("threads", "threads", 0, 1024, T | L, "learner threads (auto: the machine's cores)",
-           E2DC_INT(learner.threads), "auto", 0),
-      choiceE("precision", rl::precisionNames(), T | L,
-              "the learner's large products: float, or bfloat16 operands with f32 accumulation",
-              E2DC_INT(learner.precision)),
-      intE("seed", "", 0, 9.2e18, T | L | A | S,
-           "networks and sampling (a simulator: its reset noise)", E2DC_INT(learner.seed)),
+      choiceSetting("variant", rl::variantNames(), kTrainer | kLearnerNode | kAgentNode,
+                    "applied before every other key: critic kind, M, K, target_policy, selection, "
+                    "temperature_loss",
+                    E2DC_INT_FIELD(learner.variant)),
+      intSetting("hidden", "units", 1, 65536, kTrainer | kLearnerNode | kAgentNode,
+                 "width of every policy and critic layer", E2DC_INT_FIELD(learner.hidden)),
+      intSetting("embed_dim", "features", 1, 4096, kTrainer | kLearnerNode | kAgentNode,
+                 "cosine features cos(pi i tau) of the tau embedding",
+                 E2DC_INT_FIELD(learner.embedDim)),
+      intSetting("batch_size", "transitions", 1, 1 << 20, kTrainer | kLearnerNode,
+                 "transitions per gradient step", E2DC_INT_FIELD(learner.batchSize)),
+      intSetting("num_quantiles", "fractions", 1, 4096, kTrainer | kLearnerNode,
+                 "N: fractions of the critic's predicted distribution",
+                 E2DC_INT_FIELD(learner.numQuantiles)),
+      intSetting("target_quantiles", "fractions", 1, 4096, kTrainer | kLearnerNode,
+                 "M: fractions per next action in the target",
+                 E2DC_INT_FIELD(learner.targetQuantiles)),
+      intSetting("target_actions", "actions", 1, 4096, kTrainer | kLearnerNode,
+                 "K: next actions per next state in the target",
+                 E2DC_INT_FIELD(learner.targetActions)),
+      choiceSetting("fractions", rl::fractionsNames(), kTrainer | kLearnerNode,
+                    "critic fractions: sampled (random per sample, IQN's) or fixed (midpoints "
+                    "(i + 0.5) / N)",
+                    E2DC_INT_FIELD(learner.fractions)),
+      doubleSetting("gamma", "", 0, 1, kTrainer | kLearnerNode, "discount",
+                    E2DC_DOUBLE_FIELD(learner.gamma)),
+      doubleSetting("soft_tau", "", 1e-9, 1, kTrainer | kLearnerNode,
+                    "target networks move this fraction per update",
+                    E2DC_DOUBLE_FIELD(learner.softTau)),
+      doubleSetting("policy_lr", "", 1e-12, 10, kTrainer | kLearnerNode,
+                    "Adam learning rate of the policy", E2DC_DOUBLE_FIELD(learner.policyLr)),
+      doubleSetting("critic_lr", "", 1e-12, 10, kTrainer | kLearnerNode,
+                    "Adam learning rate of both critics", E2DC_DOUBLE_FIELD(learner.criticLr)),
+      doubleSetting("alpha_lr", "", 1e-12, 10, kTrainer | kLearnerNode,
+                    "Adam learning rate of the temperature", E2DC_DOUBLE_FIELD(learner.alphaLr)),
+      boolSetting("auto_alpha", kTrainer | kLearnerNode,
+                  "tune the temperature towards target_entropy", E2DC_INT_FIELD(learner.autoAlpha)),
+      doubleSetting("initial_alpha", "", 1e-12, 1e6, kTrainer | kLearnerNode,
+                    "auto_alpha's starting temperature", E2DC_DOUBLE_FIELD(learner.initialAlpha)),
+      doubleSetting("alpha", "", 1e-12, 1e6, kTrainer | kLearnerNode,
+                    "the fixed temperature when auto_alpha is false",
+                    E2DC_DOUBLE_FIELD(learner.alpha)),
+      choiceSetting("temperature_loss", rl::temperatureLossNames(), kTrainer | kLearnerNode,
+                    "dsac: -mean(alpha (log pi + H)); sac: rlkit's -mean(log_alpha (log pi + H))",
+                    E2DC_INT_FIELD(learner.temperatureLoss)),
+      doubleSetting("target_entropy", "nats", -1e6, 1e6, kTrainer | kLearnerNode, "auto: -act_dim",
+                    E2DC_DOUBLE_FIELD(learner.targetEntropy), "auto", kNaN),
+      boolSetting("target_policy", kTrainer | kLearnerNode,
+                  "next actions from a target policy (DSAC) or the online one",
+                  E2DC_INT_FIELD(learner.targetPolicy)),
+      doubleSetting("huber_kappa", "", 1e-9, 1e6, kTrainer | kLearnerNode,
+                    "kappa of the quantile Huber loss", E2DC_DOUBLE_FIELD(learner.huberKappa)),
+      intSetting("threads", "threads", 0, 1024, kTrainer | kLearnerNode,
+                 "learner threads (auto: the machine's cores)", E2DC_INT_FIELD(learner.threads),
+                 "auto", 0),
+      choiceSetting(
+          "precision", rl::precisionNames(), kTrainer | kLearnerNode,
+          "the learner's large products: float, or bfloat16 operands with f32 accumulation",
+          E2DC_INT_FIELD(learner.precision)),
+      intSetting("seed", "", 0, 9.2e18, kAllPrograms,
+                 "networks and sampling (a simulator: its reset noise)",
+                 E2DC_INT_FIELD(learner.seed)),
       // --- acting
-      choiceE("selection", rl::selectionNames(), T | A,
-              "how exploring decisions choose: sample (one policy sample), or the best of "
-              "ucb_candidates samples by ucb (mean + ucb_lambda std), mean or cvar (risk_level)",
-              E2DC_INT(actor.selection)),
-      intE("ucb_candidates", "actions", 1, 4096, T | A,
-           "L: policy samples a scoring selection compares per decision",
-           E2DC_INT(actor.candidates)),
-      dblE("ucb_lambda", "", -1e6, 1e6, T | A, "selection ucb: score = mean + lambda * std",
-           E2DC_DBL(actor.lambda)),
-      dblE("risk_level", "", 1e-6, 1, T | A,
-           "selection cvar: the lowest fraction of the quantiles averaged",
-           E2DC_DBL(actor.riskLevel)),
-      intE("summary_quantiles", "fractions", 1, 4096, T | A,
-           "quantiles per candidate in the scores and the QuantileSummary",
-           E2DC_INT(actor.numQuantiles)),
-      choiceE("ucb_fractions", rl::fractionsNames(), T | A,
-              "exploring scores at fixed midpoints or at fractions sampled per decision",
-              E2DC_INT(actor.fractions)),
+      choiceSetting(
+          "selection", rl::selectionNames(), kTrainer | kAgentNode,
+          "how exploring decisions choose: sample (one policy sample), or the best of "
+          "ucb_candidates samples by ucb (mean + ucb_lambda std), mean or cvar (risk_level)",
+          E2DC_INT_FIELD(actor.selection)),
+      intSetting("ucb_candidates", "actions", 1, 4096, kTrainer | kAgentNode,
+                 "L: policy samples a scoring selection compares per decision",
+                 E2DC_INT_FIELD(actor.candidates)),
+      doubleSetting("ucb_lambda", "", -1e6, 1e6, kTrainer | kAgentNode,
+                    "selection ucb: score = mean + lambda * std", E2DC_DOUBLE_FIELD(actor.lambda)),
+      doubleSetting("risk_level", "", 1e-6, 1, kTrainer | kAgentNode,
+                    "selection cvar: the lowest fraction of the quantiles averaged",
+                    E2DC_DOUBLE_FIELD(actor.riskLevel)),
+      intSetting("summary_quantiles", "fractions", 1, 4096, kTrainer | kAgentNode,
+                 "quantiles per candidate in the scores and the QuantileSummary",
+                 E2DC_INT_FIELD(actor.numQuantiles)),
+      choiceSetting("ucb_fractions", rl::fractionsNames(), kTrainer | kAgentNode,
+                    "exploring scores at fixed midpoints or at fractions sampled per decision",
+                    E2DC_INT_FIELD(actor.fractions)),
       // --- the training loop
-      intE("steps", "steps", 0, kBig, T, "environment steps of a trainer run", E2DC_INT(run.steps)),
-      intE("warmup_steps", "steps", 0, kBig, T | L | A,
-           "uniform-random actions first (per agent; none once the learner has started)",
-           E2DC_INT(loop.warmupSteps)),
-      intE("learning_starts", "transitions", 0, kBig, T | L,
-           "transitions before the first update (auto: max(warmup_steps, batch_size))",
-           E2DC_INT(loop.learningStarts), "auto", -1),
-      dblE("updates_per_step", "updates", 0, 1e6, T | L,
-           "gradient steps per transition after learning_starts (the update-to-data ratio)",
-           E2DC_DBL(loop.updatesPerStep)),
-      intE("utd_slack", "transitions", 1, kBig, L,
-           "transitions the agents may run ahead of the update-to-data ratio",
-           E2DC_INT(loop.utdSlack)),
-      intE("push_every", "updates", 1, kBig, L, "updates between weight pushes to the agents",
-           E2DC_INT(loop.pushEvery)),
-      intE("replay_capacity", "transitions", 1, 1e10, T | L, "transitions the replay buffer holds",
-           E2DC_INT(loop.replayCapacity)),
-      textE("checkpoint", T | L | A,
-            "checkpoint path (learner: written and resumed; agent: its weights are read); "
-            "learner_node: auto = a new file per run in $ROS_HOME/e2dc/checkpoints (with resume: "
-            "the newest of this task, variant and seed)",
-            E2DC_STR(loop.checkpoint)),
-      intE("checkpoint_every_updates", "updates", 0, kBig, T | L,
-           "write the checkpoint every this many updates (0: not by count)",
-           E2DC_INT(loop.checkpointEveryUpdates)),
-      dblE("checkpoint_period", "s", 0, 1e7, T | L,
-           "write the checkpoint after this much training time (0: not by time)",
-           E2DC_DBL(loop.checkpointPeriod)),
-      dblE("checkpoint_first", "s", 0, 1e7, T | L,
-           "with checkpoint_period, the first save of a (fresh or resumed) process after this "
-           "much training time, then every checkpoint_period (0: a full period)",
-           E2DC_DBL(loop.checkpointFirst)),
-      intE("checkpoint_keep", "runs", 0, 1e6, L,
-           "checkpoint: auto keeps the newest this many runs of each task, variant and seed, "
-           "removing older ones after a save (0: all)",
-           E2DC_INT(loop.checkpointKeep)),
-      boolE("resume", T | L, "start from the checkpoint", E2DC_INT(loop.resume)),
-      boolE("overwrite", T | L,
-            "with resume false, replace an existing checkpoint (at the first save); without it "
-            "such a start is refused",
-            E2DC_INT(loop.overwrite)),
-      textE("launch_id", L,
-            "one per roslaunch (train.launch sets it): a learner started again under the same id "
-            "(a respawn) resumes the newest checkpoint of that launch",
-            E2DC_STR(loop.launchId)),
-      intE("max_agents", "agents", 1, 1 << 16, L,
-           "agents the learner keeps at once; transitions from more are refused",
-           E2DC_INT(loop.maxAgents)),
-      dblE("agent_timeout", "s", 0, 1e9, L,
-           "forget an agent silent this long: no more pushes to it (0: never)",
-           E2DC_DBL(loop.agentTimeout)),
-      boolE("fair_share", L,
-            "no agent runs more than share_slack transitions ahead of the slowest live one, so a "
-            "flooding agent cannot dilute the buffer or starve the others",
-            E2DC_INT(loop.fairShare)),
-      intE("share_slack", "transitions", 1, kBig, L,
-           "fair_share: how far an agent may run ahead of the slowest live agent",
-           E2DC_INT(loop.shareSlack)),
+      intSetting("steps", "steps", 0, kBig, kTrainer, "environment steps of a trainer run",
+                 E2DC_INT_FIELD(run.steps)),
+      intSetting("warmup_steps", "steps", 0, kBig, kTrainer | kLearnerNode | kAgentNode,
+                 "uniform-random actions first (per agent; none once the learner has started)",
+                 E2DC_INT_FIELD(loop.warmupSteps)),
+      intSetting("learning_starts", "transitions", 0, kBig, kTrainer | kLearnerNode,
+                 "transitions before the first update (auto: max(warmup_steps, batch_size))",
+                 E2DC_INT_FIELD(loop.learningStarts), "auto", -1),
+      doubleSetting(
+          "updates_per_step", "updates", 0, 1e6, kTrainer | kLearnerNode,
+          "gradient steps per transition after learning_starts (the update-to-data ratio)",
+          E2DC_DOUBLE_FIELD(loop.updatesPerStep)),
+      intSetting("utd_slack", "transitions", 1, kBig, kLearnerNode,
+                 "transitions the agents may run ahead of the update-to-data ratio",
+                 E2DC_INT_FIELD(loop.utdSlack)),
+      intSetting("push_every", "updates", 1, kBig, kLearnerNode,
+                 "updates between weight pushes to the agents", E2DC_INT_FIELD(loop.pushEvery)),
+      intSetting("replay_capacity", "transitions", 1, 1e10, kTrainer | kLearnerNode,
+                 "transitions the replay buffer holds", E2DC_INT_FIELD(loop.replayCapacity)),
+      textSetting(
+          "checkpoint", kTrainer | kLearnerNode | kAgentNode,
+          "checkpoint path (learner: written and resumed; agent: its weights are read); "
+          "learner_node: auto = a new file per run in $ROS_HOME/e2dc/checkpoints (with resume: "
+          "the newest of this task, variant and seed)",
+          E2DC_TEXT_FIELD(loop.checkpoint)),
+      intSetting("checkpoint_every_updates", "updates", 0, kBig, kTrainer | kLearnerNode,
+                 "write the checkpoint every this many updates (0: not by count)",
+                 E2DC_INT_FIELD(loop.checkpointEveryUpdates)),
+      doubleSetting("checkpoint_period", "s", 0, 1e7, kTrainer | kLearnerNode,
+                    "write the checkpoint after this much training time (0: not by time)",
+                    E2DC_DOUBLE_FIELD(loop.checkpointPeriod)),
+      doubleSetting(
+          "checkpoint_first", "s", 0, 1e7, kTrainer | kLearnerNode,
+          "with checkpoint_period, the first save of a (fresh or resumed) process after this "
+          "much training time, then every checkpoint_period (0: a full period)",
+          E2DC_DOUBLE_FIELD(loop.checkpointFirst)),
+      intSetting("checkpoint_keep", "runs", 0, 1e6, kLearnerNode,
+                 "checkpoint: auto keeps the newest this many runs of each task, variant and seed, "
+                 "removing older ones after a save (0: all)",
+                 E2DC_INT_FIELD(loop.checkpointKeep)),
+      boolSetting("resume", kTrainer | kLearnerNode, "start from the checkpoint",
+                  E2DC_INT_FIELD(loop.resume)),
+      boolSetting(
+          "overwrite", kTrainer | kLearnerNode,
+          "with resume false, replace an existing checkpoint (at the first save); without it "
+          "such a start is refused",
+          E2DC_INT_FIELD(loop.overwrite)),
+      textSetting(
+          "launch_id", kLearnerNode,
+          "one per roslaunch (train.launch sets it): a learner started again under the same id "
+          "(a respawn) resumes the newest checkpoint of that launch",
+          E2DC_TEXT_FIELD(loop.launchId)),
+      intSetting("max_agents", "agents", 1, 1 << 16, kLearnerNode,
+                 "agents the learner keeps at once; transitions from more are refused",
+                 E2DC_INT_FIELD(loop.maxAgents)),
+      doubleSetting("agent_timeout", "s", 0, 1e9, kLearnerNode,
+                    "forget an agent silent this long: no more pushes to it (0: never)",
+                    E2DC_DOUBLE_FIELD(loop.agentTimeout)),
+      boolSetting(
+          "fair_share", kLearnerNode,
+          "no agent runs more than share_slack transitions ahead of the slowest live one, so a "
+          "flooding agent cannot dilute the buffer or starve the others",
+          E2DC_INT_FIELD(loop.fairShare)),
+      intSetting("share_slack", "transitions", 1, kBig, kLearnerNode,
+                 "fair_share: how far an agent may run ahead of the slowest live agent",
+                 E2DC_INT_FIELD(loop.shareSlack)),
       // --- e2dc_train
-      intE("eval_every", "steps", 0, kBig, T, "deterministic evaluation period (0: never)",
-           E2DC_INT(run.evalEvery)),
-      intE("eval_episodes", "episodes", 1, 1e6, T, "episodes per evaluation",
-           E2DC_INT(run.evalEpisodes)),
-      intE("log_every", "steps", 0, kBig, T, "progress line period (0: quiet)",
-           E2DC_INT(run.logEvery)),
-      textE("csv", T, "evaluations as CSV (empty: none)", E2DC_STR(run.csv)),
-      dblE("stop_return", "return", -1e300, 1e300, T, "stop once an evaluation reaches it",
-           E2DC_DBL(run.stopReturn), "off", kNaN),
+      intSetting("eval_every", "steps", 0, kBig, kTrainer,
+                 "deterministic evaluation period (0: never)", E2DC_INT_FIELD(run.evalEvery)),
+      intSetting("eval_episodes", "episodes", 1, 1e6, kTrainer, "episodes per evaluation",
+                 E2DC_INT_FIELD(run.evalEpisodes)),
+      intSetting("log_every", "steps", 0, kBig, kTrainer, "progress line period (0: quiet)",
+                 E2DC_INT_FIELD(run.logEvery)),
+      textSetting("csv", kTrainer, "evaluations as CSV (empty: none)", E2DC_TEXT_FIELD(run.csv)),
+      doubleSetting("stop_return", "return", -1e300, 1e300, kTrainer,
+                    "stop once an evaluation reaches it", E2DC_DOUBLE_FIELD(run.stopReturn), "off",
+                    kNaN),
       // --- learner_node
-      dblE("stats_period", "s", 0.01, 3600, L, "period of e2dc/LearnerStats on ~stats",
-           E2DC_DBL(learnerNode.statsPeriod)),
-      dblE("log_period", "s", 0, 86400, L, "period of the progress log line (0: quiet)",
-           E2DC_DBL(learnerNode.logPeriod)),
-      dblE("push_timeout", "s", 0.01, 3600, L,
-           "a weight push still unanswered this long counts as timed out (training goes on)",
-           E2DC_DBL(learnerNode.pushTimeout)),
-      intE("transition_queue_bytes", "bytes", 1 << 16, 1e11, L,
-           "received transitions waiting for the training thread, at most (more are dropped)",
-           E2DC_INT(learnerNode.transitionQueueBytes)),
-      textE("agents", L, "agent namespaces to push weights to from the start (space separated)",
-            E2DC_STR(learnerNode.agents)),
+      doubleSetting("stats_period", "s", 0.01, 3600, kLearnerNode,
+                    "period of e2dc/LearnerStats on ~stats",
+                    E2DC_DOUBLE_FIELD(learnerNode.statsPeriod)),
+      doubleSetting("log_period", "s", 0, 86400, kLearnerNode,
+                    "period of the progress log line (0: quiet)",
+                    E2DC_DOUBLE_FIELD(learnerNode.logPeriod)),
+      doubleSetting(
+          "push_timeout", "s", 0.01, 3600, kLearnerNode,
+          "a weight push still unanswered this long counts as timed out (training goes on)",
+          E2DC_DOUBLE_FIELD(learnerNode.pushTimeout)),
+      intSetting("transition_queue_bytes", "bytes", 1 << 16, 1e11, kLearnerNode,
+                 "received transitions waiting for the training thread, at most (more are dropped)",
+                 E2DC_INT_FIELD(learnerNode.transitionQueueBytes)),
+      textSetting("agents", kLearnerNode,
+                  "agent namespaces to push weights to from the start (space separated)",
+                  E2DC_TEXT_FIELD(learnerNode.agents)),
       // --- agent_node
-      choiceE("agent_mode", agentModeNames(), A,
-              "train: explore and publish transitions; eval: act deterministically",
-              E2DC_INT(agent.mode)),
-      intE("actor_index", "", 0, 1 << 20, A, "this agent's index (its sampling stream)",
-           E2DC_INT(agent.actorIndex)),
-      intE("actor_threads", "threads", 1, 256, A, "threads of the actor's forward passes",
-           E2DC_INT(agent.actorThreads)),
-      choiceE("throttle", tristateNames(), A,
-              "hold actions while the learner is behind its ratio (auto: in train mode)",
-              E2DC_INT(agent.throttle)),
-      choiceE("publish_transitions", tristateNames(), A,
-              "publish transitions to the learner (auto: in train mode)",
-              E2DC_INT(agent.publishTransitions)),
-      choiceE("log_episodes", tristateNames(), A, "log every episode's return (auto: in eval mode)",
-              E2DC_INT(agent.logEpisodes)),
-      boolE("eval_candidates", A,
-            "eval mode: act on the best of ucb_candidates samples by selection, not tanh(mu)",
-            E2DC_INT(agent.evalCandidates)),
-      textE("weights_file", A, "weights to start from (default: <checkpoint>.weights)",
-            E2DC_STR(agent.weightsFile)),
-      textE("learner_ns", A, "the learner's namespace", E2DC_STR(agent.learnerNs)),
-      dblE("pull_timeout", "s", 0, 3600, A,
-           "at start, wait this long for the learner's current weights (0: do not ask)",
-           E2DC_DBL(agent.pullTimeout)),
-      textE("key_file", L | A,
-            "the stack's shared secret (created, mode 0600, when absent); auto: "
-            "$ROS_HOME/e2dc.key, else ~/.ros/e2dc.key; empty: unauthenticated",
-            E2DC_STR(keyFile)),
+      choiceSetting("agent_mode", agentModeNames(), kAgentNode,
+                    "train: explore and publish transitions; eval: act deterministically",
+                    E2DC_INT_FIELD(agent.mode)),
+      intSetting("actor_index", "", 0, 1 << 20, kAgentNode,
+                 "this agent's index (its sampling stream)", E2DC_INT_FIELD(agent.actorIndex)),
+      intSetting("actor_threads", "threads", 1, 256, kAgentNode,
+                 "threads of the actor's forward passes", E2DC_INT_FIELD(agent.actorThreads)),
+      choiceSetting("throttle", tristateNames(), kAgentNode,
+                    "hold actions while the learner is behind its ratio (auto: in train mode)",
+                    E2DC_INT_FIELD(agent.throttle)),
+      choiceSetting("publish_transitions", tristateNames(), kAgentNode,
+                    "publish transitions to the learner (auto: in train mode)",
+                    E2DC_INT_FIELD(agent.publishTransitions)),
+      choiceSetting("log_episodes", tristateNames(), kAgentNode,
+                    "log every episode's return (auto: in eval mode)",
+                    E2DC_INT_FIELD(agent.logEpisodes)),
+      boolSetting("eval_candidates", kAgentNode,
+                  "eval mode: act on the best of ucb_candidates samples by selection, not tanh(mu)",
+                  E2DC_INT_FIELD(agent.evalCandidates)),
+      textSetting("weights_file", kAgentNode,
+                  "weights to start from (default: <checkpoint>.weights)",
+                  E2DC_TEXT_FIELD(agent.weightsFile)),
+      textSetting("learner_ns", kAgentNode, "the learner's namespace",
+                  E2DC_TEXT_FIELD(agent.learnerNs)),
+      doubleSetting("pull_timeout", "s", 0, 3600, kAgentNode,
+                    "at start, wait this long for the learner's current weights (0: do not ask)",
+                    E2DC_DOUBLE_FIELD(agent.pullTimeout)),
+      textSetting("key_file", kLearnerNode | kAgentNode,
+                  "the stack's shared secret (created, mode 0600, when absent); auto: "
+                  "$ROS_HOME/e2dc.key, else ~/.ros/e2dc.key; empty: unauthenticated",
+                  E2DC_TEXT_FIELD(keyFile)),
       // --- sim_node
-      choiceE("sim_mode", simModeNames(), S,
-              "lockstep: one step per action; realtime: step on a clock with the latest action",
-              E2DC_INT(sim.mode)),
-      dblE("realtime_factor", "", 1e-3, 1e3, S, "realtime mode: simulated seconds per second",
-           E2DC_DBL(sim.realtimeFactor)),
-      dblE("resend_period", "s", 0, 3600, S,
-           "lockstep: repeat the observation while no action came (0: never)",
-           E2DC_DBL(sim.resendPeriod)),
-      dblE("tf_period", "s", 0, 3600, S, "least time between two tf transforms of the root body",
-           E2DC_DBL(sim.tfPeriod)),
-      textE("world_frame", S, "tf parent frame", E2DC_STR(sim.worldFrame)),
-      textE("base_frame", S, "tf child frame (empty: <namespace>/base)", E2DC_STR(sim.baseFrame)),
+      choiceSetting(
+          "sim_mode", simModeNames(), kSimNode,
+          "lockstep: one step per action; realtime: step on a clock with the latest action",
+          E2DC_INT_FIELD(sim.mode)),
+      doubleSetting("realtime_factor", "", 1e-3, 1e3, kSimNode,
+                    "realtime mode: simulated seconds per second",
+                    E2DC_DOUBLE_FIELD(sim.realtimeFactor)),
+      doubleSetting("resend_period", "s", 0, 3600, kSimNode,
+                    "lockstep: repeat the observation while no action came (0: never)",
+                    E2DC_DOUBLE_FIELD(sim.resendPeriod)),
+      doubleSetting("tf_period", "s", 0, 3600, kSimNode,
+                    "least time between two tf transforms of the root body",
+                    E2DC_DOUBLE_FIELD(sim.tfPeriod)),
+      textSetting("world_frame", kSimNode, "tf parent frame", E2DC_TEXT_FIELD(sim.worldFrame)),
+      textSetting("base_frame", kSimNode, "tf child frame (empty: <namespace>/base)",
+                  E2DC_TEXT_FIELD(sim.baseFrame)),
       // --- /diagnostics: the period and the thresholds (train/health.h)
-      dblE("diag_period", "s", 0.01, 3600, L | A | S, "period of the node's status on /diagnostics",
-           E2DC_DBL(health.period)),
-      dblE("diag_stall_warn", "s", 0, 1e7, L,
-           "diagnostics WARN: no update this long while updates are due (0: off)",
-           E2DC_DBL(health.stallWarn)),
-      dblE("diag_stall_error", "s", 0, 1e7, L,
-           "diagnostics ERROR: no update this long while updates are due (0: off)",
-           E2DC_DBL(health.stallError)),
-      dblE("diag_utd_tolerance", "", 0, 1, L,
-           "diagnostics WARN: update-to-data this fraction below target, beyond utd_slack",
-           E2DC_DBL(health.utdTolerance)),
-      dblE("diag_held_warn", "s", 0, 1e7, A,
-           "diagnostics WARN: the throttle held the action this long (0: off)",
-           E2DC_DBL(health.heldWarn)),
-      dblE("diag_policy_age_warn", "s", 0, 1e7, A,
-           "diagnostics WARN in train mode after warm-up: weights unchanged this long (0: off)",
-           E2DC_DBL(health.policyAgeWarn)),
-      dblE("diag_observation_warn", "s", 0, 1e7, A,
-           "diagnostics WARN: no observation from the simulator this long, counted from the "
-           "agent's start when it has had none (0: off)",
-           E2DC_DBL(health.observationWarn)),
+      doubleSetting("diag_period", "s", 0.01, 3600, kLearnerNode | kAgentNode | kSimNode,
+                    "period of the node's status on /diagnostics",
+                    E2DC_DOUBLE_FIELD(health.period)),
+      doubleSetting("diag_stall_warn", "s", 0, 1e7, kLearnerNode,
+                    "diagnostics WARN: no update this long while updates are due (0: off)",
+                    E2DC_DOUBLE_FIELD(health.stallWarn)),
+      doubleSetting("diag_stall_error", "s", 0, 1e7, kLearnerNode,
+                    "diagnostics ERROR: no update this long while updates are due (0: off)",
+                    E2DC_DOUBLE_FIELD(health.stallError)),
+      doubleSetting("diag_utd_tolerance", "", 0, 1, kLearnerNode,
+                    "diagnostics WARN: update-to-data this fraction below target, beyond utd_slack",
+                    E2DC_DOUBLE_FIELD(health.utdTolerance)),
+      doubleSetting("diag_held_warn", "s", 0, 1e7, kAgentNode,
+                    "diagnostics WARN: the throttle held the action this long (0: off)",
+                    E2DC_DOUBLE_FIELD(health.heldWarn)),
+      doubleSetting(
+          "diag_policy_age_warn", "s", 0, 1e7, kAgentNode,
+          "diagnostics WARN in train mode after warm-up: weights unchanged this long (0: off)",
+          E2DC_DOUBLE_FIELD(health.policyAgeWarn)),
+      doubleSetting(
+          "diag_observation_warn", "s", 0, 1e7, kAgentNode,
+          "diagnostics WARN: no observation from the simulator this long, counted from the "
+          "agent's start when it has had none (0: off)",
+          E2DC_DOUBLE_FIELD(health.observationWarn)),
   };
   return t;
 }
 
-#undef E2DC_INT
-#undef E2DC_DBL
-#undef E2DC_STR
+#undef E2DC_INT_FIELD
+#undef E2DC_DOUBLE_FIELD
+#undef E2DC_TEXT_FIELD
 
 // Keys that were renamed, refused with what replaces them: the meaning differed between programs
 // (checkpoint_every, mode), or a bool stood for a choice (ucb).
@@ -381,26 +421,26 @@ std::string fmt(double v) {
   return s.str();
 }
 
-std::string valueText(const Entry& e, const Settings& s) {
+std::string valueText(const SettingRow& e, const Settings& s) {
   switch (e.type) {
     case Type::kBool:
-      return e.getI(s) ? "true" : "false";
+      return e.getInt(s) ? "true" : "false";
     case Type::kInt: {
-      const int64_t v = e.getI(s);
+      const int64_t v = e.getInt(s);
       if (e.autoWord && v == static_cast<int64_t>(e.autoValue)) return e.autoWord;
       if (std::strcmp(e.key, "seed") == 0) return std::to_string(static_cast<uint64_t>(v));
       return std::to_string(v);
     }
     case Type::kDouble: {
-      const double v = e.getD(s);
+      const double v = e.getDouble(s);
       if (e.autoWord && (std::isnan(e.autoValue) ? std::isnan(v) : v == e.autoValue))
         return e.autoWord;
       return fmt(v);
     }
     case Type::kText:
-      return e.getS(s);
+      return e.getText(s);
     case Type::kChoice:
-      return enumNameOf(*e.choices, static_cast<int>(e.getI(s)));
+      return enumNameOf(*e.choices, static_cast<int>(e.getInt(s)));
   }
   return "";
 }
@@ -410,7 +450,7 @@ bool integral(double d) {
 }
 
 // Applies one value to s; false with *error (without the origin) for a wrong type or range.
-bool apply(const Entry& e, const SettingValue& v, Settings* s, std::string* error) {
+bool apply(const SettingRow& e, const SettingValue& v, Settings* s, std::string* error) {
   const std::string key = e.key;
   auto fail = [&](const std::string& why) {
     if (error) *error = why;
@@ -428,13 +468,13 @@ bool apply(const Entry& e, const SettingValue& v, Settings* s, std::string* erro
       } else if (v.kind != SettingValue::kText || !parseBool(key, v.text, &b, nullptr)) {
         return fail(key + " = " + shown + " is not true or false");
       }
-      e.setI(*s, b ? 1 : 0);
+      e.setInt(*s, b ? 1 : 0);
       return true;
     }
     case Type::kInt: {
       int64_t x = 0;
       if (v.kind == SettingValue::kText && e.autoWord && v.text == e.autoWord) {
-        e.setI(*s, static_cast<int64_t>(e.autoValue));
+        e.setInt(*s, static_cast<int64_t>(e.autoValue));
         return true;
       }
       long long ll = 0;
@@ -455,13 +495,13 @@ bool apply(const Entry& e, const SettingValue& v, Settings* s, std::string* erro
       if (static_cast<double>(x) < e.lo || static_cast<double>(x) > e.hi)
         return fail(key + " = " + std::to_string(x) + " is outside [" + fmt(e.lo) + ", " +
                     fmt(e.hi) + "]" + (*e.unit ? std::string(" ") + e.unit : ""));
-      e.setI(*s, x);
+      e.setInt(*s, x);
       return true;
     }
     case Type::kDouble: {
       double d = 0;
       if (v.kind == SettingValue::kText && e.autoWord && v.text == e.autoWord) {
-        e.setD(*s, e.autoValue);
+        e.setDouble(*s, e.autoValue);
         return true;
       }
       if (v.kind == SettingValue::kDouble) {
@@ -475,12 +515,12 @@ bool apply(const Entry& e, const SettingValue& v, Settings* s, std::string* erro
       if (!(d >= e.lo && d <= e.hi))
         return fail(key + " = " + fmt(d) + " is outside [" + fmt(e.lo) + ", " + fmt(e.hi) + "]" +
                     (*e.unit ? std::string(" ") + e.unit : ""));
-      e.setD(*s, d);
+      e.setDouble(*s, d);
       return true;
     }
     case Type::kText:
       if (v.kind != SettingValue::kText) return fail(key + " = " + shown + " is not a string");
-      e.setS(*s, v.text);
+      e.setText(*s, v.text);
       return true;
     case Type::kChoice: {
       std::string name = v.text;
@@ -490,7 +530,7 @@ bool apply(const Entry& e, const SettingValue& v, Settings* s, std::string* erro
         name = "";
       int value = 0;
       if (parseEnumName(*e.choices, name, &value)) {
-        e.setI(*s, value);
+        e.setInt(*s, value);
         return true;
       }
       return fail(key + " = " + shown + " is not one of " + enumNamesText(*e.choices));
@@ -533,7 +573,7 @@ SettingValue SettingValue::ofDouble(double d) {
 std::vector<SettingInfo> settingsTable() {
   std::vector<SettingInfo> out;
   const Settings defaults;
-  for (const Entry& e : table()) {
+  for (const SettingRow& e : table()) {
     SettingInfo i;
     i.key = e.key;
     i.unit = e.unit;
@@ -616,7 +656,7 @@ bool SettingsBuilder::add(const std::string& key, const SettingValue& value,
     if (error) *error = origin + ": unknown setting '" + key + "' (e2dc_train --help lists them)";
     return false;
   }
-  const Entry& e = table()[i];
+  const SettingRow& e = table()[i];
   if (!(e.programs & programs_)) return true;  // another program's key
   for (const RenamedValue& r : kRenamedValues) {
     if (key == r.key && value.kind == SettingValue::kText && value.text == r.old) {
@@ -700,35 +740,8 @@ Settings SettingsBuilder::build() const {
   }
   for (const Pending& p : pending_)
     if (p.entry != variant) apply(table()[p.entry], p.value, &s, nullptr);
-  int obs = 0, act = 0;
-  if (s.task.model.empty() && sim::taskDims(s.task.task, &obs, &act)) {
-    s.learner.obsDim = s.task.obsDim > 0 ? s.task.obsDim : obs;
-    s.learner.actDim = s.task.actDim > 0 ? s.task.actDim : act;
-  } else {
-    s.learner.obsDim = s.task.obsDim;
-    s.learner.actDim = s.task.actDim;
-  }
+  knownTaskSizes(s.task, &s.learner.obsDim, &s.learner.actDim);
   return s;
-}
-
-std::unique_ptr<sim::Task> makeTask(const TaskSettings& task, std::string* error) {
-  if (!sim::loadTaskLibraries(task.library, error)) return nullptr;
-  return sim::makeTask(task.task, task.model, error);
-}
-
-bool resolveSizes(Settings* s, std::string* error) {
-  if (s->learner.obsDim > 0 && s->learner.actDim > 0) return true;
-  std::string why;
-  auto task = makeTask(s->task, &why);
-  if (!task) {
-    if (error)
-      *error = "task = '" + s->task.task + "': " + why +
-               " (set obs_dim and act_dim for a simulator outside the core)";
-    return false;
-  }
-  s->learner.obsDim = task->spec().obsDim;
-  s->learner.actDim = task->spec().actDim;
-  return true;
 }
 
 bool settingsFrom(const std::vector<std::pair<std::string, std::string>>& keyValues,
@@ -746,13 +759,13 @@ bool validate(const Settings& s, unsigned programs, std::string* error) {
     return false;
   };
   // Ranges again, for fields set in code rather than through the builder.
-  for (const Entry& e : table()) {
+  for (const SettingRow& e : table()) {
     if (!(e.programs & programs)) continue;
     SettingValue v;
     if (e.type == Type::kInt)
-      v = SettingValue::ofInt(e.getI(s));
+      v = SettingValue::ofInt(e.getInt(s));
     else if (e.type == Type::kDouble)
-      v = SettingValue::ofDouble(e.getD(s));
+      v = SettingValue::ofDouble(e.getDouble(s));
     else
       continue;
     if (e.autoWord && valueText(e, s) == e.autoWord) continue;

@@ -261,34 +261,6 @@ TEST(Settings, SizesComeFromTheRegistryWithoutAModel) {
   EXPECT_EQ(model.learner.obsDim, 0);  // the program loads the model to learn its sizes
 }
 
-// The nodes' sizes: what build() gave, else the task built with its model; a task the core does
-// not know is refused, naming the keys that give a simulator's own sizes.
-TEST(Settings, ResolveSizesLoadsTheModelOrNamesTheKeys) {
-  Settings s = fromFlags({"--task", "humanoid"}, kAgentNode);
-  std::string error;
-  ASSERT_TRUE(resolveSizes(&s, &error)) << error;
-  EXPECT_EQ(s.learner.obsDim, 376);
-  Settings model = fromFlags(
-      {"--task", "hopper", "--model", std::string(E2DC_SOURCE_DIR) + "/models/hopper.xml"},
-      kAgentNode);
-  ASSERT_EQ(model.learner.obsDim, 0);
-  ASSERT_TRUE(resolveSizes(&model, &error)) << error;
-  EXPECT_EQ(model.learner.obsDim, 11);
-  EXPECT_EQ(model.learner.actDim, 3);
-  Settings missing = fromFlags({"--task", "hopper", "--model", "/nonexistent/x.xml"}, kAgentNode);
-  EXPECT_FALSE(resolveSizes(&missing, &error));
-  EXPECT_NE(error.find("task = 'hopper': "), std::string::npos) << error;
-  Settings unknown = fromFlags({"--task", "pendulum"}, kAgentNode);
-  EXPECT_FALSE(resolveSizes(&unknown, &error));
-  EXPECT_NE(error.find("task = 'pendulum'"), std::string::npos) << error;
-  EXPECT_NE(error.find("set obs_dim and act_dim for a simulator outside the core"),
-            std::string::npos)
-      << error;
-  Settings own = fromFlags({"--task", "pendulum", "--obs_dim", "3", "--act_dim", "1"}, kAgentNode);
-  ASSERT_TRUE(resolveSizes(&own, &error)) << error;
-  EXPECT_EQ(own.learner.obsDim, 3);
-}
-
 // The rule "ucb and cvar need a quantile critic" lives in one place and is checked once.
 TEST(Settings, RulesBetweenFields) {
   Settings s;

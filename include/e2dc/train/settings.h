@@ -9,12 +9,11 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "e2dc/rl/config.h"
-#include "e2dc/sim/task.h"
+#include "e2dc/train/task_factory.h"
 
 namespace e2dc {
 namespace train {
@@ -25,13 +24,6 @@ enum Program : unsigned {
   kLearnerNode = 1u << 1,  // learner_node
   kAgentNode = 1u << 2,    // agent_node
   kSimNode = 1u << 3,      // sim_node (and scripts/cartpole_sim.py)
-};
-
-struct TaskSettings {
-  std::string task = "cartpole";  // a registered task (sim::taskNames())
-  std::string model;              // MJCF override; empty: the task's own
-  std::string library;            // ':'-separated shared libraries that register more tasks
-  int obsDim = 0, actDim = 0;     // 0: the task's; both set: a simulator outside the core
 };
 
 // The learner side of training, shared by e2dc_train and learner_node (train::LearnerLoop).
@@ -193,8 +185,8 @@ class SettingsBuilder {
                 const std::vector<ProgramFlag>& own = {});
 
   // Defaults, then the (last) variant's defaults, then every other value in arrival order. The
-  // observation and action sizes come from the task registry unless obs_dim/act_dim are set
-  // (with `model` set they stay 0 here: resolveSizes loads the model to learn them).
+  // observation and action sizes are train::knownTaskSizes' (0 with `model` set:
+  // train::resolveTaskSizes loads the model to learn them).
   Settings build() const;
 
  private:
@@ -206,16 +198,6 @@ class SettingsBuilder {
   unsigned programs_;
   std::vector<Pending> pending_;
 };
-
-// The task the settings name: loads task.library (sim::loadTaskLibraries), then
-// sim::makeTask(task.task, task.model). Null with *error saying which step failed.
-std::unique_ptr<sim::Task> makeTask(const TaskSettings& task, std::string* error);
-
-// The observation and action sizes for a program that has no task of its own (the nodes): as
-// build() leaves them, or, where that is 0 (a `model` file, or a task the registry does not know),
-// the task built with its model. False with *error naming the task and why, and how to give the
-// sizes of a simulator outside the core (obs_dim, act_dim).
-bool resolveSizes(Settings* s, std::string* error);
 
 // Settings from key/value text pairs, as if given as flags in that order (tests and tools).
 bool settingsFrom(const std::vector<std::pair<std::string, std::string>>& keyValues,
