@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -377,16 +378,34 @@ TEST(Settings, StallErrorIsNotBelowStallWarn) {
   EXPECT_TRUE(validate(s, kLearnerNode, &error)) << error;  // ERROR off
 }
 
-// Every key the shipped YAML files set is a key of the table, with a valid value.
+// Every key of every YAML file in the source tree (config/, test/ros/, and any added anywhere but
+// the build folder and hidden ones) is a key of the table, with a valid value.
 TEST(Settings, ShippedConfigsParse) {
-  for (const char* f : {"config/ros.yaml", "config/variants/e2dc.yaml", "config/variants/sac.yaml",
-                        "config/variants/iqn.yaml", "config/tasks/hopper.yaml",
-                        "config/tasks/humanoid.yaml", "config/tasks/bipedal_walker.yaml",
-                        "config/tasks/bipedal_walker_hardcore.yaml", "test/ros/small.yaml"}) {
+  namespace fs = std::filesystem;
+  const fs::path root = E2DC_SOURCE_DIR;
+  std::vector<std::string> files;
+  for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator();
+       ++it) {
+    const std::string name = it->path().filename().string();
+    if (it->is_directory() && (name[0] == '.' || it->path() == root / "build")) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    const std::string ext = it->path().extension().string();
+    if (it->is_regular_file() && (ext == ".yaml" || ext == ".yml"))
+      files.push_back(fs::relative(it->path(), root).string());
+  }
+  std::sort(files.begin(), files.end());
+  // The glob finds what is there: the files a launch file or a test names among them.
+  for (const char* named :
+       {"config/ros.yaml", "config/variants/e2dc.yaml", "config/tasks/bipedal_walker_hardcore.yaml",
+        "config/presets/smoke.yaml", "test/ros/small.yaml"})
+    EXPECT_NE(std::find(files.begin(), files.end(), named), files.end()) << named;
+  for (const std::string& f : files) {
     SCOPED_TRACE(f);
     SettingsBuilder b(kTrainer | kLearnerNode | kAgentNode | kSimNode);
     std::string error;
-    EXPECT_TRUE(b.addFile(std::string(E2DC_SOURCE_DIR) + "/" + f, &error)) << error;
+    EXPECT_TRUE(b.addFile((root / f).string(), &error)) << error;
   }
 }
 
