@@ -122,10 +122,12 @@ TEST_P(NoAllocation, LearnerUpdate) {
               libraryAllocations.load());
 }
 
+// Every combination: an agent decides on actor_threads threads (agent_node's setThreads), and the
+// actor of a bfloat16 learner's configuration (e2dc_train's) acts in float all the same.
 TEST_P(NoAllocation, Decision) {
-  if (std::get<1>(GetParam()) != 1) GTEST_SKIP() << "the agent decides on one thread";
-  if (std::get<2>(GetParam()) != nn::Precision::kFloat) GTEST_SKIP() << "the agent acts in float";
-  const LearnerConfig c = config(std::get<0>(GetParam()));
+  LearnerConfig c = config(std::get<0>(GetParam()));
+  c.precision = std::get<2>(GetParam());
+  setThreads(std::get<1>(GetParam()));
   ActorConfig ac;
   applyVariant(c.variant, nullptr, &ac);
   Actor actor(c, ac);
@@ -139,6 +141,7 @@ TEST_P(NoAllocation, Decision) {
     actor.actDeterministic(obs.data());
     seen = allocations;
   }
+  setThreads(1);
   EXPECT_EQ(seen, 0) << "allocations in 6 decisions";
   std::printf("allocations inside oneDNN's execute calls in 6 decisions: %ld\n",
               libraryAllocations.load());
