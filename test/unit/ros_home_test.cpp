@@ -1,10 +1,13 @@
 // Tests of the ROS home rule: $ROS_HOME, else $HOME/.ros; folders created mode 0700 with their
-// parents; refusals named.
+// parents; refusals named (the one that needs an unprivileged user as one, also under root).
 #include "e2dc/util/ros_home.h"
 
+#include <grp.h>
 #include <gtest/gtest.h>
+#include <pwd.h>
 #include <stdlib.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -74,14 +77,53 @@ TEST_F(RosHomeTest, RefusalsNameTheVariableAndThePath) {
   EXPECT_EQ(home, "unchanged");
 }
 
+// rosHomeFrom(nullptr, home) in a child process with the user's ids: true with *error filled.
+// Root may create folders anywhere, so a test run as root (as these machines run) drops to an
+// unprivileged user there (nobody, 65534 in Debian's base system) instead of being skipped.
+bool refusedAs(uid_t uid, gid_t gid, const std::string& home, std::string* error) {
+  int out[2];
+  if (::pipe(out) != 0) return false;
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::close(out[0]);
+    if (::getuid() != uid && (::setgroups(0, nullptr) != 0 || ::setresgid(gid, gid, gid) != 0 ||
+                              ::setresuid(uid, uid, uid) != 0 || ::geteuid() != uid))
+      ::_exit(2);
+    std::string found, why;
+    const bool made = rosHomeFrom(nullptr, home.c_str(), &found, &why);
+    const ssize_t written = ::write(out[1], why.data(), why.size());
+    ::_exit(made || written != static_cast<ssize_t>(why.size()) ? 1 : 0);
+  }
+  ::close(out[1]);
+  char buf[4096];
+  ssize_t n;
+  error->clear();
+  while ((n = ::read(out[0], buf, sizeof buf)) > 0) error->append(buf, static_cast<size_t>(n));
+  ::close(out[0]);
+  int status = -1;
+  ::waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 2) << "could not drop to uid " << uid;
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
 TEST_F(RosHomeTest, AFolderThatCannotBeMadeIsNamed) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root may create folders anywhere";
-  ASSERT_EQ(::chmod(dir_.c_str(), 0500), 0);
-  std::string home, error;
-  EXPECT_FALSE(rosHomeFrom(nullptr, dir_.c_str(), &home, &error));
+  uid_t uid = ::getuid();
+  gid_t gid = ::getgid();
+  if (::geteuid() == 0) {
+    const struct passwd* nobody = ::getpwnam("nobody");
+    ASSERT_NE(nobody, nullptr) << "no user 'nobody' to run the case as";
+    uid = nobody->pw_uid;
+    gid = nobody->pw_gid;
+    ASSERT_NE(uid, 0u);
+    ASSERT_EQ(::chown(dir_.c_str(), uid, gid), 0);
+  }
+  ASSERT_EQ(::chmod(dir_.c_str(), 0500), 0);  // the user's own folder, not writable
+  std::string error;
+  EXPECT_TRUE(refusedAs(uid, gid, dir_, &error));
   ASSERT_EQ(::chmod(dir_.c_str(), 0700), 0);
   EXPECT_NE(error.find("cannot create '" + dir_ + "/.ros'"), std::string::npos) << error;
   EXPECT_NE(error.find("HOME"), std::string::npos) << error;
+  EXPECT_EQ(mode(dir_ + "/.ros"), -1);
 }
 
 TEST_F(RosHomeTest, FoldersUnderTheHomeOfThisProcess) {
