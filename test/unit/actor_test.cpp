@@ -480,22 +480,39 @@ TEST(ActingRules, EachSelectionChoosesByItsOwnScore) {
 }
 
 // Different rules pick different candidates from the same samples: the rules are not one rule
-// under several names. cvar at a low level and ucb at a large lambda disagree somewhere.
+// under several names. For every seed the ucb and cvar actors score the very same candidates and
+// each chooses its own rule's best one, recomputed here: so they disagree exactly on the seeds
+// where the two rules rank the candidates' best differently, and agree on all the others.
 TEST(ActingRules, TheRulesDisagreeOnTheSameCandidates) {
-  int disagreements = 0;
+  int ruleDisagreements = 0;
   for (uint64_t seed = 1; seed <= 40; ++seed) {
-    int chosen[2];
-    const Selection rules[2] = {Selection::kUcb, Selection::kCvar};
-    for (int r = 0; r < 2; ++r) {
-      Configs c = smallConfigs(rules[r]);
-      c.actor.lambda = 50.0;
-      c.actor.riskLevel = 0.15;
-      Actor actor(c.learner, c.actor);
-      chosen[r] = decide(actor, seed).chosen;
+    SCOPED_TRACE(seed);
+    Configs c = smallConfigs(Selection::kUcb);
+    c.actor.lambda = 50.0;
+    c.actor.riskLevel = 0.15;
+    Actor ucbActor(c.learner, c.actor);
+    Rng ucbRng(seed);
+    const Decision& ucb = ucbActor.act(kObs, ucbRng);
+    c.actor.selection = Selection::kCvar;
+    Actor cvarActor(c.learner, c.actor);
+    Rng cvarRng(seed);
+    const Decision& cvar = cvarActor.act(kObs, cvarRng);
+    ASSERT_EQ(DecisionCopy(ucb).actions, DecisionCopy(cvar).actions);
+    ASSERT_EQ(DecisionCopy(ucb).values, DecisionCopy(cvar).values);
+    // Each rule's best candidate (ties: the first), of the values both actors share.
+    int bestUcb = 0, bestCvar = 0;
+    for (int l = 1; l < ucb.candidates; ++l) {
+      if (ruleScore(Rule::kUcb, ucb, l) > ruleScore(Rule::kUcb, ucb, bestUcb)) bestUcb = l;
+      if (ruleScore(Rule::kCvar, cvar, l) > ruleScore(Rule::kCvar, cvar, bestCvar)) bestCvar = l;
     }
-    disagreements += chosen[0] != chosen[1];
+    EXPECT_EQ(ucb.chosen, bestUcb);
+    EXPECT_EQ(cvar.chosen, bestCvar);
+    EXPECT_EQ(ucb.chosen != cvar.chosen, bestUcb != bestCvar);
+    ruleDisagreements += bestUcb != bestCvar;
   }
-  EXPECT_GT(disagreements, 0);
+  // The seeds must hold candidates that tell the rules apart, or the test could not fail for an
+  // actor that scores cvar by ucb.
+  EXPECT_GT(ruleDisagreements, 0);
 }
 
 // Evaluation by candidates scores at the fixed midpoints whatever ucb_fractions says, by the
