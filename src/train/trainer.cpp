@@ -122,7 +122,7 @@ bool Trainer::step(std::string* error) {
   return true;
 }
 
-Evaluation Trainer::evaluate(int episodes) {
+bool Trainer::evaluate(int episodes, Evaluation* out, std::string* error) {
   const sim::TaskSpec& spec = evalTask_->spec();
   std::vector<double> returns, lengths;
   std::vector<double> obs(spec.obsDim), act(spec.actDim);
@@ -137,7 +137,12 @@ Evaluation Trainer::evaluate(int episodes) {
       for (int i = 0; i < spec.actDim; ++i) act[i] = d.action()[i];
       sim::StepResult r;
       std::string why;
-      if (!evalTask_->step(act.data(), spec.actDim, obs.data(), &r, &why)) break;
+      if (!evalTask_->step(act.data(), spec.actDim, obs.data(), &r, &why)) {
+        if (error)
+          *error = "evaluation at " + std::to_string(progress_.steps) + " steps, episode " +
+                   std::to_string(ep + 1) + ", step " + std::to_string(len + 1) + ": " + why;
+        return false;
+      }
       ret += r.reward;
       ++len;
       if (r.terminated || r.truncated) break;
@@ -155,7 +160,8 @@ Evaluation Trainer::evaluate(int episodes) {
   e.minReturn = *std::min_element(returns.begin(), returns.end());
   e.maxReturn = *std::max_element(returns.begin(), returns.end());
   e.meanLength = l / episodes;
-  return e;
+  *out = e;
+  return true;
 }
 
 void Trainer::writeCsvRow(const Evaluation& e) const {
@@ -183,7 +189,7 @@ bool Trainer::run(const std::function<void(const Progress&)>& onProgress, std::s
     bool report = run.logEvery > 0 && progress_.steps % run.logEvery == 0;
     bool stop = false;
     if (run.evalEvery > 0 && progress_.steps % run.evalEvery == 0) {
-      progress_.lastEval = evaluate(static_cast<int>(run.evalEpisodes));
+      if (!evaluate(static_cast<int>(run.evalEpisodes), &progress_.lastEval, error)) return false;
       progress_.haveEval = true;
       evals_.push_back(progress_.lastEval);
       writeCsvRow(progress_.lastEval);

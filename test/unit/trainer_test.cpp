@@ -6,11 +6,16 @@
 
 #include <atomic>
 #include <climits>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
+#include <sstream>
 #include <string>
 #include <tuple>
+#include <vector>
 
+#include "e2dc/sim/task_registry.h"
 #include "e2dc/train/settings.h"
 #include "run_command.h"
 
@@ -250,11 +255,93 @@ TEST(Trainer, WritesEvaluationsToCsv) {
   EXPECT_EQ(header.rfind("steps,updates,eval_mean", 0), 0u) << header;
   EXPECT_EQ(row1.rfind("50,", 0), 0u) << row1;
   EXPECT_EQ(row2.rfind("100,", 0), 0u) << row2;
-  for (const auto& e : t->evaluations()) {
-    EXPECT_GE(e.mean, 1.0);  // every cart-pole step pays 1
-    EXPECT_LE(e.mean, 1000.0);
+  // Every cart-pole step pays 1, so each return is its episode's length; with two episodes the
+  // mean is halfway between the extremes and the (population) std half their distance. The CSV
+  // row holds the same numbers.
+  for (size_t i = 0; i < t->evaluations().size(); ++i) {
+    const Evaluation& e = t->evaluations()[i];
+    SCOPED_TRACE(i);
+    EXPECT_EQ(e.steps, 50 * static_cast<int64_t>(i + 1));
+    EXPECT_EQ(e.mean, e.meanLength);
+    EXPECT_EQ(e.minReturn, std::floor(e.minReturn));
+    EXPECT_EQ(e.maxReturn, std::floor(e.maxReturn));
+    EXPECT_GE(e.minReturn, 1.0);
+    EXPECT_LE(e.maxReturn, 1000.0);  // the time limit
+    EXPECT_DOUBLE_EQ(e.mean, (e.minReturn + e.maxReturn) / 2);
+    EXPECT_NEAR(e.stdDev, (e.maxReturn - e.minReturn) / 2, 1e-9);
+    std::istringstream row(i == 0 ? row1 : row2);
+    std::string cell;
+    std::vector<double> cells;
+    while (std::getline(row, cell, ',')) cells.push_back(std::stod(cell));
+    ASSERT_GE(cells.size(), 7u);
+    EXPECT_EQ(cells[0], static_cast<double>(e.steps));
+    EXPECT_NEAR(cells[2], e.mean, 1e-4 * e.mean);
+    EXPECT_NEAR(cells[4], e.minReturn, 1e-9);
+    EXPECT_NEAR(cells[5], e.maxReturn, 1e-9);
+    EXPECT_NEAR(cells[6], e.meanLength, 1e-4 * e.meanLength);
   }
   std::remove(c.run.csv.c_str());
+}
+
+// The cart-pole, but the copy the trainer evaluates on (the second one made) refuses its third
+// step: the evaluation's error ends the run, naming where it happened and why.
+class BreaksInEvaluation : public sim::Task {
+ public:
+  BreaksInEvaluation(std::unique_ptr<sim::Task> inner, bool breaks)
+      : inner_(std::move(inner)), spec_(inner_->spec()), breaks_(breaks) {
+    spec_.name = kName;
+  }
+  static constexpr const char* kName = "trainer_test_breaks_in_evaluation";
+  const sim::TaskSpec& spec() const override { return spec_; }
+  void reset(Rng& rng, double* obs) override { inner_->reset(rng, obs); }
+  bool step(const double* action, int actDim, double* obs, sim::StepResult* result,
+            std::string* error) override {
+    if (breaks_ && inner_->episodeStep() == 2) {
+      *error = "the test's simulator lost its connection";
+      return false;
+    }
+    return inner_->step(action, actDim, obs, result, error);
+  }
+  void observe(double* obs) const override { inner_->observe(obs); }
+  int episodeStep() const override { return inner_->episodeStep(); }
+  std::vector<double> getState() const override { return inner_->getState(); }
+  bool setState(const std::vector<double>& state, std::string* error) override {
+    return inner_->setState(state, error);
+  }
+
+ private:
+  std::unique_ptr<sim::Task> inner_;
+  sim::TaskSpec spec_;  // the cart-pole's under this task's name
+  bool breaks_;
+};
+
+TEST(Trainer, AFailedEvaluationStepEndsTheRunWithItsError) {
+  std::string error;
+  sim::TaskInfo cartpole;
+  ASSERT_TRUE(sim::findTask("cartpole", &cartpole));
+  auto made = std::make_shared<int>(0);
+  ASSERT_TRUE(sim::registerTask(
+      {"trainer_test_breaks_in_evaluation", cartpole.obsDim, cartpole.actDim, "",
+       "the cart-pole, breaking in evaluation"},
+      [made](const std::string&, std::string* why) {
+        auto inner = sim::makeTask("cartpole", "", why);
+        if (!inner) return std::unique_ptr<sim::Task>();
+        auto spec = inner->spec();
+        return std::unique_ptr<sim::Task>(new BreaksInEvaluation(std::move(inner), ++*made == 2));
+      },
+      &error))
+      << error;
+  TrainerConfig c = smallConfig("sac");
+  c.task.task = BreaksInEvaluation::kName;
+  c.run.steps = 100;
+  c.run.evalEvery = 50;
+  c.run.evalEpisodes = 2;
+  auto t = Trainer::create(c, &error);
+  ASSERT_TRUE(t) << error;
+  EXPECT_FALSE(t->run(nullptr, &error));
+  EXPECT_EQ(error,
+            "evaluation at 50 steps, episode 1, step 3: the test's simulator lost its connection");
+  EXPECT_TRUE(t->evaluations().empty());
 }
 
 }  // namespace

@@ -59,8 +59,9 @@ class Trainer {
 
   // One environment step (plus its updates after warm-up).
   bool step(std::string* error);
-  // Deterministic policy for n episodes on a separate copy of the task.
-  Evaluation evaluate(int episodes);
+  // Deterministic policy for n episodes on a separate copy of the task. False with *error naming
+  // the episode and step when the task refuses a step.
+  bool evaluate(int episodes, Evaluation* out, std::string* error);
 
   bool saveCheckpoint(const std::string& path, std::string* error);
 
