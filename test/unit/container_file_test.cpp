@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "temp_folder.h"
+
 namespace e2dc {
 namespace {
 
@@ -36,13 +38,9 @@ bool exists(const std::string& path) {
 
 class ContainerFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/e2dc_container_file_test_XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override { std::system(("rm -rf '" + dir_ + "'").c_str()); }
-  std::string dir_;
+  void SetUp() override { ASSERT_FALSE(dir_.empty()); }
+  testing::TempFolder folder_{"container_file_test"};
+  const std::string dir_ = folder_.path();
 };
 
 TEST(ContainerFile, WhatIsEncodedDecodesBack) {

@@ -16,19 +16,17 @@
 #include <vector>
 
 #include "scoped_env.h"
+#include "temp_folder.h"
 
 namespace e2dc {
 namespace {
 
 class KeyFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/e2dc_key_test_XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-    path_ = dir_ + "/key";
-  }
-  void TearDown() override { std::system(("rm -rf '" + dir_ + "'").c_str()); }
+  void SetUp() override { ASSERT_FALSE(dir_.empty()); }
+  testing::TempFolder folder_{"key_test"};
+  const std::string dir_ = folder_.path();
+  std::string path_ = dir_ + "/key";
 
   // Writes text to path_ with the given mode.
   void write(const std::string& text, mode_t mode = 0600) {
@@ -56,16 +54,7 @@ class KeyFileTest : public ::testing::Test {
     EXPECT_NE(error.find(path_), std::string::npos) << "error '" << error << "' lacks the path";
     EXPECT_EQ(key.bytes, (std::vector<uint8_t>{1, 2, 3}));
   }
-
-  std::string dir_, path_;
 };
-
-std::string readAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST_F(KeyFileTest, CreatesA32ByteKeyWithMode0600AndReadsItBack) {
   Key key;
@@ -76,7 +65,7 @@ TEST_F(KeyFileTest, CreatesA32ByteKeyWithMode0600AndReadsItBack) {
   ASSERT_EQ(stat(path_.c_str(), &st), 0);
   EXPECT_TRUE(S_ISREG(st.st_mode));
   EXPECT_EQ(st.st_mode & 07777, 0600u);
-  const std::string text = readAll(path_);
+  const std::string text = testing::fileText(path_);
   ASSERT_EQ(text.size(), 2 * kNewKeyBytes + 1);
   EXPECT_EQ(text.back(), '\n');
   EXPECT_EQ(text.find_first_not_of("0123456789abcdef"), 2 * kNewKeyBytes);

@@ -15,23 +15,20 @@
 #include <string>
 
 #include "scoped_env.h"
+#include "temp_folder.h"
 
 namespace e2dc {
 namespace {
 
 class RosHomeTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/e2dc_ros_home_test_XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override { std::system(("rm -rf '" + dir_ + "'").c_str()); }
+  void SetUp() override { ASSERT_FALSE(dir_.empty()); }
   static int mode(const std::string& p) {
     struct stat st;
     return ::stat(p.c_str(), &st) == 0 ? static_cast<int>(st.st_mode & 07777) : -1;
   }
-  std::string dir_;
+  testing::TempFolder folder_{"ros_home_test"};
+  const std::string dir_ = folder_.path();
 };
 
 TEST_F(RosHomeTest, RosHomeWinsAndIsCreatedWithItsParents0700) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "e2dc/train/checkpoint_set.h"
+#include "temp_folder.h"
 
 namespace e2dc {
 namespace train {
@@ -23,16 +24,13 @@ constexpr std::time_t kStart = 1700000000;  // 2023-11-14 22:13:20 UTC
 class RunCheckpoints : public ::testing::Test {
  protected:
   void SetUp() override {
-    char tmpl[] = "/tmp/e2dc_runs_test_XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
+    ASSERT_FALSE(dir_.empty());
     std::string error;
     ASSERT_TRUE(settingsFrom({{"task", "cartpole"}, {"variant", "e2dc"}, {"seed", "3"}},
                              kLearnerNode, &s_, &error))
         << error;
     s_.loop.checkpoint = kAutoCheckpoint;
   }
-  void TearDown() override { std::system(("rm -rf '" + dir_ + "'").c_str()); }
 
   static bool exists(const std::string& p) {
     struct stat st;
@@ -54,7 +52,8 @@ class RunCheckpoints : public ::testing::Test {
     return planCheckpointIn(dir_, now, s, p, error);
   }
 
-  std::string dir_;
+  testing::TempFolder folder_{"runs_test"};
+  const std::string dir_ = folder_.path();
   Settings s_;
 };
 

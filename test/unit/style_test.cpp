@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "temp_folder.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -61,10 +63,7 @@ TEST(Style, EveryFileIsClangFormatted) {
 }
 
 std::string fileText(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return e2dc::testing::fileText(p.string());
 }
 
 // Each core source has test/unit/<name>_test.cpp or a row of docs/testing.md's table naming the
