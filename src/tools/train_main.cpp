@@ -120,11 +120,13 @@ int main(int argc, char** argv) {
         char eval[64] = "   -";
         if (p.haveEval) std::snprintf(eval, sizeof(eval), "%8.1f", p.lastEval.mean);
         std::printf(
-            "steps %8lld | %7.1f steps/s | %7.1f updates/s | episodes %6lld | eval %s | "
-            "critic %.4f %.4f | policy %.4f | alpha %.4f | z_std %.3f\n",
-            static_cast<long long>(p.steps), p.stepsPerSec, p.updatesPerSec,
-            static_cast<long long>(p.episodes), eval, p.stats.criticLoss[0], p.stats.criticLoss[1],
-            p.stats.policyLoss, p.stats.alpha, p.stats.zStd);
+            "steps %8lld | %7.1f steps/s %7.1f updates/s | since start %7.1f steps/s %7.1f "
+            "updates/s | episodes %6lld | eval %s | critic %.4f %.4f | policy %.4f | alpha %.4f | "
+            "z_std %.3f\n",
+            static_cast<long long>(p.steps), p.intervalStepsPerSec, p.intervalUpdatesPerSec,
+            p.stepsPerSec, p.updatesPerSec, static_cast<long long>(p.episodes), eval,
+            p.stats.criticLoss[0], p.stats.criticLoss[1], p.stats.policyLoss, p.stats.alpha,
+            p.stats.zStd);
         std::fflush(stdout);
       },
       &error, &stopRequested);
