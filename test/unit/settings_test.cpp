@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -133,6 +134,41 @@ TEST(Settings, UnknownKeysNameThemselvesAndWhereTheyCameFrom) {
   EXPECT_NE(error.find("typo.yaml:2"), std::string::npos) << error;
 }
 
+// A tool's own flags go through the same reading as the table's keys (e2dc_checkpoint_info,
+// e2dc_dist_match): switches and values in any order, the table's keys beside them.
+TEST(Settings, ProgramFlagsBesideTheTable) {
+  std::string path, error;
+  bool runs = false, help = false;
+  const std::vector<ProgramFlag> own = {ProgramFlag::text("checkpoint", &path),
+                                        ProgramFlag::toggle("runs", &runs),
+                                        {"even", true, [](const std::string& v, std::string* why) {
+                                           *why = "even = " + v + " is odd";
+                                           return v.size() % 2 == 0;
+                                         }}};
+  auto parse = [&](std::vector<const char*> argv) {
+    argv.insert(argv.begin(), "tool");
+    SettingsBuilder b(kTrainer);
+    error.clear();
+    const bool ok = b.addFlags(static_cast<int>(argv.size()), argv.data(), &help, &error, own);
+    return ok ? b.build().learner.hidden : -1;
+  };
+  EXPECT_EQ(parse({"--runs", "--hidden", "32", "--checkpoint", "a.ckpt", "--even", "ab"}), 32);
+  EXPECT_TRUE(runs);
+  EXPECT_EQ(path, "a.ckpt");  // the tool's, not the table's `checkpoint`
+  EXPECT_EQ(parse({"--even", "abc"}), -1);
+  EXPECT_EQ(error, "even = abc is odd");
+  EXPECT_EQ(parse({"--checkpoint"}), -1);
+  EXPECT_EQ(error, "expected '--key value', got '--checkpoint' (see --help)");
+  EXPECT_EQ(parse({"--runs", "stray"}), -1);
+  EXPECT_EQ(error, "expected '--key value', got 'stray' (see --help)");
+  EXPECT_EQ(parse({"--hiden", "3"}), -1);
+  EXPECT_NE(error.find("unknown setting 'hiden'"), std::string::npos) << error;
+  // Help ends the reading: what follows it is not looked at.
+  EXPECT_FALSE(help);
+  EXPECT_EQ(parse({"--hidden", "8", "--help", "--hiden", "3"}), 8);
+  EXPECT_TRUE(help);
+}
+
 // One key, one meaning: updates_per_step is a ratio (0.5 was refused by the trainer).
 TEST(Settings, UpdatesPerStepIsARatioEverywhere) {
   for (unsigned p : {unsigned(kTrainer), unsigned(kLearnerNode)}) {
@@ -224,34 +260,6 @@ TEST(Settings, SizesComeFromTheRegistryWithoutAModel) {
   EXPECT_EQ(own.learner.actDim, 2);
   const Settings model = fromFlags({"--task", "hopper", "--model", "/tmp/x.xml"});
   EXPECT_EQ(model.learner.obsDim, 0);  // the program loads the model to learn its sizes
-}
-
-// The nodes' sizes: what build() gave, else the task built with its model; a task the core does
-// not know is refused, naming the keys that give a simulator's own sizes.
-TEST(Settings, ResolveSizesLoadsTheModelOrNamesTheKeys) {
-  Settings s = fromFlags({"--task", "humanoid"}, kAgentNode);
-  std::string error;
-  ASSERT_TRUE(resolveSizes(&s, &error)) << error;
-  EXPECT_EQ(s.learner.obsDim, 376);
-  Settings model = fromFlags(
-      {"--task", "hopper", "--model", std::string(E2DC_SOURCE_DIR) + "/models/hopper.xml"},
-      kAgentNode);
-  ASSERT_EQ(model.learner.obsDim, 0);
-  ASSERT_TRUE(resolveSizes(&model, &error)) << error;
-  EXPECT_EQ(model.learner.obsDim, 11);
-  EXPECT_EQ(model.learner.actDim, 3);
-  Settings missing = fromFlags({"--task", "hopper", "--model", "/nonexistent/x.xml"}, kAgentNode);
-  EXPECT_FALSE(resolveSizes(&missing, &error));
-  EXPECT_NE(error.find("task = 'hopper': "), std::string::npos) << error;
-  Settings unknown = fromFlags({"--task", "pendulum"}, kAgentNode);
-  EXPECT_FALSE(resolveSizes(&unknown, &error));
-  EXPECT_NE(error.find("task = 'pendulum'"), std::string::npos) << error;
-  EXPECT_NE(error.find("set obs_dim and act_dim for a simulator outside the core"),
-            std::string::npos)
-      << error;
-  Settings own = fromFlags({"--task", "pendulum", "--obs_dim", "3", "--act_dim", "1"}, kAgentNode);
-  ASSERT_TRUE(resolveSizes(&own, &error)) << error;
-  EXPECT_EQ(own.learner.obsDim, 3);
 }
 
 // The rule "ucb and cvar need a quantile critic" lives in one place and is checked once.
@@ -370,16 +378,34 @@ TEST(Settings, StallErrorIsNotBelowStallWarn) {
   EXPECT_TRUE(validate(s, kLearnerNode, &error)) << error;  // ERROR off
 }
 
-// Every key the shipped YAML files set is a key of the table, with a valid value.
+// Every key of every YAML file in the source tree (config/, test/ros/, and any added anywhere but
+// the build folder and hidden ones) is a key of the table, with a valid value.
 TEST(Settings, ShippedConfigsParse) {
-  for (const char* f : {"config/ros.yaml", "config/variants/e2dc.yaml", "config/variants/sac.yaml",
-                        "config/variants/iqn.yaml", "config/tasks/hopper.yaml",
-                        "config/tasks/humanoid.yaml", "config/tasks/bipedal_walker.yaml",
-                        "config/tasks/bipedal_walker_hardcore.yaml", "test/ros/small.yaml"}) {
+  namespace fs = std::filesystem;
+  const fs::path root = E2DC_SOURCE_DIR;
+  std::vector<std::string> files;
+  for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator();
+       ++it) {
+    const std::string name = it->path().filename().string();
+    if (it->is_directory() && (name[0] == '.' || it->path() == root / "build")) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    const std::string ext = it->path().extension().string();
+    if (it->is_regular_file() && (ext == ".yaml" || ext == ".yml"))
+      files.push_back(fs::relative(it->path(), root).string());
+  }
+  std::sort(files.begin(), files.end());
+  // The glob finds what is there: the files a launch file or a test names among them.
+  for (const char* named :
+       {"config/ros.yaml", "config/variants/e2dc.yaml", "config/tasks/bipedal_walker_hardcore.yaml",
+        "config/presets/smoke.yaml", "test/ros/small.yaml"})
+    EXPECT_NE(std::find(files.begin(), files.end(), named), files.end()) << named;
+  for (const std::string& f : files) {
     SCOPED_TRACE(f);
     SettingsBuilder b(kTrainer | kLearnerNode | kAgentNode | kSimNode);
     std::string error;
-    EXPECT_TRUE(b.addFile(std::string(E2DC_SOURCE_DIR) + "/" + f, &error)) << error;
+    EXPECT_TRUE(b.addFile((root / f).string(), &error)) << error;
   }
 }
 

@@ -7,13 +7,13 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "e2dc/rl/config.h"
-#include "e2dc/sim/task.h"
+#include "e2dc/train/task_factory.h"
 
 namespace e2dc {
 namespace train {
@@ -24,13 +24,6 @@ enum Program : unsigned {
   kLearnerNode = 1u << 1,  // learner_node
   kAgentNode = 1u << 2,    // agent_node
   kSimNode = 1u << 3,      // sim_node (and scripts/cartpole_sim.py)
-};
-
-struct TaskSettings {
-  std::string task = "cartpole";  // a registered task (sim::taskNames())
-  std::string model;              // MJCF override; empty: the task's own
-  std::string library;            // ':'-separated shared libraries that register more tasks
-  int obsDim = 0, actDim = 0;     // 0: the task's; both set: a simulator outside the core
 };
 
 // The learner side of training, shared by e2dc_train and learner_node (train::LearnerLoop).
@@ -165,6 +158,17 @@ bool isSettingKey(const std::string& key);
 // A key that was renamed: SettingsBuilder::add refuses it with a message naming what replaces it.
 bool isRenamedKey(const std::string& key);
 
+// A program's own command-line flag, beside the settings table's keys (SettingsBuilder::addFlags):
+// `--name value`, or `--name` alone for a switch. `apply` gets the value ("" for a switch) and
+// returns false with *error naming what was wrong.
+struct ProgramFlag {
+  std::string name;  // without the leading "--"
+  bool takesValue = true;
+  std::function<bool(const std::string& value, std::string* error)> apply;
+  static ProgramFlag text(const std::string& name, std::string* to);  // `--name VALUE` into *to
+  static ProgramFlag toggle(const std::string& name, bool* to);       // `--name` sets *to
+};
+
 class SettingsBuilder {
  public:
   // `programs`: the keys this program reads. Keys of other programs are accepted and ignored
@@ -180,12 +184,14 @@ class SettingsBuilder {
     return add(key, SettingValue::ofText(text), origin, error);
   }
   bool addFile(const std::string& path, std::string* error);
-  // `--key value` pairs and `--config FILE`, in order; "-h"/"--help" sets *help.
-  bool addFlags(int argc, const char* const* argv, bool* help, std::string* error);
+  // `--key value` pairs and `--config FILE`, in order, and the program's own flags (`own`, looked
+  // up first); "-h"/"--help" sets *help and ends the reading (the rest is not looked at).
+  bool addFlags(int argc, const char* const* argv, bool* help, std::string* error,
+                const std::vector<ProgramFlag>& own = {});
 
   // Defaults, then the (last) variant's defaults, then every other value in arrival order. The
-  // observation and action sizes come from the task registry unless obs_dim/act_dim are set
-  // (with `model` set they stay 0 here: resolveSizes loads the model to learn them).
+  // observation and action sizes are train::knownTaskSizes' (0 with `model` set:
+  // train::resolveTaskSizes loads the model to learn them).
   Settings build() const;
 
  private:
@@ -197,16 +203,6 @@ class SettingsBuilder {
   unsigned programs_;
   std::vector<Pending> pending_;
 };
-
-// The task the settings name: loads task.library (sim::loadTaskLibraries), then
-// sim::makeTask(task.task, task.model). Null with *error saying which step failed.
-std::unique_ptr<sim::Task> makeTask(const TaskSettings& task, std::string* error);
-
-// The observation and action sizes for a program that has no task of its own (the nodes): as
-// build() leaves them, or, where that is 0 (a `model` file, or a task the registry does not know),
-// the task built with its model. False with *error naming the task and why, and how to give the
-// sizes of a simulator outside the core (obs_dim, act_dim).
-bool resolveSizes(Settings* s, std::string* error);
 
 // Settings from key/value text pairs, as if given as flags in that order (tests and tools).
 bool settingsFrom(const std::vector<std::pair<std::string, std::string>>& keyValues,
