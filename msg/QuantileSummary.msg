@@ -1,5 +1,6 @@
 # The return distribution behind one decision, published by the agent on `quantiles` with every
-# action: for each of L candidate actions drawn from the policy, the quantiles of min(Z1, Z2) at
+# action the actor decided (none for a warm-up action, which is uniform-random): for each of L
+# candidate actions drawn from the policy, the quantiles of min(Z1, Z2) at
 # summary_quantiles fractions, their mean and std, and the score the rule chose by. Flattened arrays
 # are row-major; a scalar critic (variant sac) has summary_quantiles = 0 and empty values.
 std_msgs/Header header      # stamp: wall time of the decision
@@ -15,7 +16,7 @@ string rule                 # how the action was chosen: ucb | mean | cvar (argm
                             # candidates), sample (one policy sample), deterministic (tanh(mu))
 float32 lambda              # the lambda rule ucb scored with; 0 for every other rule
 float32 risk_level          # the lowest fraction of quantiles rule cvar averaged; 0 otherwise
-bool random                 # the action sent was a uniform-random warm-up action instead
+bool random                 # false: a warm-up action has no decision, so no summary
 float32[] fractions         # summary_quantiles fractions: (n + 0.5) / N, or this decision's draws
 float32[] actions           # L x A candidate actions in [-1, 1]
 float32[] mean              # L mean returns (task reward units, discounted)

@@ -147,7 +147,8 @@ void AgentNode::publishAction(const train::ActionRecord& a) {
   m.random = a.random;
   m.action = a.action;
   actionPub_.publish(m);
-  if (summaryPub_.getNumSubscribers() == 0) return;
+  // A warm-up action has no decision of the actor behind it to summarize.
+  if (!a.decision || summaryPub_.getNumSubscribers() == 0) return;
   QuantileSummary s;
   s.header.stamp = m.header.stamp;
   s.episode = a.episode;

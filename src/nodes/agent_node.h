@@ -1,7 +1,8 @@
 // The agent node: train::AgentLoop (the E2DC actor, warm-up, transitions, the throttle) between
 // a simulator and the learner; this file only converts messages.
 //   on `observation`: publish the transition from the previous observation to the learner, then
-//   act when the throttle allows: publish `action` and `quantiles`.
+//   act when the throttle allows: publish `action` and, for a decision of the actor (not a warm-up
+//   action), `quantiles`.
 //   `set_weights`: new weights, checked whole by the actor and swapped in between two decisions.
 //   <learner_ns>/progress: the learner's allowance, which the throttle holds the agent to.
 //   /diagnostics (agent_diagnostics.h) and dynamic_reconfigure's ~set_parameters

@@ -52,13 +52,8 @@ train::TransitionView messageToTransition(const Transition& m, double now) {
   t.seq = m.seq;
   t.episode = m.episode;
   t.step = m.step;
-  t.obs = m.observation.data();
-  t.obsSize = m.observation.size();
-  t.action = m.action.data();
-  t.actionSize = m.action.size();
+  t.setArrays(m.observation, m.action, m.next_observation);
   t.reward = m.reward;
-  t.nextObs = m.next_observation.data();
-  t.nextObsSize = m.next_observation.size();
   t.terminal = m.terminal;
   t.truncated = m.truncated;
   t.policyVersion = m.policy_version;

@@ -12,15 +12,23 @@
 namespace e2dc {
 namespace train {
 
+namespace {
+
+const Settings& checked(const Settings& s) {
+  std::string error;
+  if (!validate(s, kAgentNode, &error)) throw std::invalid_argument(error);
+  return s;
+}
+
+}  // namespace
+
 AgentLoop::AgentLoop(const Settings& s)
     : settings_(s),
       eval_(s.agent.mode == AgentMode::kEval),
       throttle_(resolve(s.agent.throttle, !eval_)),
       publish_(resolve(s.agent.publishTransitions, !eval_)),
-      evalCandidates_(s.agent.evalCandidates) {
-  std::string error;
-  if (!validate(s, kAgentNode, &error)) throw std::invalid_argument(error);
-  actor_ = std::make_unique<rl::Actor>(s.learner, s.actor);
+      evalCandidates_(s.agent.evalCandidates),
+      step_(checked(s).learner, s.actor) {
   // Networks start from the shared seed (version 0 means the same weights as the learner's);
   // the sampling stream differs per actor.
   rng_.reseed(s.learner.seed * 0x9E3779B97F4A7C15ULL +
@@ -45,7 +53,7 @@ bool AgentLoop::loadInitialWeights(std::string* from, std::string* error) {
   }
   if (snap.version == 0) snap.version = 1;
   std::string why;
-  if (!actor_->loadWeights(snap, &why)) {
+  if (!step_.actor().loadWeights(snap, &why)) {
     *error = path + ": " + why;
     return false;
   }
@@ -71,7 +79,7 @@ bool AgentLoop::acceptWeights(const rl::WeightSnapshot& snap, uint64_t runId, co
   if (newRun && std::find(pastRuns_.begin(), pastRuns_.end(), runId) != pastRuns_.end())
     return fail("weights of learner run " + std::to_string(runId) +
                 ", which this agent has left behind (a replay?)");
-  if (!actor_->loadWeights(snap, error, /*requireNewer=*/!newRun)) return false;
+  if (!step_.actor().loadWeights(snap, error, /*requireNewer=*/!newRun)) return false;
   if (newRun) {
     if (runId_ != 0) pastRuns_.push_back(runId_);
     if (pastRuns_.size() > 1024) pastRuns_.erase(pastRuns_.begin());
@@ -91,14 +99,14 @@ void AgentLoop::setMode(AgentMode mode) {
 }
 
 rl::Rule AgentLoop::nextRule() const {
-  const rl::Rule chosen = rl::ruleOf(actor_->config().selection);
+  const rl::Rule chosen = rl::ruleOf(step_.actor().config().selection);
   if (eval_) return evalCandidates_ ? chosen : rl::Rule::kDeterministic;
   return chosen;
 }
 
 bool AgentLoop::inWarmup() const {
-  return !eval_ && decisions_ < settings_.loop.warmupSteps && actor_->version() == 0 &&
-         progress_.updates == 0;
+  return !eval_ && train::inWarmup(decisions_, settings_.loop.warmupSteps, step_.actor().version(),
+                                   progress_.updates);
 }
 
 ObservationResult AgentLoop::onObservation(const ObservationView& o, std::string* error) {
@@ -122,21 +130,15 @@ ObservationResult AgentLoop::onObservation(const ObservationView& o, std::string
   if (continues) {
     episodeReturn_ += o.reward;
     if (publish_) {
-      TransitionRecord& t = transition_;
-      t.seq = static_cast<uint64_t>(++seq_);
-      t.episode = o.episode;
-      t.step = o.step;
-      t.obs = lastObs_;
+      StepOutcome outcome;
+      outcome.nextObs = o.obs;
+      outcome.reward = o.reward;
+      outcome.terminal = o.terminal;
+      outcome.truncated = o.truncated;
       // The simulator says which action it applied (in realtime mode it may not be ours).
-      if (applied)
-        t.action.assign(o.applied, o.applied + A);
-      else
-        t.action = action_.action;
-      t.reward = static_cast<float>(o.reward);
-      t.nextObs.assign(o.obs, o.obs + O);
-      t.terminal = o.terminal;
-      t.truncated = o.truncated;
-      t.policyVersion = action_.policyVersion;
+      step_.makeTransition(static_cast<uint64_t>(++seq_), o.episode, o.step, lastObs_.data(),
+                           applied ? o.applied : action_.action.data(), outcome,
+                           action_.policyVersion, &transition_);
       r.transition = true;
     }
     if (o.terminal || o.truncated) {
@@ -202,22 +204,16 @@ bool AgentLoop::mayProceed(bool learnerListening) const {
 const ActionRecord* AgentLoop::act(bool learnerListening) {
   if (!pending_ || !mayProceed(learnerListening)) return nullptr;
   pending_ = false;
-  const rl::Decision& d = !eval_            ? actor_->act(lastObs_.data(), rng_)
-                          : evalCandidates_ ? actor_->actCandidates(lastObs_.data(), rng_)
-                                            : actor_->actDeterministic(lastObs_.data());
   ActionRecord& a = action_;
   a.episode = lastEpisode_;
   a.step = lastStep_;
-  a.policyVersion = actor_->version();
+  a.policyVersion = step_.actor().version();
   a.random = inWarmup();
-  a.decision = &d;
-  const int A = settings_.learner.actDim;
-  if (a.random) {
-    a.action.resize(A);
-    for (auto& x : a.action) x = static_cast<float>(rng_.uniform(-1.0, 1.0));
-  } else {
-    a.action.assign(d.action(), d.action() + A);
-  }
+  const Acting acting = !eval_            ? Acting::kExplore
+                        : evalCandidates_ ? Acting::kCandidates
+                                          : Acting::kDeterministic;
+  a.action = step_.decide(lastObs_.data(), a.random, acting, rng_);
+  a.decision = step_.decision();
   ++decisions_;
   acted_ = true;
   return &a;

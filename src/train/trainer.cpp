@@ -42,7 +42,7 @@ std::unique_ptr<Trainer> Trainer::create(const TrainerConfig& config, std::strin
   std::vector<char> extra;
   t->loop_ = LearnerLoop::create(t->config_, &extra, &why);
   if (!t->loop_) return fail(why);
-  t->actor_ = std::make_unique<rl::Actor>(lc, t->config_.actor);
+  t->step_ = std::make_unique<AgentStep>(lc, t->config_.actor);
   t->rng_.reseed(lc.seed * 0x9e3779b97f4a7c15ULL + 1);
   t->evalRng_.reseed(lc.seed * 0x9e3779b97f4a7c15ULL + 2);
   t->obs_.resize(spec.obsDim);
@@ -54,7 +54,7 @@ std::unique_ptr<Trainer> Trainer::create(const TrainerConfig& config, std::strin
   t->task_->reset(t->rng_, t->obs_.data());
   if (config.loop.resume && !t->loadState(extra, &why))
     return fail("checkpoint '" + config.loop.checkpoint + "': " + why);
-  t->actor_->syncFrom(t->learner());
+  t->step_->actor().syncFrom(t->learner());
   const std::string& csvPath = config.run.csv;
   if (!csvPath.empty()) {
     std::ifstream exists(csvPath);
@@ -75,29 +75,23 @@ bool Trainer::step(std::string* error) {
   const sim::TaskSpec& spec = task_->spec();
   const int A = spec.actDim;
   for (int i = 0; i < spec.obsDim; ++i) obsF_[i] = static_cast<float>(obs_[i]);
-  if (progress_.steps < config_.loop.warmupSteps) {
-    for (int i = 0; i < A; ++i) actF_[i] = static_cast<float>(rng_.uniform(-1.0, 1.0));
-  } else {
-    const rl::Decision& d = actor_->act(obsF_.data(), rng_);
-    std::copy(d.action(), d.action() + A, actF_.begin());
-  }
+  const uint64_t version = step_->actor().version();
+  const bool warmup = inWarmup(progress_.steps, config_.loop.warmupSteps, version,
+                               static_cast<uint64_t>(learner().updates()));
+  actF_ = step_->decide(obsF_.data(), warmup, Acting::kExplore, rng_);
   for (int i = 0; i < A; ++i) actD_[i] = actF_[i];
   sim::StepResult r;
   if (!task_->step(actD_.data(), A, nextObs_.data(), &r, error)) return false;
   for (int i = 0; i < spec.obsDim; ++i) nextObsF_[i] = static_cast<float>(nextObs_[i]);
-  TransitionView tv;
-  tv.agent = &agentName_;
-  tv.seq = static_cast<uint64_t>(progress_.steps + 1);
-  tv.obs = obsF_.data();
-  tv.obsSize = obsF_.size();
-  tv.action = actF_.data();
-  tv.actionSize = actF_.size();
-  tv.reward = r.reward;
-  tv.nextObs = nextObsF_.data();
-  tv.nextObsSize = nextObsF_.size();
-  tv.terminal = r.terminated;
-  tv.truncated = r.truncated;
-  if (!loop_->add(tv, error)) return false;
+  StepOutcome outcome;
+  outcome.nextObs = nextObsF_.data();
+  outcome.reward = r.reward;
+  outcome.terminal = r.terminated;
+  outcome.truncated = r.truncated;
+  // The trainer numbers neither episodes nor steps in its transitions.
+  step_->makeTransition(static_cast<uint64_t>(progress_.steps + 1), 0, 0, obsF_.data(),
+                        actF_.data(), outcome, version, &transition_);
+  if (!loop_->add(viewOf(transition_, &agentName_), error)) return false;
   episodeReturn_ += r.reward;
   ++progress_.steps;
   if (r.diverged) {
@@ -117,7 +111,7 @@ bool Trainer::step(std::string* error) {
     progress_.stats = loop_->update();
     updated = true;
   }
-  if (updated) actor_->syncFrom(learner());
+  if (updated) step_->actor().syncFrom(learner());
   progress_.updates = learner().updates();
   return true;
 }
@@ -133,8 +127,9 @@ Evaluation Trainer::evaluate(int episodes) {
     int len = 0;
     for (;;) {
       for (int i = 0; i < spec.obsDim; ++i) obsF[i] = static_cast<float>(obs[i]);
-      const rl::Decision& d = actor_->actDeterministic(obsF.data());
-      for (int i = 0; i < spec.actDim; ++i) act[i] = d.action()[i];
+      const std::vector<float>& a =
+          step_->decide(obsF.data(), /*warmup=*/false, Acting::kDeterministic, evalRng_);
+      for (int i = 0; i < spec.actDim; ++i) act[i] = a[i];
       sim::StepResult r;
       std::string why;
       if (!evalTask_->step(act.data(), spec.actDim, obs.data(), &r, &why)) break;

@@ -5,6 +5,30 @@
 namespace e2dc {
 namespace train {
 
+void TransitionView::setArrays(const std::vector<float>& observation, const std::vector<float>& act,
+                               const std::vector<float>& nextObservation) {
+  obs = observation.data();
+  obsSize = observation.size();
+  action = act.data();
+  actionSize = act.size();
+  nextObs = nextObservation.data();
+  nextObsSize = nextObservation.size();
+}
+
+TransitionView viewOf(const TransitionRecord& r, const std::string* agent) {
+  TransitionView t;
+  t.agent = agent;
+  t.seq = r.seq;
+  t.episode = r.episode;
+  t.step = r.step;
+  t.setArrays(r.obs, r.action, r.nextObs);
+  t.reward = r.reward;
+  t.terminal = r.terminal;
+  t.truncated = r.truncated;
+  t.policyVersion = r.policyVersion;
+  return t;
+}
+
 rl::TransitionFields signedFields(const TransitionView& t) {
   rl::TransitionFields f;
   f.agent = t.agent ? t.agent->data() : "";

@@ -7,7 +7,7 @@ import unittest
 import rosnode
 import rospy
 import rostest
-from e2dc.msg import Action, LearnerStats, Observation, Progress, QuantileSummary, Transition
+from e2dc.msg import Action, LearnerStats, Observation, Progress, Transition
 from e2dc.srv import SetWeights, SetWeightsRequest
 
 from e2dc_rostest import Collector, RosoutWatch, delivers, wait_for
@@ -31,7 +31,6 @@ class BadInputTest(unittest.TestCase):
         rospy.init_node("bad_input_test")
         cls.rosout = RosoutWatch()
         cls.actions = Collector("/actor_0/action", Action)
-        cls.sums = Collector("/actor_0/quantiles", QuantileSummary)
         cls.transitions = Collector("/learner/transitions", Transition)
         cls.stats = Collector("/learner/stats", LearnerStats, keep=False)
         cls.sim_obs = Collector("/sim_check/observation", Observation)
@@ -49,7 +48,7 @@ class BadInputTest(unittest.TestCase):
         # a subscriber is still connecting is lost, and the refusals are logged once each.
         me = rospy.get_name()
         links = [(node, "/rosout", me) for node in (AGENT, SIM, LEARNER)] + [
-            (AGENT, "/actor_0/action", me), (AGENT, "/actor_0/quantiles", me),
+            (AGENT, "/actor_0/action", me),
             (AGENT, "/learner/transitions", me), (AGENT, "/learner/transitions", LEARNER),
             (SIM, "/sim_check/observation", me), (LEARNER, "/learner/stats", me),
             (me, "/actor_0/observation", AGENT), (me, "/sim_check/action", SIM),
@@ -103,7 +102,7 @@ class BadInputTest(unittest.TestCase):
         self.assert_alive()
 
     def test_2_agent_refuses_wrong_weights(self):
-        version = self.sums.last.policy_version if self.sums.last else 0
+        version = self.actions.last.policy_version if self.actions.last else 0
         set_weights = rospy.ServiceProxy("/actor_0/set_weights", SetWeights)
         bad_layout = SetWeightsRequest(version=999, names=["policy/bogus"], rows=[2], cols=[2],
                                        offsets=[0], data=[0.0] * 4)
@@ -118,11 +117,11 @@ class BadInputTest(unittest.TestCase):
         self.assertIn("disagree", res.reason)
         self.assertTrue(self.rosout.wait(AGENT, "refusing weights version 999"),
                         "refused weights not logged: %s" % self.rosout.logs)
-        # The agent still acts, with its old weights.
-        n = self.sums.count
+        # The agent still acts, with its old weights (in warm-up: its actions have no summary).
+        n = self.actions.count
         self.obs_pub.publish(observation(1, 0, [0.0, 0.0, 0.0, 0.0]))
-        self.assertTrue(wait_for(lambda: self.sums.count > n, 5))
-        self.assertEqual(self.sums.last.policy_version, version)
+        self.assertTrue(wait_for(lambda: self.actions.count > n, 5))
+        self.assertEqual(self.actions.last.policy_version, version)
         self.assert_alive()
 
     def test_3_sim_refuses_bad_actions(self):

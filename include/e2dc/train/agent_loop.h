@@ -1,12 +1,12 @@
 // The acting side of training, without ROS: what agent_node does with each observation. It
 // checks the observation, pairs it with the previous one into a transition for the learner,
 // keeps the episode's return, holds the next action while the learner's allowance is used up
-// (the throttle), and acts: uniform-random during warm-up, then by the actor (exploring in train
-// mode; deterministic, or the best of L samples by the selection rule, in eval mode).
+// (the throttle), and acts by the agent's step (agent_step.h, the one the single-process trainer
+// takes too): uniform-random during warm-up, then by the actor (exploring in train mode;
+// deterministic, or the best of L samples by the selection rule, in eval mode).
 //
-// Warm-up: random actions while this agent has taken fewer than warmup_steps decisions, has
-// version-0 weights and the learner has made no update; so a restarted agent or one joining a
-// running learner does not redo it, and one that publishes nothing still leaves it.
+// Warm-up (agent_step.h's rule, on the learner's update count of its last Progress): counts
+// decisions, not published transitions, so an agent that publishes nothing still leaves it.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "e2dc/rl/actor.h"
+#include "e2dc/train/agent_step.h"
 #include "e2dc/train/settings.h"
 #include "e2dc/train/transition.h"
 #include "e2dc/util/hmac.h"
@@ -39,8 +40,9 @@ struct ActionRecord {
   uint64_t episode = 0, policyVersion = 0;
   uint32_t step = 0;
   std::vector<float> action;
-  bool random = false;
-  const rl::Decision* decision = nullptr;  // the actor's, valid until the next decision
+  bool random = false;                     // a warm-up action
+  const rl::Decision* decision = nullptr;  // the actor's (null for a warm-up action), valid until
+                                           // the next decision
 };
 
 // What the learner last said (its Progress message).
@@ -122,15 +124,17 @@ class AgentLoop {
   bool pending() const { return pending_; }
   int64_t decisions() const { return decisions_; }
   int64_t published() const { return seq_; }
-  rl::Actor& actor() { return *actor_; }
-  const rl::Actor& actor() const { return *actor_; }
+  rl::Actor& actor() { return step_.actor(); }
+  const rl::Actor& actor() const { return step_.actor(); }
+  // The generator of this agent's actions.
+  Rng& rng() { return rng_; }
   // How the next decision chooses (the rule its QuantileSummary will name).
   rl::Rule nextRule() const;
 
  private:
   Settings settings_;
   bool eval_, throttle_, publish_, evalCandidates_;
-  std::unique_ptr<rl::Actor> actor_;
+  AgentStep step_;
   Rng rng_;
   bool haveLast_ = false, acted_ = false, pending_ = false;
   uint64_t lastEpisode_ = 0;

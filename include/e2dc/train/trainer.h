@@ -1,8 +1,8 @@
-// The single-process trainer: one task and the actor (UCB or plain sampling) feeding a
+// The single-process trainer: one task and the agent's step (agent_step.h, the one agent_node's
+// AgentLoop takes too: uniform-random warm-up, then the actor's UCB or plain sampling) feeding a
 // train::LearnerLoop (the learner, the replay buffer and the update-to-data schedule that
-// learner_node runs too): uniform-random warm-up steps, then the schedule's updates after each
-// step, and a deterministic evaluation every eval_every steps. Saves and resumes checkpoints that
-// continue bit for bit.
+// learner_node runs too): the schedule's updates after each step, and a deterministic evaluation
+// every eval_every steps. Saves and resumes checkpoints that continue bit for bit.
 #pragma once
 
 #include <atomic>
@@ -18,6 +18,7 @@
 #include "e2dc/rl/learner.h"
 #include "e2dc/rl/replay_buffer.h"
 #include "e2dc/sim/task.h"
+#include "e2dc/train/agent_step.h"
 #include "e2dc/train/learner_loop.h"
 #include "e2dc/train/settings.h"
 
@@ -70,6 +71,14 @@ class Trainer {
   rl::Learner<float>& learner() { return loop_->learner(); }
   rl::ReplayBuffer& replay() { return loop_->replay(); }
   LearnerLoop& loop() { return *loop_; }
+  // What the next step acts on, and what the last one did: its action, the actor's decision
+  // behind it (null for a warm-up action; an evaluate() since replaces it) and its transition.
+  const std::vector<double>& observation() const { return obs_; }
+  const std::vector<float>& lastAction() const { return actF_; }
+  const rl::Decision* lastDecision() const { return step_->decision(); }
+  const TransitionRecord& lastTransition() const { return transition_; }
+  // The generator of the actions and the task's resets.
+  Rng& rng() { return rng_; }
 
  private:
   Trainer() = default;
@@ -80,11 +89,12 @@ class Trainer {
   TrainerConfig config_;
   std::unique_ptr<sim::Task> task_, evalTask_;
   std::unique_ptr<LearnerLoop> loop_;
-  std::unique_ptr<rl::Actor> actor_;
+  std::unique_ptr<AgentStep> step_;
   Rng rng_, evalRng_;
   const std::string agentName_ = "trainer";
   std::vector<double> obs_, nextObs_, actD_;
   std::vector<float> obsF_, nextObsF_, actF_;
+  TransitionRecord transition_;
   double episodeReturn_ = 0;
   Progress progress_;
   std::vector<Evaluation> evals_;

@@ -33,6 +33,10 @@ struct TransitionView {
   uint32_t step = 0;
   const uint8_t* mac = nullptr;
   size_t macSize = 0;
+
+  // Points the three arrays at these vectors' values (a record's, a received message's).
+  void setArrays(const std::vector<float>& observation, const std::vector<float>& act,
+                 const std::vector<float>& nextObservation);
 };
 
 struct TransitionRecord {
@@ -42,6 +46,9 @@ struct TransitionRecord {
   float reward = 0;
   bool terminal = false, truncated = false;
 };
+
+// A view of r as it arrives from `agent` (nothing copied; no MAC).
+TransitionView viewOf(const TransitionRecord& r, const std::string* agent);
 
 // What a transition's MAC covers.
 rl::TransitionFields signedFields(const TransitionView& t);
