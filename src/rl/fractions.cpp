@@ -7,7 +7,8 @@ template <class T>
 void sampleFractions(Fractions type, int rows, int n, Rng& rng, T* tauHat, T* weight) {
   for (int r = 0; r < rows; ++r) {
     T* th = tauHat + static_cast<size_t>(r) * n;
-    T* w = weight + static_cast<size_t>(r) * n;
+    // Without weights, tauHat holds each cell's width until its fraction is written over it.
+    T* w = weight ? weight + static_cast<size_t>(r) * n : th;
     if (type == Fractions::kFixed) {
       for (int i = 0; i < n; ++i) {
         w[i] = T(1) / T(n);

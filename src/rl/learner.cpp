@@ -1,19 +1,14 @@
 #include "e2dc/rl/learner.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
-#include <exception>
-#include <sstream>
 #include <stdexcept>
 
 #include "e2dc/rl/fractions.h"
 #include "e2dc/rl/quantile_critic.h"
 #include "e2dc/rl/quantile_loss.h"
 #include "e2dc/rl/scalar_critic.h"
-#include "e2dc/util/binary_io.h"
-#include "e2dc/util/threads.h"
+#include "e2dc/rl/twin_pipelines.h"
 #include "e2dc/util/time_split.h"
 
 namespace e2dc {
@@ -65,19 +60,20 @@ const char* updateStageName(UpdateStage s) {
 template <class T>
 Learner<T>::Learner(const LearnerConfig& config)
     : config_(checked(config)),
-      B_(config.batchSize),
-      N_(isDistributional(config.variant) ? config.numQuantiles : 1),
-      M_(config.targetQuantiles),
-      K_(config.targetActions),
-      obs_(config.obsDim),
-      act_(config.actDim),
+      batch_(config.batchSize),
+      quantiles_(isDistributional(config.variant) ? config.numQuantiles : 1),
+      targetQuantiles_(config.targetQuantiles),
+      targetActions_(config.targetActions),
+      obsDim_(config.obsDim),
+      actDim_(config.actDim),
       rng_(config.seed) {
-  const int BK = B_ * K_;
-  policy_ = std::make_unique<GaussianPolicy<T>>(obs_, act_, config.hidden, std::max(B_, BK));
-  targetPolicy_ = std::make_unique<GaussianPolicy<T>>(obs_, act_, config.hidden, BK);
+  const int BK = batch_ * targetActions_;
+  policy_ =
+      std::make_unique<GaussianPolicy<T>>(obsDim_, actDim_, config.hidden, std::max(batch_, BK));
+  targetPolicy_ = std::make_unique<GaussianPolicy<T>>(obsDim_, actDim_, config.hidden, BK);
   for (int c = 0; c < 2; ++c) {
-    critic_[c] = makeCritic<T>(config, B_, B_ * N_);
-    targetCritic_[c] = makeCritic<T>(config, BK, BK * M_);
+    critic_[c] = makeCritic<T>(config, batch_, batch_ * quantiles_);
+    targetCritic_[c] = makeCritic<T>(config, BK, BK * targetQuantiles_);
   }
   // bfloat16: the large float products of every network take bf16 copies of their operands.
   for (auto* p : {&policy_->params(), &targetPolicy_->params(), &critic_[0]->params(),
@@ -98,39 +94,35 @@ Learner<T>::Learner(const LearnerConfig& config)
   alphaOpt_ = nn::Adam<double>(1, aa);
   logAlpha_ = std::log(config.autoAlpha ? config.initialAlpha : config.alpha);
 
-  const size_t B = B_, N = N_, M = M_, K = K_, A = act_, O = obs_;
+  const size_t B = batch_, N = quantiles_, M = targetQuantiles_, K = targetActions_, A = actDim_,
+               O = obsDim_;
   noise_.policyEps.resize(B * A);
   noise_.targetEps.resize(B * K * A);
   noise_.targetTau.resize(B * K * M);
   noise_.targetW.resize(B * K * M);
   noise_.predTau.resize(B * N);
-  noise_.predW.resize(B * N);
   noise_.policyTau.resize(B * N);
   noise_.policyW.resize(B * N);
-  newAct_.resize(B * A);
-  logProb_.resize(B);
-  nextObsRep_.resize(B * K * O);
+  policyAct_.resize(B * A);
+  policyLogProb_.resize(B);
+  nextObsRepeated_.resize(B * K * O);
   nextAct_.resize(B * K * A);
   nextLogProb_.resize(B * K);
-  saNext_.resize(B * K * (O + A));
-  zt1_.resize(B * K * M);
-  zt2_.resize(B * K * M);
-  atoms_.resize(B * K * M);
-  atomW_.resize(B * K * M);
-  sa_.resize(B * (O + A));
+  nextSa_.resize(B * K * (O + A));
+  targetAtoms_.resize(B * K * M);
+  targetAtomWeights_.resize(B * K * M);
+  policySa_.resize(B * (O + A));
   for (int c = 0; c < 2; ++c) {
-    saCritic_[c].resize(B * (O + A));
-    pred_[c].resize(B * N);
-    dPred_[c].resize(B * N);
+    targetZ_[c].resize(B * K * M);
+    criticSa_[c].resize(B * (O + A));
+    criticZ_[c].resize(B * N);
+    dCriticZ_[c].resize(B * N);
+    policyZ_[c].resize(B * N);
+    dPolicyZ_[c].resize(B * N);
+    dPolicySa_[c].resize(B * (O + A));
   }
-  q1_.resize(B * N);
-  q2_.resize(B * N);
-  dq1_.resize(B * N);
-  dq2_.resize(B * N);
-  dSa1_.resize(B * (O + A));
-  dSa2_.resize(B * (O + A));
-  dAct_.resize(B * A);
-  dLogProb_.resize(B);
+  dPolicyAct_.resize(B * A);
+  dPolicyLogProb_.resize(B);
 }
 
 template <class T>
@@ -140,105 +132,53 @@ double Learner<T>::alpha() const {
 
 template <class T>
 void Learner<T>::concatSa(const T* obs, const T* act, int rows, T* sa) const {
-  const int D = obs_ + act_;
+  const int O = obsDim_, A = actDim_, D = O + A;
   for (int r = 0; r < rows; ++r) {
-    std::copy(obs + static_cast<size_t>(r) * obs_, obs + static_cast<size_t>(r + 1) * obs_,
+    std::copy(obs + static_cast<size_t>(r) * O, obs + static_cast<size_t>(r + 1) * O,
               sa + static_cast<size_t>(r) * D);
-    std::copy(act + static_cast<size_t>(r) * act_, act + static_cast<size_t>(r + 1) * act_,
-              sa + static_cast<size_t>(r) * D + obs_);
+    std::copy(act + static_cast<size_t>(r) * A, act + static_cast<size_t>(r + 1) * A,
+              sa + static_cast<size_t>(r) * D + O);
   }
 }
 
 template <class T>
 void Learner<T>::drawNoise(Noise* n) {
+  const int B = batch_, N = quantiles_;
   for (auto& e : n->policyEps) e = static_cast<T>(rng_.normal());
   for (auto& e : n->targetEps) e = static_cast<T>(rng_.normal());
-  sampleFractions(config_.fractions, B_ * K_, M_, rng_, n->targetTau.data(), n->targetW.data());
-  sampleFractions(config_.fractions, B_, N_, rng_, n->predTau.data(), n->predW.data());
-  sampleFractions(config_.fractions, B_, N_, rng_, n->policyTau.data(), n->policyW.data());
-}
-
-template <class T>
-template <class F>
-void Learner<T>::forTwins(F&& f) {
-#ifdef _OPENMP
-  const bool sideBySide = twinPipelines_ && threads() == 2 && !omp_in_parallel();
-#else
-  const bool sideBySide = false;  // without OpenMP the region below would run once
-#endif
-  if (!sideBySide) {
-    f(0);
-    f(1);
-    return;
-  }
-  // The timers are per thread: the second pipeline's products are timed on its own thread and
-  // the stage's product time reported as the mean of the two pipelines'.
-  TimeSplit& outer = timeSplit();
-  const bool timed = outer.enabled;
-  const int stage = outer.stage;
-  const double before = outer.productSeconds[stage];
-  double second = 0;
-  long secondCalls = 0;
-  std::exception_ptr error[2];
-#pragma omp parallel num_threads(2)
-  {
-    // A team of one (a thread limit) runs both critics.
-    const int t = omp_get_thread_num(), n = omp_get_num_threads();
-    ScopedThreads one(1);
-    TimeSplit& mine = timeSplit();
-    const bool timeHere = timed && t == 1;
-    if (timeHere) {
-      mine.reset();
-      mine.enabled = true;
-      mine.stage = stage;
-    }
-    for (int c = t; c < 2; c += n) {
-      try {
-        f(c);
-      } catch (...) {
-        error[c] = std::current_exception();
-      }
-    }
-    if (timeHere) {
-      second = mine.productSeconds[stage];
-      secondCalls = mine.productCalls[stage];
-      mine.enabled = false;
-    }
-  }
-  if (timed && secondCalls > 0) {
-    outer.productSeconds[stage] = before + (outer.productSeconds[stage] - before + second) / 2;
-    outer.productCalls[stage] += secondCalls;
-  }
-  for (auto& e : error)
-    if (e) std::rethrow_exception(e);
+  sampleFractions(config_.fractions, B * targetActions_, targetQuantiles_, rng_,
+                  n->targetTau.data(), n->targetW.data());
+  sampleFractions<T>(config_.fractions, B, N, rng_, n->predTau.data(), nullptr);
+  sampleFractions(config_.fractions, B, N, rng_, n->policyTau.data(), n->policyW.data());
 }
 
 template <class T>
 void Learner<T>::computeTarget(const Batch<T>& batch, const Noise& noise, double alpha) {
-  const int BK = B_ * K_;
-  for (int b = 0; b < B_; ++b)
-    for (int k = 0; k < K_; ++k)
-      std::copy(batch.nextObs + static_cast<size_t>(b) * obs_,
-                batch.nextObs + static_cast<size_t>(b + 1) * obs_,
-                nextObsRep_.data() + (static_cast<size_t>(b) * K_ + k) * obs_);
+  const int B = batch_, K = targetActions_, M = targetQuantiles_, O = obsDim_, BK = B * K;
+  for (int b = 0; b < B; ++b)
+    for (int k = 0; k < K; ++k)
+      std::copy(batch.nextObs + static_cast<size_t>(b) * O,
+                batch.nextObs + static_cast<size_t>(b + 1) * O,
+                nextObsRepeated_.data() + (static_cast<size_t>(b) * K + k) * O);
   GaussianPolicy<T>& next = config_.targetPolicy ? *targetPolicy_ : *policy_;
-  next.sample(nextObsRep_.data(), noise.targetEps.data(), BK, nextAct_.data(), nextLogProb_.data());
-  concatSa(nextObsRep_.data(), nextAct_.data(), BK, saNext_.data());
-  forTwins([&](int c) {
-    targetCritic_[c]->evaluate(saNext_.data(), noise.targetTau.data(), BK, M_,
-                               c == 0 ? zt1_.data() : zt2_.data());
+  next.sample(nextObsRepeated_.data(), noise.targetEps.data(), BK, nextAct_.data(),
+              nextLogProb_.data());
+  concatSa(nextObsRepeated_.data(), nextAct_.data(), BK, nextSa_.data());
+  forTwins(twinPipelines_, [&](int c) {
+    targetCritic_[c]->evaluate(nextSa_.data(), noise.targetTau.data(), BK, M, targetZ_[c].data());
   });
   const T g = static_cast<T>(config_.gamma), a = static_cast<T>(alpha);
-  const T invK = T(1) / T(K_);
-  for (int b = 0; b < B_; ++b) {
+  const T invK = T(1) / T(K);
+  for (int b = 0; b < B; ++b) {
     const T discount = g * (T(1) - batch.terminal[b]);
-    for (int k = 0; k < K_; ++k) {
-      const size_t bk = static_cast<size_t>(b) * K_ + k;
+    for (int k = 0; k < K; ++k) {
+      const size_t bk = static_cast<size_t>(b) * K + k;
       const T entropy = a * nextLogProb_[bk];
-      for (int j = 0; j < M_; ++j) {
-        const size_t i = bk * M_ + j;
-        atoms_[i] = batch.reward[b] + discount * (std::min(zt1_[i], zt2_[i]) - entropy);
-        atomW_[i] = noise.targetW[i] * invK;
+      for (int j = 0; j < M; ++j) {
+        const size_t i = bk * M + j;
+        targetAtoms_[i] =
+            batch.reward[b] + discount * (std::min(targetZ_[0][i], targetZ_[1][i]) - entropy);
+        targetAtomWeights_[i] = noise.targetW[i] * invK;
       }
     }
   }
@@ -247,32 +187,33 @@ void Learner<T>::computeTarget(const Batch<T>& batch, const Noise& noise, double
 template <class T>
 double Learner<T>::criticLossAndGrad(int c, const Batch<T>& batch, const T* tauHat, const T* atoms,
                                      const T* atomWeights, double* zStd) {
+  const int B = batch_, N = quantiles_;
   Critic<T>& critic = *critic_[c];
   critic.params().zeroGrad();
-  T* sa = saCritic_[c].data();
-  T* pred = pred_[c].data();
-  T* dPred = dPred_[c].data();
-  concatSa(batch.obs, batch.action, B_, sa);
-  critic.forward(sa, tauHat, B_, N_, pred);
-  const int A = K_ * M_;
+  T* sa = criticSa_[c].data();
+  T* pred = criticZ_[c].data();
+  T* dPred = dCriticZ_[c].data();
+  concatSa(batch.obs, batch.action, B, sa);
+  critic.forward(sa, tauHat, B, N, pred);
+  const int A = targetActions_ * targetQuantiles_;  // atoms per row
   double loss;
   if (critic.isQuantile()) {
-    loss = quantileHuberLoss(pred, tauHat, B_, N_, atoms, atomWeights, A,
+    loss = quantileHuberLoss(pred, tauHat, B, N, atoms, atomWeights, A,
                              static_cast<T>(config_.huberKappa), dPred);
   } else {
-    loss = weightedSquaredLoss(pred, B_, atoms, atomWeights, A, dPred);
+    loss = weightedSquaredLoss(pred, B, atoms, atomWeights, A, dPred);
   }
   if (zStd) {
     double s = 0;
-    for (int b = 0; b < B_; ++b) {
-      const T* z = pred + static_cast<size_t>(b) * N_;
+    for (int b = 0; b < B; ++b) {
+      const T* z = pred + static_cast<size_t>(b) * N;
       double m = 0, v = 0;
-      for (int n = 0; n < N_; ++n) m += z[n];
-      m /= N_;
-      for (int n = 0; n < N_; ++n) v += (z[n] - m) * (z[n] - m);
-      s += std::sqrt(v / N_);
+      for (int n = 0; n < N; ++n) m += z[n];
+      m /= N;
+      for (int n = 0; n < N; ++n) v += (z[n] - m) * (z[n] - m);
+      s += std::sqrt(v / N);
     }
-    *zStd = s / B_;
+    *zStd = s / B;
   }
   critic.backward(dPred, true, nullptr);
   return loss;
@@ -281,48 +222,50 @@ double Learner<T>::criticLossAndGrad(int c, const Batch<T>& batch, const T* tauH
 template <class T>
 double Learner<T>::policyLossAndGrad(const T* obs, const T* eps, const T* tauHat, const T* weights,
                                      double alpha, double* qMean, double* logProbMean) {
+  const int B = batch_, N = quantiles_;
   policy_->params().zeroGrad();
-  policy_->sample(obs, eps, B_, newAct_.data(), logProb_.data());
-  concatSa(obs, newAct_.data(), B_, sa_.data());
-  forTwins([&](int c) {
-    critic_[c]->forward(sa_.data(), tauHat, B_, N_, c == 0 ? q1_.data() : q2_.data());
-  });
+  policy_->sample(obs, eps, B, policyAct_.data(), policyLogProb_.data());
+  concatSa(obs, policyAct_.data(), B, policySa_.data());
+  forTwins(twinPipelines_,
+           [&](int c) { critic_[c]->forward(policySa_.data(), tauHat, B, N, policyZ_[c].data()); });
   const T a = static_cast<T>(alpha);
-  const T invB = T(1) / T(B_);
+  const T invB = T(1) / T(B);
+  const T* z1 = policyZ_[0].data();
+  const T* z2 = policyZ_[1].data();
+  T* dz1 = dPolicyZ_[0].data();
+  T* dz2 = dPolicyZ_[1].data();
   double loss = 0, qSum = 0, lpSum = 0;
-  for (int b = 0; b < B_; ++b) {
-    const size_t o = static_cast<size_t>(b) * N_;
+  for (int b = 0; b < B; ++b) {
+    const size_t o = static_cast<size_t>(b) * N;
     T Q1 = 0, Q2 = 0;
-    for (int n = 0; n < N_; ++n) {
-      Q1 += weights[o + n] * q1_[o + n];
-      Q2 += weights[o + n] * q2_[o + n];
+    for (int n = 0; n < N; ++n) {
+      Q1 += weights[o + n] * z1[o + n];
+      Q2 += weights[o + n] * z2[o + n];
     }
     const bool first = Q1 <= Q2;
     const T Q = first ? Q1 : Q2;
-    loss += static_cast<double>(a * logProb_[b] - Q);
+    loss += static_cast<double>(a * policyLogProb_[b] - Q);
     qSum += Q;
-    lpSum += logProb_[b];
-    for (int n = 0; n < N_; ++n) {
-      dq1_[o + n] = first ? -invB * weights[o + n] : T(0);
-      dq2_[o + n] = first ? T(0) : -invB * weights[o + n];
+    lpSum += policyLogProb_[b];
+    for (int n = 0; n < N; ++n) {
+      dz1[o + n] = first ? -invB * weights[o + n] : T(0);
+      dz2[o + n] = first ? T(0) : -invB * weights[o + n];
     }
-    dLogProb_[b] = a * invB;
+    dPolicyLogProb_[b] = a * invB;
   }
   // dQ/da through both critics (no critic gradients), then into the policy.
-  forTwins([&](int c) {
-    critic_[c]->backward(c == 0 ? dq1_.data() : dq2_.data(), false,
-                         c == 0 ? dSa1_.data() : dSa2_.data());
-  });
-  const int D = obs_ + act_;
-  for (int b = 0; b < B_; ++b)
-    for (int d = 0; d < act_; ++d) {
-      const size_t i = static_cast<size_t>(b) * D + obs_ + d;
-      dAct_[static_cast<size_t>(b) * act_ + d] = dSa1_[i] + dSa2_[i];
+  forTwins(twinPipelines_,
+           [&](int c) { critic_[c]->backward(dPolicyZ_[c].data(), false, dPolicySa_[c].data()); });
+  const int O = obsDim_, A = actDim_, D = O + A;
+  for (int b = 0; b < B; ++b)
+    for (int d = 0; d < A; ++d) {
+      const size_t i = static_cast<size_t>(b) * D + O + d;
+      dPolicyAct_[static_cast<size_t>(b) * A + d] = dPolicySa_[0][i] + dPolicySa_[1][i];
     }
-  policy_->backward(dAct_.data(), dLogProb_.data(), B_);
-  if (qMean) *qMean = qSum / B_;
-  if (logProbMean) *logProbMean = lpSum / B_;
-  return loss / B_;
+  policy_->backward(dPolicyAct_.data(), dPolicyLogProb_.data(), B);
+  if (qMean) *qMean = qSum / B;
+  if (logProbMean) *logProbMean = lpSum / B;
+  return loss / B;
 }
 
 template <class T>
@@ -342,9 +285,9 @@ double Learner<T>::alphaLossAndGrad(const T* logProb, int n, double* grad) const
 
 template <class T>
 UpdateStats Learner<T>::update(const Batch<T>& batch) {
-  if (batch.size != B_)
+  if (batch.size != batch_)
     throw std::invalid_argument("Learner::update: batch of " + std::to_string(batch.size) +
-                                ", configured " + std::to_string(B_));
+                                ", configured " + std::to_string(batch_));
   static_assert(static_cast<int>(UpdateStage::kCount) <= TimeSplit::kMaxStages, "stage slots");
   UpdateStats st;
   {
@@ -354,10 +297,11 @@ UpdateStats Learner<T>::update(const Batch<T>& batch) {
   // 1-2: policy sample on s, then the temperature step with log pi held constant.
   {
     StageTimer t(stage(UpdateStage::kPolicyStep));
-    policy_->sample(batch.obs, noise_.policyEps.data(), B_, newAct_.data(), logProb_.data());
+    policy_->sample(batch.obs, noise_.policyEps.data(), batch_, policyAct_.data(),
+                    policyLogProb_.data());
     if (config_.autoAlpha) {
       double g = 0;
-      st.alphaLoss = alphaLossAndGrad(logProb_.data(), B_, &g);
+      st.alphaLoss = alphaLossAndGrad(policyLogProb_.data(), batch_, &g);
       alphaOpt_.step(&logAlpha_, &g);
     }
   }
@@ -368,16 +312,16 @@ UpdateStats Learner<T>::update(const Batch<T>& batch) {
     StageTimer t(stage(UpdateStage::kTarget));
     computeTarget(batch, noise_, a);
     double tm = 0;
-    for (T v : atoms_) tm += v;
-    st.targetMean = tm / atoms_.size();
+    for (T v : targetAtoms_) tm += v;
+    st.targetMean = tm / targetAtoms_.size();
   }
   // 4: both critics against the same atoms and fractions (neither loss depends on the other
   // critic's parameters), then each stepped.
   {
     StageTimer t(stage(UpdateStage::kCritics));
-    forTwins([&](int c) {
-      st.criticLoss[c] = criticLossAndGrad(c, batch, noise_.predTau.data(), atoms_.data(),
-                                           atomW_.data(), c == 0 ? &st.zStd : nullptr);
+    forTwins(twinPipelines_, [&](int c) {
+      st.criticLoss[c] = criticLossAndGrad(c, batch, noise_.predTau.data(), targetAtoms_.data(),
+                                           targetAtomWeights_.data(), c == 0 ? &st.zStd : nullptr);
     });
   }
   {
@@ -413,129 +357,6 @@ template <class T>
 WeightSnapshot Learner<T>::snapshot() const {
   return makeSnapshot(policy_->params(), critic_[0]->params(), critic_[1]->params(),
                       static_cast<uint64_t>(updates_));
-}
-
-// --- state ---
-
-namespace {
-constexpr uint32_t kLearnerStateTag = 0x4c524e31;  // "LRN1"
-
-template <class T>
-void putParams(ByteWriter& w, const nn::ParamSet<T>& p) {
-  w.putArray(p.value(), p.size());
-}
-template <class T>
-void putAdam(ByteWriter& w, const nn::Adam<T>& a) {
-  w.put<int64_t>(a.steps());
-  w.putVector(a.m());
-  w.putVector(a.v());
-}
-}  // namespace
-
-template <class T>
-void Learner<T>::save(ByteWriter& w) const {
-  w.put<uint32_t>(kLearnerStateTag);
-  w.put<uint32_t>(sizeof(T));
-  w.put<int32_t>(static_cast<int32_t>(config_.variant));
-  for (int v : {obs_, act_, config_.hidden, config_.embedDim, B_, N_, M_, K_}) w.put<int32_t>(v);
-  w.put<double>(config_.gamma);  // what the critic's returns are discounted by
-  w.put<int64_t>(updates_);
-  w.put<double>(logAlpha_);
-  putParams(w, policy_->params());
-  putParams(w, targetPolicy_->params());
-  for (int c = 0; c < 2; ++c) putParams(w, critic_[c]->params());
-  for (int c = 0; c < 2; ++c) putParams(w, targetCritic_[c]->params());
-  putAdam(w, policyOpt_);
-  for (int c = 0; c < 2; ++c) putAdam(w, criticOpt_[c]);
-  putAdam(w, alphaOpt_);
-  for (uint64_t s : rng_.state()) w.put<uint64_t>(s);
-}
-
-template <class T>
-bool Learner<T>::load(ByteReader& r, std::string* error, bool validateOnly) {
-  auto fail = [&](const std::string& s) {
-    if (error) *error = s;
-    return false;
-  };
-  uint32_t tag = 0, scalar = 0;
-  int32_t variant = 0;
-  if (!r.get(&tag) || tag != kLearnerStateTag) return fail("learner section missing or corrupt");
-  if (!r.get(&scalar) || scalar != sizeof(T))
-    return fail("learner state was saved with " + std::to_string(scalar) + "-byte scalars");
-  if (!r.get(&variant) || variant != static_cast<int32_t>(config_.variant))
-    return fail("learner state is of variant " + variantName(static_cast<Variant>(variant)) +
-                ", this learner is " + variantName(config_.variant));
-  const char* names[] = {"obs_dim",    "act_dim",       "hidden",           "embed_dim",
-                         "batch_size", "num_quantiles", "target_quantiles", "target_actions"};
-  const int mine[] = {obs_, act_, config_.hidden, config_.embedDim, B_, N_, M_, K_};
-  for (int i = 0; i < 8; ++i) {
-    int32_t v = 0;
-    if (!r.get(&v)) return fail("learner section is truncated");
-    if (v != mine[i]) {
-      return fail(std::string("checkpoint has ") + names[i] + " = " + std::to_string(v) +
-                  ", this learner " + std::to_string(mine[i]));
-    }
-  }
-  double gamma = 0;
-  if (!r.get(&gamma)) return fail("learner section is truncated");
-  if (gamma != config_.gamma) {
-    std::ostringstream s;
-    s << "checkpoint has gamma = " << gamma << ", this learner " << config_.gamma;
-    return fail(s.str());
-  }
-  // Read everything into temporaries first: a failure leaves the learner untouched.
-  int64_t updates = 0;
-  double logAlpha = 0;
-  if (!r.get(&updates) || !r.get(&logAlpha)) return fail("learner section is truncated");
-  std::vector<AlignedVector<T>> params;
-  std::vector<nn::ParamSet<T>*> sets = {&policy_->params(),          &targetPolicy_->params(),
-                                        &critic_[0]->params(),       &critic_[1]->params(),
-                                        &targetCritic_[0]->params(), &targetCritic_[1]->params()};
-  for (auto* s : sets) {
-    params.emplace_back(s->size());
-    if (!r.getArray(params.back().data(), s->size()))
-      return fail("network parameters are truncated or of the wrong size");
-  }
-  struct AdamState {
-    int64_t t = 0;
-    AlignedVector<T> m, v;
-  };
-  std::vector<AdamState> adam(3);
-  nn::Adam<T>* opts[3] = {&policyOpt_, &criticOpt_[0], &criticOpt_[1]};
-  for (int i = 0; i < 3; ++i) {
-    if (!r.get(&adam[i].t) || !r.getVector(&adam[i].m, opts[i]->size()) ||
-        !r.getVector(&adam[i].v, opts[i]->size()) || adam[i].m.size() != opts[i]->size() ||
-        adam[i].v.size() != opts[i]->size())
-      return fail("optimizer state is truncated or of the wrong size");
-  }
-  int64_t alphaT = 0;
-  std::vector<double> alphaM, alphaV;
-  if (!r.get(&alphaT) || !r.getVector(&alphaM, 1) || !r.getVector(&alphaV, 1) ||
-      alphaM.size() != 1 || alphaV.size() != 1)
-    return fail("temperature optimizer state is truncated");
-  std::array<uint64_t, Rng::kStateWords> rs;
-  for (auto& s : rs)
-    if (!r.get(&s)) return fail("generator state is truncated");
-  for (const auto& p : params)
-    for (T v : p)
-      if (!std::isfinite(v)) return fail("network parameters contain NaN/Inf");
-  if (!std::isfinite(logAlpha)) return fail("log_alpha is not finite");
-  if (validateOnly) return true;
-
-  for (size_t i = 0; i < sets.size(); ++i)
-    std::copy(params[i].begin(), params[i].end(), sets[i]->value());
-  for (int i = 0; i < 3; ++i) {
-    opts[i]->setSteps(adam[i].t);
-    opts[i]->m() = adam[i].m;
-    opts[i]->v() = adam[i].v;
-  }
-  alphaOpt_.setSteps(alphaT);
-  alphaOpt_.m().assign(alphaM.begin(), alphaM.end());
-  alphaOpt_.v().assign(alphaV.begin(), alphaV.end());
-  updates_ = updates;
-  logAlpha_ = logAlpha;
-  rng_.setState(rs);
-  return true;
 }
 
 template class Learner<float>;

@@ -69,7 +69,7 @@ bool rngFromBytes(const std::vector<char>& bytes, Rng* rng) {
 
 std::vector<char> learnerBytes(const Learner<float>& l) {
   ByteWriter w;
-  l.save(w);
+  saveLearnerState(l, w);
   return w.bytes();
 }
 

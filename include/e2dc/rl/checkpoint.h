@@ -14,7 +14,18 @@
 #include "e2dc/rl/replay_buffer.h"
 
 namespace e2dc {
+class ByteReader;
+class ByteWriter;
+
 namespace rl {
+
+// The learner's section: everything that determines its future updates (networks, targets, Adam
+// moments, temperature, update count and generator), with its variant and sizes.
+void saveLearnerState(const Learner<float>& learner, ByteWriter& w);
+// Refuses a section of another variant, sizes or gamma, or one truncated or holding NaN/Inf,
+// leaving the learner untouched; with validateOnly, checks everything and changes nothing.
+bool loadLearnerState(ByteReader& r, Learner<float>* learner, std::string* error,
+                      bool validateOnly = false);
 
 // 2: the learner section holds gamma; 3: the shared container, weights first.
 constexpr uint32_t kCheckpointFormatVersion = 3;

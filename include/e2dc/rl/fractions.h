@@ -11,7 +11,7 @@
 namespace e2dc {
 namespace rl {
 
-// tauHat and weight are (rows x n).
+// tauHat and weight are (rows x n); weight may be null (the same fractions, without their weights).
 template <class T>
 void sampleFractions(Fractions type, int rows, int n, Rng& rng, T* tauHat, T* weight);
 
