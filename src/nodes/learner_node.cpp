@@ -15,14 +15,12 @@ namespace nodes {
 LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   std::string error;
   require(loadSettings(pnh_, train::kLearnerNode, &settings_, &error), error);
-  require(train::planCheckpoint(&settings_, &plan_, &error), error);
-  for (const std::string& note : plan_.notes) ROS_INFO("learner_node: %s", note.c_str());
-  std::vector<char> extra;  // the node's block in the checkpoint: the transition ledger
-  loop_ = train::LearnerLoop::create(settings_, &extra, &error);
-  require(loop_ != nullptr, settings_.loop.resume ? "cannot resume: " + error : error);
-  if (settings_.loop.resume)
-    require(ledger_.resume(extra, &error),
-            "cannot resume: '" + settings_.loop.checkpoint + "': " + error);
+  train::CheckpointPlan plan;
+  require(train::planCheckpoint(&settings_, &plan, &error), error);
+  for (const std::string& note : plan.notes) ROS_INFO("learner_node: %s", note.c_str());
+  service_ = train::LearnerService::create(settings_, plan, &error);
+  require(service_ != nullptr, error);
+  loop_ = &service_->loop();
   Key key;
   bool haveKey = false;
   require(loadKey(settings_, "learner_node", &key, &haveKey, &error), error);
@@ -59,7 +57,12 @@ LearnerNode::LearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
       static_cast<long>(ls.checkpointEveryUpdates), ls.checkpointPeriod, threads(),
       static_cast<unsigned long>(loop_->runId()),
       loop_->authenticated() ? "authenticated" : "UNAUTHENTICATED");
-  describeCheckpoint();
+  for (const train::Note& note : service_->describeCheckpoint()) {
+    if (note.level == train::Note::Level::kWarn)
+      ROS_WARN("learner_node: %s", note.text.c_str());
+    else
+      ROS_INFO("learner_node: %s", note.text.c_str());
+  }
   diagnostics_ = std::make_unique<LearnerDiagnostics>(nh_, pnh_, *loop_);
 }
 
@@ -67,13 +70,12 @@ void LearnerNode::onTransitionIntake(const Transition::ConstPtr& m) {
   // Far too large to be one of this task's transitions: dropped here, before it can queue (a
   // slightly wrong size goes on to be refused, with its reason, by the loop).
   const train::TransitionSizes sizes = sizesOf(*m);
-  if (train::oversized(sizes, settings_.learner.obsDim, settings_.learner.actDim)) {
-    ++oversize_;
+  if (!service_->screen(sizes)) {
     ROS_WARN_THROTTLE(5,
                       "learner_node: dropping oversized transitions (%lu so far; obs %zu, "
                       "action %zu values from %.64s)",
-                      static_cast<unsigned long>(oversize_.load()), m->observation.size(),
-                      m->action.size(), m->agent.c_str());
+                      static_cast<unsigned long>(service_->oversizedDropped()),
+                      m->observation.size(), m->action.size(), m->agent.c_str());
     return;
   }
   if (!inbox_->push(m, train::queuedBytes(sizes, sizeof(Transition))))
@@ -84,20 +86,19 @@ void LearnerNode::onTransitionIntake(const Transition::ConstPtr& m) {
 
 void LearnerNode::onTransition(const Transition::ConstPtr& m) {
   progressDirty_ = true;
-  std::string why;
-  if (loop_->add(messageToTransition(*m, ros::WallTime::now().toSec()), &why)) {
-    const int64_t lost = ledger_.accepted(m->agent, m->seq);
-    if (lost > 0)
+  const train::Intake in = service_->take(messageToTransition(*m, ros::WallTime::now().toSec()));
+  if (in.accepted) {
+    if (in.lost > 0)
       ROS_INFO(
           "learner_node: %s is back at seq %lu: %ld of its transitions were lost in the restart "
           "(%ld lost in restarts so far)",
-          m->agent.c_str(), static_cast<unsigned long>(m->seq), static_cast<long>(lost),
-          static_cast<long>(ledger_.lost()));
+          m->agent.c_str(), static_cast<unsigned long>(m->seq), static_cast<long>(in.lost),
+          static_cast<long>(service_->ledger().lost()));
     return;
   }
   if (refusals_.count())
     ROS_WARN("learner_node: refusing transition %lu from %s: %s (%ld refused so far)",
-             static_cast<unsigned long>(m->seq), m->agent.c_str(), why.c_str(),
+             static_cast<unsigned long>(m->seq), m->agent.c_str(), in.refusal.c_str(),
              static_cast<long>(loop_->stats().refused));
 }
 
@@ -145,10 +146,7 @@ bool LearnerNode::run() {
       loop_->update();
       progressDirty_ = true;
     }
-    if (loop_->pushDue() && loop_->learner().updates() > 0)
-      pushWeights();
-    else
-      pushToJoined();
+    pushWeights();
     const ros::WallTime now = ros::WallTime::now();
     loop_->tick(now.toSec());
     diagnostics_->observe(*loop_, now);
@@ -172,9 +170,8 @@ void LearnerNode::housekeeping(const ros::WallTime& now) {
   // fair_share's per-agent limits change as agents fall silent, with no update or transition to
   // say so: an agent held by a silent one learns it is free here.
   progressDirty_ = true;
-  for (const std::string& gone : loop_->forgetSilent(now.toSec())) {
+  for (const std::string& gone : service_->forgetSilent(now.toSec())) {
     pusher_->forget(gone);
-    ledger_.forget(gone);
     ROS_INFO("learner_node: forgetting agent %s (silent for %g s)", gone.c_str(),
              settings_.loop.agentTimeout);
     progressDirty_ = true;

@@ -1,6 +1,6 @@
-// The learner node: train::LearnerLoop (replay buffer, learner, update-to-data schedule,
-// allowance, statistics, checkpoints) fed from a topic; this file only converts messages and
-// calls the agents' services.
+// The learner node: train::LearnerService (the LearnerLoop with the intake, weight pushes,
+// checkpoint lifecycle and pruning of a learner fed over the network; learner_service.h) on the
+// ROS graph; this file only converts messages and parameters, logs and calls the agents' services.
 //   ~transitions (in):  e2dc/Transition from every agent; bad ones are refused with a warning.
 //   ~progress (out):    e2dc/Progress, the allowance the agents throttle themselves by.
 //   ~stats (out):       e2dc/LearnerStats, every stats_period seconds and after each checkpoint.
@@ -14,7 +14,6 @@
 #include <ros/callback_queue.h>
 #include <ros/spinner.h>
 
-#include <atomic>
 #include <map>
 #include <memory>
 #include <string>
@@ -23,9 +22,7 @@
 #include "e2dc/GetWeights.h"
 #include "e2dc/SetWeights.h"
 #include "e2dc/Transition.h"
-#include "e2dc/train/learner_loop.h"
-#include "e2dc/train/run_checkpoints.h"
-#include "e2dc/train/transition_ledger.h"
+#include "e2dc/train/learner_service.h"
 #include "e2dc/util/byte_bounded_queue.h"
 #include "learner_diagnostics.h"
 #include "params.h"
@@ -51,9 +48,8 @@ class LearnerNode {
   // learner_node_io.cpp: what leaves the node.
   void publishStats();
   void logProgress();
+  // The current weights to the agents LearnerLoop::pushTargets names.
   void pushWeights();
-  // The current weights to the agents that just became known (see LearnerLoop::takeJoined).
-  void pushToJoined();
   std::shared_ptr<const SetWeights::Request> weightsRequest();
   // Forgets silent agents, reports late pushes and republishes the progress, 4 times a second.
   void housekeeping(const ros::WallTime& now);
@@ -61,18 +57,11 @@ class LearnerNode {
   void pollCheckpoint(const ros::WallTime& now);
   // At shutdown: the checkpoint in progress finished, then the final one written (blocking).
   bool finalCheckpoint();
-  // learner_node_io.cpp: where the checkpoint goes and how to resume it, at the start; after
-  // the run's first save (periodic or final), the older runs' checkpoints beyond
-  // checkpoint_keep removed, each in *removed (false with *error for one that could not be).
-  void describeCheckpoint();
-  bool pruneOlderRuns(std::vector<std::string>* removed, std::string* error);
 
   ros::NodeHandle nh_, pnh_;
   train::Settings settings_;
-  train::CheckpointPlan plan_;  // where the checkpoint goes (run_checkpoints.h)
-  bool pruned_ = false;
-  train::TransitionLedger ledger_;  // kept in the checkpoint: what a restart lost
-  std::unique_ptr<train::LearnerLoop> loop_;
+  std::unique_ptr<train::LearnerService> service_;
+  train::LearnerLoop* loop_ = nullptr;  // service_'s
   std::unique_ptr<WeightPusher> pusher_;
 
   ros::Subscriber transitionSub_;
@@ -81,7 +70,6 @@ class LearnerNode {
   ros::CallbackQueue intakeQueue_;
   std::unique_ptr<ros::AsyncSpinner> intakeSpinner_;
   std::unique_ptr<ByteBoundedQueue<Transition::ConstPtr>> inbox_;
-  std::atomic<uint64_t> oversize_{0};
   ros::ServiceServer getWeightsSrv_;
   ros::Publisher progressPub_, statsPub_;
   bool progressDirty_ = true;

@@ -1,4 +1,4 @@
-// What leaves the learner node: statistics, weight pushes and checkpoints (and resuming from one).
+// What leaves the learner node: statistics, weight pushes and the checkpoints' log.
 #include <signal.h>
 #include <unistd.h>
 
@@ -53,7 +53,7 @@ void LearnerNode::publishStats() {
   s.authenticated = loop_->authenticated();
   s.unauthenticated = static_cast<uint64_t>(st.unauthenticated);
   s.over_share = static_cast<uint64_t>(st.overShare);
-  s.dropped = oversize_.load() + inbox_->dropped();
+  s.dropped = service_->oversizedDropped() + inbox_->dropped();
   s.episodes = static_cast<uint64_t>(st.episodes);
   s.recent_return = st.recentReturn;
   s.checkpoint = settings_.loop.checkpoint;
@@ -61,8 +61,8 @@ void LearnerNode::publishStats() {
   s.resumed = st.resumed;
   s.resumed_updates = static_cast<uint64_t>(st.resumedUpdates);
   s.resumed_replay_size = static_cast<uint64_t>(st.resumedReplaySize);
-  s.resumes = static_cast<uint64_t>(ledger_.resumes());
-  s.lost = static_cast<uint64_t>(ledger_.lost());
+  s.resumes = static_cast<uint64_t>(service_->ledger().resumes());
+  s.lost = static_cast<uint64_t>(service_->ledger().lost());
   statsPub_.publish(s);
   lastStats_ = now;
   statsUpdates_ = st.updates;
@@ -88,18 +88,10 @@ void LearnerNode::logProgress() {
 }
 
 void LearnerNode::pushWeights() {
-  loop_->markPushed();
-  loop_->takeJoined();  // every agent gets this push
-  if (loop_->agents().empty()) return;
+  const std::vector<std::string> agents = loop_->pushTargets();
+  if (agents.empty()) return;
   const auto request = weightsRequest();
-  for (const auto& kv : loop_->agents()) pusher_->push(kv.first, request);
-}
-
-void LearnerNode::pushToJoined() {
-  const std::vector<std::string> joined = loop_->takeJoined();
-  if (joined.empty() || loop_->learner().updates() == 0) return;
-  const auto request = weightsRequest();
-  for (const std::string& agent : joined) pusher_->push(agent, request);
+  for (const std::string& agent : agents) pusher_->push(agent, request);
 }
 
 std::shared_ptr<const SetWeights::Request> LearnerNode::weightsRequest() {
@@ -114,72 +106,34 @@ std::shared_ptr<const SetWeights::Request> LearnerNode::weightsRequest() {
 }
 
 void LearnerNode::pollCheckpoint(const ros::WallTime& now) {
-  std::string error;
-  if (loop_->checkpointPending()) {
-    if (loop_->checkpointBusy()) return;
-    if (!loop_->finishCheckpoint(&error)) {
-      ROS_ERROR("learner_node: checkpoint not written: %s", error.c_str());
+  using Event = train::CheckpointPoll::Event;
+  const train::CheckpointPoll poll = service_->pollCheckpoint(now.toSec());
+  switch (poll.event) {
+    case Event::kNone:
+    case Event::kStarted:
       return;
-    }
-    const train::LoopStats st = loop_->stats();
-    ROS_INFO("learner_node: checkpoint %s at %ld updates, written in %.2f s beside training",
-             settings_.loop.checkpoint.c_str(), static_cast<long>(st.checkpointUpdates),
-             st.checkpointSeconds);
-    publishStats();
-    std::vector<std::string> removed;
-    if (!pruneOlderRuns(&removed, &error))
-      ROS_ERROR("learner_node: removing older runs' checkpoints: %s", error.c_str());
-    for (const std::string& f : removed)
-      ROS_INFO("learner_node: removed %s (checkpoint_keep: the newest %ld runs of %s stay)",
-               f.c_str(), static_cast<long>(settings_.loop.checkpointKeep), plan_.stem.c_str());
-    return;
+    case Event::kStartFailed:
+      ROS_ERROR("learner_node: checkpoint not started: %s", poll.error.c_str());
+      return;
+    case Event::kWriteFailed:
+      ROS_ERROR("learner_node: checkpoint not written: %s", poll.error.c_str());
+      return;
+    case Event::kWritten:
+      break;
   }
-  if (loop_->checkpointDue(now.toSec()) &&
-      !loop_->startCheckpoint(ledger_.encode(), now.toSec(), &error))
-    ROS_ERROR("learner_node: checkpoint not started: %s", error.c_str());
-}
-
-void LearnerNode::describeCheckpoint() {
-  const train::LoopSettings& ls = settings_.loop;
-  if (ls.checkpoint.empty()) {
-    ROS_WARN("learner_node: no checkpoint: a crash of this learner loses the whole run");
-    return;
-  }
-  if (ls.resume && !ledger_.counted())
-    ROS_WARN(
-        "learner_node: '%s' has no transition ledger (e2dc_train's, or an older "
-        "learner_node's): the transitions lost in this restart are not counted",
-        ls.checkpoint.c_str());
-  std::string when;
-  if (ls.checkpointPeriod > 0) {
-    const double first = ls.checkpointFirst > 0 ? std::min(ls.checkpointFirst, ls.checkpointPeriod)
-                                                : ls.checkpointPeriod;
-    char text[128];
-    std::snprintf(text, sizeof text, "the first save %g s after the start, then every %g s", first,
-                  ls.checkpointPeriod);
-    when = text;
-  }
-  if (ls.checkpointEveryUpdates > 0)
-    when += (when.empty() ? "every " : " and every ") + std::to_string(ls.checkpointEveryUpdates) +
-            " updates";
-  when = when.empty() ? "saved only at shutdown" : when + ", and at shutdown";
-  ROS_INFO("learner_node: checkpoint %s: %s", ls.checkpoint.c_str(), when.c_str());
-  const std::string again = plan_.automatic
-                                ? "resume:=latest task:=" + settings_.task.task +
-                                      " variant:=" + rl::variantName(settings_.learner.variant) +
-                                      " seed:=" + std::to_string(settings_.learner.seed)
-                                : "resume:=true checkpoint:=" + ls.checkpoint;
-  ROS_INFO(
-      "learner_node: a learner started again by this launch resumes it; to continue it "
-      "later: roslaunch e2dc train.launch %s",
-      again.c_str());
-}
-
-bool LearnerNode::pruneOlderRuns(std::vector<std::string>* removed, std::string* error) {
-  if (!plan_.automatic || pruned_) return true;
-  pruned_ = true;
-  return train::pruneRuns(plan_.folder, plan_.stem, settings_.loop.checkpointKeep,
-                          settings_.loop.checkpoint, removed, error);
+  const train::LoopStats st = loop_->stats();
+  ROS_INFO("learner_node: checkpoint %s at %ld updates, written in %.2f s beside training",
+           settings_.loop.checkpoint.c_str(), static_cast<long>(st.checkpointUpdates),
+           st.checkpointSeconds);
+  publishStats();
+  std::vector<std::string> removed;
+  std::string error;
+  if (!service_->pruneOlderRuns(&removed, &error))
+    ROS_ERROR("learner_node: removing older runs' checkpoints: %s", error.c_str());
+  for (const std::string& f : removed)
+    ROS_INFO("learner_node: removed %s (checkpoint_keep: the newest %ld runs of %s stay)",
+             f.c_str(), static_cast<long>(settings_.loop.checkpointKeep),
+             service_->plan().stem.c_str());
 }
 
 namespace {
@@ -245,7 +199,7 @@ bool LearnerNode::finalCheckpoint() {
              " begun beside training; still writing. If it is killed, the one before it stays "
              "whole\n");
     shutdownLog(" INFO", "learner_node: waiting for the checkpoint being written beside training");
-    if (!loop_->finishCheckpoint(&error))
+    if (!service_->finishPending(&error))
       shutdownLog("ERROR", "learner_node: checkpoint not written: %s", error.c_str());
   }
   const train::LoopStats st = loop_->stats();
@@ -268,14 +222,14 @@ bool LearnerNode::finalCheckpoint() {
           : "no checkpoint of this run is on disk";
   note.say("learner_node: SIGTERM while writing the final checkpoint " + path +
            "; still writing. If it is killed, " + kept + "\n");
-  if (!loop_->saveCheckpoint(ledger_.encode(), ros::WallTime::now().toSec(), &error)) {
+  if (!service_->saveFinal(ros::WallTime::now().toSec(), &error)) {
     shutdownLog("ERROR", "learner_node: final checkpoint not written: %s", error.c_str());
     return false;
   }
   shutdownLog(" INFO", "learner_node: final checkpoint %s at %ld updates, written in %.2f s",
               path.c_str(), static_cast<long>(st.updates), loop_->stats().checkpointSeconds);
   std::vector<std::string> removed;
-  if (!pruneOlderRuns(&removed, &error))
+  if (!service_->pruneOlderRuns(&removed, &error))
     shutdownLog("ERROR", "learner_node: removing older runs' checkpoints: %s", error.c_str());
   for (const std::string& f : removed)
     shutdownLog(" INFO", "learner_node: removed %s (checkpoint_keep: the newest %ld runs stay)",

@@ -145,6 +145,21 @@ bool LearnerLoop::pushDue() const {
   return schedule_.pushDue(learner_->updates());
 }
 
+std::vector<std::string> LearnerLoop::pushTargets() {
+  const bool updated = learner_->updates() > 0;
+  if (!updated || !pushDue()) {
+    std::vector<std::string> joined = takeJoined();
+    if (!updated) joined.clear();
+    return joined;
+  }
+  markPushed();
+  takeJoined();  // every agent gets this push
+  std::vector<std::string> all;
+  all.reserve(agents().size());
+  for (const auto& kv : agents()) all.push_back(kv.first);
+  return all;
+}
+
 bool LearnerLoop::checkpointDue(double now) const {
   if (writer_->path().empty() || writer_->pending()) return false;
   return schedule_.checkpointDue(learner_->updates(), now);

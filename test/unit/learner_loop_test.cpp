@@ -327,6 +327,33 @@ TEST(LearnerLoop, PushEveryUpdates) {
   EXPECT_EQ(pushes, static_cast<int>(loop->learner().updates() / 5));
 }
 
+// Nobody is pushed to before the first update (the first push reaches the agents that joined
+// meanwhile); then every agent on each push_every, and between pushes an agent that just joined.
+TEST(LearnerLoop, PushTargetsAreEveryAgentOnAPushElseTheJoined) {
+  auto loop = make(small());
+  Feed a, b;
+  b.agent = "/actor_1";
+  loop->add(a.view(), nullptr);
+  EXPECT_TRUE(loop->pushTargets().empty()) << "no update yet";
+  for (int i = 0; i < 100 && loop->learner().updates() == 0; ++i) {
+    loop->add(a.view(), nullptr);
+    while (loop->updateDue()) loop->update();
+  }
+  ASSERT_GT(loop->learner().updates(), 0);
+  ASSERT_FALSE(loop->pushDue());
+  EXPECT_TRUE(loop->pushTargets().empty());
+  loop->add(b.view(), nullptr);
+  EXPECT_EQ(loop->pushTargets(), std::vector<std::string>({"/actor_1"})) << "it just joined";
+  EXPECT_TRUE(loop->pushTargets().empty()) << "named once";
+  for (int i = 0; i < 100 && !loop->pushDue(); ++i) {
+    loop->add((i % 2 ? a : b).view(), nullptr);
+    while (loop->updateDue()) loop->update();
+  }
+  ASSERT_TRUE(loop->pushDue());
+  EXPECT_EQ(loop->pushTargets(), std::vector<std::string>({"/actor_0", "/actor_1"}));
+  EXPECT_FALSE(loop->pushDue()) << "the push was marked";
+}
+
 }  // namespace
 }  // namespace train
 }  // namespace e2dc

@@ -98,6 +98,10 @@ class LearnerLoop {
 
   // A weight push is due every push_every updates (and at once after a resume).
   bool pushDue() const;
+  // The agents to push the current weights to now, none before the first update: every agent
+  // when a push is due (marked pushed, and the joined are taken with it), else the agents that
+  // just joined (takeJoined).
+  std::vector<std::string> pushTargets();
   void markPushed() { schedule_.markPushed(learner_->updates()); }
   // The update count of the last markPushed() (-1 after a resume, before the first push): it
   // changes with every push, which is how the node's diagnostics see one.
