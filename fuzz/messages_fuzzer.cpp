@@ -3,7 +3,7 @@
 // set_weights service and the learner's transitions topic. The first byte picks the message: even
 // SetWeights::Request (requestToSnapshot, checkSnapshot against the fuzz learner's layout, the
 // weights tag), odd Transition (the learner's path: train::oversized, messageToTransition, the
-// transition tag over train::signedFields, the reward check and the replay buffer's add).
+// transition tag, train::signTransition, the reward check and the replay buffer's add).
 #include <ros/serialization.h>
 
 #include <cstdint>
@@ -84,7 +84,7 @@ void transition(const uint8_t* data, size_t size) {
   const e2dc::rl::LearnerConfig& lc = e2dc::fuzz::learnerConfig();
   if (e2dc::train::oversized(e2dc::nodes::sizesOf(t), lc.obsDim, lc.actDim)) return;
   const e2dc::train::TransitionView v = e2dc::nodes::messageToTransition(t, 0.0);
-  const e2dc::Tag tag = e2dc::rl::signTransition(&signer(), e2dc::train::signedFields(v));
+  const e2dc::Tag tag = e2dc::train::signTransition(&signer(), v);
   (void)e2dc::tagMatches(tag, v.mac, v.macSize);
   std::string why = e2dc::checkFinite("reward", v.reward);
   if (!why.empty()) return;

@@ -81,7 +81,7 @@ void transitionToMessage(const train::TransitionRecord& r, const std::string& ag
                          const ros::Time& stamp, Transition* m);
 // A received message as the learner loop takes it, arriving at `now` (seconds on the loop's
 // clock): views into m, valid while m lives and is not changed. What the MAC covers is the
-// view's (train::signedFields), so signing and checking read the same fields.
+// view's (train::signTransition), so signing and checking read the same fields.
 train::TransitionView messageToTransition(const Transition& m, double now);
 // The sizes of a received message, before any value is read (train::oversized).
 train::TransitionSizes sizesOf(const Transition& m);

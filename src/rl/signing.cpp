@@ -4,9 +4,9 @@ namespace e2dc {
 namespace rl {
 
 namespace {
-// Message-kind labels; a new encoding gets a new label, so old and new tags never match.
+// The message-kind label (a transition's is train/transition.cpp's); a new encoding gets a new
+// label, so old and new tags never match.
 constexpr char kWeightsLabel[] = "e2dc weights v1";
-constexpr char kTransitionLabel[] = "e2dc transition v1";
 }  // namespace
 
 Tag signWeights(Hmac* mac, uint64_t runId, uint64_t version, const WeightSnapshot& snap) {
@@ -26,22 +26,6 @@ Tag signWeights(Hmac* mac, uint64_t runId, uint64_t version, const WeightSnapsho
 Tag signWeights(const Key& key, uint64_t runId, uint64_t version, const WeightSnapshot& snap) {
   Hmac mac(key);
   return signWeights(&mac, runId, version, snap);
-}
-
-Tag signTransition(Hmac* mac, const TransitionFields& t) {
-  mac->putString(kTransitionLabel, sizeof kTransitionLabel - 1);
-  mac->putString(t.agent, t.agentSize).putU64(t.seq).putU64(t.episode).putU32(t.step);
-  mac->putFloats(t.observation, t.observationSize)
-      .putFloats(t.action, t.actionSize)
-      .putFloat(t.reward)
-      .putFloats(t.nextObservation, t.nextObservationSize);
-  mac->putBool(t.terminal).putBool(t.truncated).putU64(t.policyVersion).putU64(t.stampNs);
-  return mac->finish();
-}
-
-Tag signTransition(const Key& key, const TransitionFields& t) {
-  Hmac mac(key);
-  return signTransition(&mac, t);
 }
 
 }  // namespace rl

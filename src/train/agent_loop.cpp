@@ -89,7 +89,7 @@ bool AgentLoop::acceptWeights(const rl::WeightSnapshot& snap, uint64_t runId, co
 }
 
 Tag AgentLoop::signTransition(const TransitionView& t) const {
-  return mac_ ? rl::signTransition(mac_.get(), signedFields(t)) : Tag{};
+  return mac_ ? train::signTransition(mac_.get(), t) : Tag{};
 }
 
 void AgentLoop::setMode(AgentMode mode) {

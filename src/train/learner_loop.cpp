@@ -90,7 +90,7 @@ bool LearnerLoop::add(const TransitionView& t, std::string* error) {
 }
 
 bool LearnerLoop::authentic(const TransitionView& t) const {
-  return !mac_ || tagMatches(rl::signTransition(mac_.get(), signedFields(t)), t.mac, t.macSize);
+  return !mac_ || tagMatches(signTransition(mac_.get(), t), t.mac, t.macSize);
 }
 
 std::string LearnerLoop::checkValues(const TransitionView& t) const {

@@ -5,16 +5,6 @@
 namespace e2dc {
 namespace train {
 
-void TransitionView::setArrays(const std::vector<float>& observation, const std::vector<float>& act,
-                               const std::vector<float>& nextObservation) {
-  obs = observation.data();
-  obsSize = observation.size();
-  action = act.data();
-  actionSize = act.size();
-  nextObs = nextObservation.data();
-  nextObsSize = nextObservation.size();
-}
-
 TransitionView viewOf(const TransitionRecord& r, const std::string* agent) {
   TransitionView t;
   t.agent = agent;
@@ -29,25 +19,26 @@ TransitionView viewOf(const TransitionRecord& r, const std::string* agent) {
   return t;
 }
 
-rl::TransitionFields signedFields(const TransitionView& t) {
-  rl::TransitionFields f;
-  f.agent = t.agent ? t.agent->data() : "";
-  f.agentSize = t.agent ? t.agent->size() : 0;
-  f.seq = t.seq;
-  f.episode = t.episode;
-  f.step = t.step;
-  f.observation = t.obs;
-  f.observationSize = t.obsSize;
-  f.action = t.action;
-  f.actionSize = t.actionSize;
-  f.reward = static_cast<float>(t.reward);  // the message's float32
-  f.nextObservation = t.nextObs;
-  f.nextObservationSize = t.nextObsSize;
-  f.terminal = t.terminal;
-  f.truncated = t.truncated;
-  f.policyVersion = t.policyVersion;
-  f.stampNs = t.stampNs;
-  return f;
+namespace {
+// A new encoding gets a new label, so old and new tags never match.
+constexpr char kTransitionLabel[] = "e2dc transition v1";
+}  // namespace
+
+Tag signTransition(Hmac* mac, const TransitionView& t) {
+  mac->putString(kTransitionLabel, sizeof kTransitionLabel - 1);
+  mac->putString(t.agent ? t.agent->data() : "", t.agent ? t.agent->size() : 0);
+  mac->putU64(t.seq).putU64(t.episode).putU32(t.step);
+  mac->putFloats(t.obs, t.obsSize)
+      .putFloats(t.action, t.actionSize)
+      .putFloat(static_cast<float>(t.reward))
+      .putFloats(t.nextObs, t.nextObsSize);
+  mac->putBool(t.terminal).putBool(t.truncated).putU64(t.policyVersion).putU64(t.stampNs);
+  return mac->finish();
+}
+
+Tag signTransition(const Key& key, const TransitionView& t) {
+  Hmac mac(key);
+  return signTransition(&mac, t);
 }
 
 bool oversized(const TransitionSizes& s, int obsDim, int actDim) {

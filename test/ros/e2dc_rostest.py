@@ -150,7 +150,7 @@ def read_key(path):
 
 
 def sign_transition(key, m):
-    """The MAC the agents put on a Transition (rl/signing.h, signTransition), as bytes."""
+    """The MAC the agents put on a Transition (train/transition.h, signTransition), as bytes."""
     import hashlib
     import hmac
     import struct

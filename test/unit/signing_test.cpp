@@ -1,5 +1,5 @@
-// Tests of the weight-push and transition tags: deterministic, verifiable with the constant-time
-// comparison, and changed by a change to any single field.
+// Tests of the weight-push tag: deterministic, verifiable with the constant-time comparison, and
+// changed by a change to any single field (a transition's: transition_test).
 #include "e2dc/rl/signing.h"
 
 #include <gtest/gtest.h>
@@ -71,92 +71,6 @@ TEST(SignWeights, EverySingleFieldChangesTheTag) {
   WeightSnapshot other = base;
   other.version = 1234;
   EXPECT_EQ(signWeights(testKey(), 77, 9, other), t);
-}
-
-struct TransitionData {
-  std::string agent = "agent_0";
-  std::vector<float> obs = {0.1f, 0.2f, 0.3f};
-  std::vector<float> action = {-0.5f};
-  std::vector<float> next = {0.4f, 0.5f, 0.6f};
-  TransitionFields fields() const {
-    TransitionFields f;
-    f.agent = agent.data();
-    f.agentSize = agent.size();
-    f.seq = 41;
-    f.episode = 3;
-    f.step = 17;
-    f.observation = obs.data();
-    f.observationSize = obs.size();
-    f.action = action.data();
-    f.actionSize = action.size();
-    f.reward = 1.25f;
-    f.nextObservation = next.data();
-    f.nextObservationSize = next.size();
-    f.terminal = false;
-    f.truncated = true;
-    f.policyVersion = 1000;
-    f.stampNs = 1700000000123456789ull;
-    return f;
-  }
-};
-
-TEST(SignTransition, DeterministicAndVerifiable) {
-  TransitionData d;
-  const Tag t = signTransition(testKey(), d.fields());
-  EXPECT_EQ(t, signTransition(testKey(), d.fields()));
-  Hmac mac(testKey());
-  for (int i = 0; i < 3; ++i)
-    EXPECT_TRUE(tagMatches(t, signTransition(&mac, d.fields()).data(), 32));
-  TransitionData copy;  // the same values elsewhere in memory
-  EXPECT_EQ(signTransition(testKey(), copy.fields()), t);
-}
-
-TEST(SignTransition, EverySingleFieldChangesTheTag) {
-  TransitionData d;
-  const Tag t = signTransition(testKey(), d.fields());
-  std::vector<std::pair<std::string, std::function<void(TransitionFields*)>>> edits = {
-      {"agent", [](TransitionFields* f) { f->agentSize -= 1; }},
-      {"seq", [](TransitionFields* f) { f->seq += 1; }},
-      {"episode", [](TransitionFields* f) { f->episode += 1; }},
-      {"step", [](TransitionFields* f) { f->step += 1; }},
-      {"observation size", [](TransitionFields* f) { f->observationSize -= 1; }},
-      {"action size", [](TransitionFields* f) { f->actionSize = 0; }},
-      {"next observation size", [](TransitionFields* f) { f->nextObservationSize -= 1; }},
-      {"reward", [](TransitionFields* f) { f->reward = std::nextafter(f->reward, 2.0f); }},
-      {"terminal", [](TransitionFields* f) { f->terminal = !f->terminal; }},
-      {"truncated", [](TransitionFields* f) { f->truncated = !f->truncated; }},
-      {"policy version", [](TransitionFields* f) { f->policyVersion += 1; }},
-      {"stamp", [](TransitionFields* f) { f->stampNs += 1; }},
-      // The same floats split differently between the arrays.
-      {"obs/action boundary",
-       [](TransitionFields* f) {
-         f->observationSize = 2;
-         f->action = f->observation + 2;
-         f->actionSize = 1;
-       }},
-  };
-  for (auto& e : edits) {
-    TransitionFields f = d.fields();
-    e.second(&f);
-    EXPECT_NE(signTransition(testKey(), f), t) << e.first;
-  }
-  // A value inside each array.
-  for (std::vector<float>* v : {&d.obs, &d.action, &d.next}) {
-    const float old = (*v)[0];
-    (*v)[0] = old + 1;
-    EXPECT_NE(signTransition(testKey(), d.fields()), t);
-    (*v)[0] = old;
-  }
-  d.agent[0] = 'b';
-  EXPECT_NE(signTransition(testKey(), d.fields()), t) << "agent text";
-  EXPECT_NE(signTransition(testKey(0x11), TransitionData().fields()), t) << "key";
-}
-
-// The two kinds are labelled: an empty transition and an empty weight push differ.
-TEST(Signing, KindsAreSeparated) {
-  const TransitionFields empty;
-  const WeightSnapshot none;
-  EXPECT_NE(signTransition(testKey(), empty), signWeights(testKey(), 0, 0, none));
 }
 
 }  // namespace

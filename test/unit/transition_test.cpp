@@ -1,13 +1,16 @@
-// Tests of the transition's core forms (train/transition.h): the MAC covers every field of the
-// view, and the learner's rule for dropping a transition on arrival (oversized) with the bytes it
-// would queue.
+// Tests of the transition's core forms (train/transition.h): the MAC is deterministic, covers every
+// field of the view and is labelled apart from a weight push; the learner's rule for dropping a
+// transition on arrival (oversized) with the bytes it would queue.
 #include "e2dc/train/transition.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "e2dc/rl/signing.h"
 
 namespace e2dc {
 namespace train {
@@ -37,13 +40,27 @@ struct Data {
   }
 };
 
-Tag sign(const TransitionView& t) {
-  Key k;
-  k.bytes.assign(32, 9);
-  return rl::signTransition(k, signedFields(t));
+Key testKey(uint8_t fill = 9) {
+  return Key{std::vector<uint8_t>(32, fill)};
 }
 
-// Every field a transition carries changes its MAC: none is left out of signedFields.
+Tag sign(const TransitionView& t) {
+  return signTransition(testKey(), t);
+}
+
+TEST(Transition, TheMacIsDeterministicAndVerifiable) {
+  Data d;
+  const Tag t = sign(d.view());
+  EXPECT_EQ(t, sign(d.view()));
+  // A kept signer gives the same tags, message after message.
+  Hmac mac(testKey());
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(tagMatches(t, signTransition(&mac, d.view()).data(), 32));
+  Data copy;  // the same values elsewhere in memory
+  EXPECT_EQ(sign(copy.view()), t);
+  EXPECT_NE(signTransition(testKey(0x11), d.view()), t) << "key";
+}
+
+// Every field a transition carries changes its MAC: none is left out of signTransition.
 TEST(Transition, TheMacCoversEveryField) {
   Data d;
   const Tag base = sign(d.view());
@@ -69,10 +86,38 @@ TEST(Transition, TheMacCoversEveryField) {
     c.second(&t);
     EXPECT_NE(sign(t), base) << c.first;
   }
+  // The same floats split differently between the arrays; a value inside each array; one bit of
+  // the reward as the message's float32; the agent's text.
+  TransitionView split = d.view();
+  std::vector<float> joined{0.1f, 0.2f, 0.5f};
+  split.obs = joined.data();
+  split.action = joined.data() + 2;
+  EXPECT_EQ(sign(split), base) << "the same values, elsewhere";
+  split.obsSize = 3;
+  split.actionSize = 0;
+  EXPECT_NE(sign(split), base) << "obs/action boundary";
+  for (std::vector<float>* v : {&d.obs, &d.action, &d.next}) {
+    const float old = (*v)[0];
+    (*v)[0] = old + 1;
+    EXPECT_NE(sign(d.view()), base);
+    (*v)[0] = old;
+  }
+  TransitionView reward = d.view();
+  reward.reward = std::nextafter(1.5f, 2.0f);
+  EXPECT_NE(sign(reward), base) << "reward";
+  d.agent[1] = 'b';
+  EXPECT_NE(sign(d.view()), base) << "agent text";
+  d.agent[1] = 'a';
   // The arrival time and the MAC itself are not signed.
   TransitionView t = d.view();
   t.now = 99;
   EXPECT_EQ(sign(t), base);
+}
+
+// The two authenticated messages are labelled: an empty transition and an empty push differ.
+TEST(Transition, TheMacIsLabelledApartFromAWeightPush) {
+  const TransitionView empty;
+  EXPECT_NE(signTransition(testKey(), empty), rl::signWeights(testKey(), 0, 0, {}));
 }
 
 // A hopper transition's sizes (obs 11, act 3) with an 8-byte name and a 32-byte MAC.

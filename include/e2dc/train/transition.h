@@ -1,7 +1,7 @@
 // A transition on its way between the agent and the learner, in the two forms the loops hold:
 // TransitionRecord (the agent's own copy, as it publishes it) and TransitionView (views into what
-// arrived at the learner), the one list of fields their MAC covers (rl/signing.h), and the
-// learner's rule for dropping one on arrival. The message forms are the nodes' conversions
+// arrived at the learner, the one type the MAC is computed from), its MAC, and the learner's rule
+// for dropping one on arrival. The message forms are the nodes' conversions
 // (src/nodes/conversions.h).
 #pragma once
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "e2dc/rl/signing.h"
+#include "e2dc/util/hmac.h"
 
 namespace e2dc {
 namespace train {
@@ -36,7 +36,14 @@ struct TransitionView {
 
   // Points the three arrays at these vectors' values (a record's, a received message's).
   void setArrays(const std::vector<float>& observation, const std::vector<float>& act,
-                 const std::vector<float>& nextObservation);
+                 const std::vector<float>& nextObservation) {
+    obs = observation.data();
+    obsSize = observation.size();
+    action = act.data();
+    actionSize = act.size();
+    nextObs = nextObservation.data();
+    nextObsSize = nextObservation.size();
+  }
 };
 
 struct TransitionRecord {
@@ -50,8 +57,12 @@ struct TransitionRecord {
 // A view of r as it arrives from `agent` (nothing copied; no MAC).
 TransitionView viewOf(const TransitionRecord& r, const std::string* agent);
 
-// What a transition's MAC covers.
-rl::TransitionFields signedFields(const TransitionView& t);
+// The MAC of a transition (authenticated mode): a message-kind label (the weight push's is
+// rl/signing.h's), then every field of the view but the arrival time and the MAC itself, in a
+// fixed order with explicit lengths (util/hmac.h); the reward as the message's float32. A receiver
+// recomputes it from what arrived and compares it with tagMatches().
+Tag signTransition(Hmac* mac, const TransitionView& t);  // a signer kept by the caller
+Tag signTransition(const Key& key, const TransitionView& t);
 
 // The sizes of a transition as it arrives (values; bytes for the agent name and the MAC).
 struct TransitionSizes {
