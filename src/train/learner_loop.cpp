@@ -90,7 +90,7 @@ bool LearnerLoop::add(const TransitionView& t, std::string* error) {
 }
 
 bool LearnerLoop::authentic(const TransitionView& t) const {
-  return !mac_ || tagMatches(rl::signTransition(mac_.get(), signedFields(t)), t.mac, t.macSize);
+  return !mac_ || tagMatches(signTransition(mac_.get(), t), t.mac, t.macSize);
 }
 
 std::string LearnerLoop::checkValues(const TransitionView& t) const {
@@ -143,6 +143,21 @@ uint64_t LearnerLoop::allowedTransitions() const {
 
 bool LearnerLoop::pushDue() const {
   return schedule_.pushDue(learner_->updates());
+}
+
+std::vector<std::string> LearnerLoop::pushTargets() {
+  const bool updated = learner_->updates() > 0;
+  if (!updated || !pushDue()) {
+    std::vector<std::string> joined = takeJoined();
+    if (!updated) joined.clear();
+    return joined;
+  }
+  markPushed();
+  takeJoined();  // every agent gets this push
+  std::vector<std::string> all;
+  all.reserve(agents().size());
+  for (const auto& kv : agents()) all.push_back(kv.first);
+  return all;
 }
 
 bool LearnerLoop::checkpointDue(double now) const {
