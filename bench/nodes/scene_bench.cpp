@@ -1,9 +1,9 @@
 // What the simulator node's scene costs per simulator step (e2dc_scene_bench, `make bench`):
-//   BM_SceneTf/<task>: in alternating chunks of 32 steps, Task::step alone, then Task::step plus
-//     the tf work sim_node does when it publishes (every step at tf_period 0): the body poses, the
-//     TransformStamped of the base and every body, and the serialisation of the TFMessage that
-//     roscpp makes once per publish when someone subscribes. Reports step_us, tf_us (the added
-//     time per step) and tf_per_step = tf_us / step_us, from the same run.
+//   BM_SceneTf/<task>: Task::step, then the tf work sim_node does when it publishes (every step
+//     at tf_period 0): the body poses, the TransformStamped of the base and every body, and the
+//     serialisation of the TFMessage that roscpp makes once per publish when someone subscribes,
+//     each timed on its own clock. Reports step_us, tf_us (per step) and tf_per_step =
+//     tf_us / step_us, from the same run.
 //   BM_SceneMarkers/<task>: the layout, its MarkerArray and its serialisation: once per layout
 //     (at start, and per walker episode).
 // Both run the node library's own functions (src/nodes/scene_markers.h) without a ROS master.
@@ -66,14 +66,14 @@ void sceneTf(benchmark::State& state, const std::string& name) {
     msg.transforms[1 + b].child_frame_id = frames[b];
   }
   std::vector<sim::Pose> poses;
-  double plain = 0, withTf = 0;
+  double stepping = 0, tf = 0;
   size_t bytes = 0;
   for (auto _ : state) {
-    const auto t0 = Clock::now();
-    for (int c = 0; c < kChunk; ++c) s.step();
-    const auto t1 = Clock::now();
+    double chunk = 0;
     for (int c = 0; c < kChunk; ++c) {
+      const auto t0 = Clock::now();
       s.step();
+      const auto t1 = Clock::now();
       const ros::Time stamp(1.0 + c);
       sim::Pose root;
       s.task->rootPose(root.pos, root.quat);
@@ -84,14 +84,15 @@ void sceneTf(benchmark::State& state, const std::string& name) {
       const ros::SerializedMessage m = ros::serialization::serializeMessage(msg);
       bytes = m.num_bytes;
       benchmark::DoNotOptimize(m.buf.get());
+      const auto t2 = Clock::now();
+      stepping += std::chrono::duration<double>(t1 - t0).count();
+      tf += std::chrono::duration<double>(t2 - t1).count();
+      chunk += std::chrono::duration<double>(t2 - t0).count();
     }
-    const auto t2 = Clock::now();
-    plain += std::chrono::duration<double>(t1 - t0).count();
-    withTf += std::chrono::duration<double>(t2 - t1).count();
-    state.SetIterationTime(std::chrono::duration<double>(t2 - t0).count());
+    state.SetIterationTime(chunk);
   }
   const double steps = static_cast<double>(state.iterations()) * kChunk;
-  const double stepUs = 1e6 * plain / steps, tfUs = 1e6 * (withTf - plain) / steps;
+  const double stepUs = 1e6 * stepping / steps, tfUs = 1e6 * tf / steps;
   state.counters["step_us"] = stepUs;
   state.counters["tf_us"] = tfUs;
   state.counters["tf_per_step"] = tfUs / stepUs;
