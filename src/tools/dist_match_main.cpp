@@ -73,20 +73,6 @@ int main(int argc, char** argv) {
   std::string python = "/usr/bin/python3";
   std::string error;
   bool help = false;
-  // An integer flag in [lo, hi] into *to (the message names the lower bound, as counts need).
-  auto integer = [](const char* name, long long lo, long long hi, auto* to) {
-    return ProgramFlag{name, true, [=](const std::string& value, std::string* why) {
-                         long long n = 0;
-                         if (!e2dc::parseInt(name, value, &n, why)) return false;
-                         if (n < lo || n > hi) {
-                           *why = std::string(name) + " = " + value +
-                                  " is invalid: must be >= " + std::to_string(lo);
-                           return false;
-                         }
-                         *to = static_cast<std::remove_pointer_t<decltype(to)>>(n);
-                         return true;
-                       }};
-  };
   const long long kSeedMax = std::numeric_limits<long long>::max(), kCountMax = 100000000;
   const std::vector<ProgramFlag> own = {
       ProgramFlag::text("checkpoint", &checkpoint),
@@ -101,15 +87,12 @@ int main(int argc, char** argv) {
          *why = "first_action = " + value + " is invalid: deterministic or sample";
          return false;
        }},
-      {"soft", true,
-       [&](const std::string& value, std::string* why) {
-         return e2dc::parseBool("soft", value, &opt.soft, why);
-       }},
-      integer("start_seed", 0, kSeedMax, &opt.startSeed),
-      integer("rollout_seed", 0, kSeedMax, &opt.seed),
-      integer("rollouts", 1, kCountMax, &opt.rollouts),
-      integer("critic_quantiles", 0, kCountMax, &opt.criticQuantiles),
-      integer("rollout_threads", 0, kCountMax, &opt.threads),
+      ProgramFlag::boolean("soft", &opt.soft),
+      ProgramFlag::integer("start_seed", 0, kSeedMax, &opt.startSeed),
+      ProgramFlag::integer("rollout_seed", 0, kSeedMax, &opt.seed),
+      ProgramFlag::integer("rollouts", 1, kCountMax, &opt.rollouts),
+      ProgramFlag::integer("critic_quantiles", 0, kCountMax, &opt.criticQuantiles),
+      ProgramFlag::integer("rollout_threads", 0, kCountMax, &opt.threads),
   };
   // The tool's own flags first; every other one goes to the settings table (variant first).
   e2dc::train::SettingsBuilder settings(e2dc::train::kTrainer);

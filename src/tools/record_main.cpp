@@ -108,56 +108,33 @@ int main(int argc, char** argv) {
   double fps = 0;
   bool text = true;
   render::RenderOptions look;
-  // The tool's own flags here; every other one goes to the settings table (variant first).
+  // The tool's own flags; every other one goes to the settings table (variant first).
+  using train::ProgramFlag;
   train::SettingsBuilder settings(train::kTrainer | train::kAgentNode);
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::printf("%s", kUsage);
-      return 0;
-    }
-    if (a.rfind("--", 0) != 0 || i + 1 >= argc)
-      return fail("expected '--key value', got '" + a + "' (see --help)", 2);
-    const std::string key = a.substr(2), value = argv[++i];
-    auto count = [&](long long* dst, long long lo, long long hi) {
-      if (!parseInt(key, value, dst, &error)) return false;
-      if (*dst >= lo && *dst <= hi) return true;
-      error = key + " = " + value + " is invalid: must be " + std::to_string(lo) + " .. " +
-              std::to_string(hi);
-      return false;
-    };
-    bool ok = true;
-    if (key == "out") {
-      out = value;
-    } else if (key == "ffmpeg") {
-      ffmpeg = value;
-    } else if (key == "policy") {
-      policyName = value;
-      if (value != "deterministic" && value != "explore" && value != "candidates")
-        ok = false,
-        error = "policy = " + value + " is invalid: deterministic, explore or candidates";
-    } else if (key == "episodes") {
-      ok = count(&episodes, 1, 1000000);
-    } else if (key == "width" || key == "height") {
-      ok = count(key == "width" ? &width : &height, 1, 8192);
-    } else if (key == "every") {
-      ok = count(&every, 1, 1000000);
-    } else if (key == "max_steps") {
-      ok = count(&maxSteps, 1, 1000000000);
-    } else if (key == "fps") {
-      ok = parseDouble(key, value, &fps, &error);
-      if (ok && !(fps > 0 && fps <= 1000))
-        ok = false, error = "fps = " + value + " is invalid: must be in (0, 1000]";
-    } else if (key == "text") {
-      ok = parseBool(key, value, &text, &error);
-    } else if (key == "shadows") {
-      ok = parseBool(key, value, &look.shadows, &error);
-    } else if (key == "config") {
-      ok = settings.addFile(value, &error);
-    } else {
-      ok = settings.addText(key, value, a, &error);
-    }
-    if (!ok) return fail(error, 2);
+  const std::vector<ProgramFlag> own = {
+      ProgramFlag::text("out", &out),
+      ProgramFlag::text("ffmpeg", &ffmpeg),
+      {"policy", true,
+       [&](const std::string& value, std::string* why) {
+         policyName = value;
+         if (value == "deterministic" || value == "explore" || value == "candidates") return true;
+         *why = "policy = " + value + " is invalid: deterministic, explore or candidates";
+         return false;
+       }},
+      ProgramFlag::integer("episodes", 1, 1000000, &episodes),
+      ProgramFlag::integer("width", 1, 8192, &width),
+      ProgramFlag::integer("height", 1, 8192, &height),
+      ProgramFlag::integer("every", 1, 1000000, &every),
+      ProgramFlag::integer("max_steps", 1, 1000000000, &maxSteps),
+      ProgramFlag::number("fps", 0, 1000, &fps),
+      ProgramFlag::boolean("text", &text),
+      ProgramFlag::boolean("shadows", &look.shadows),
+  };
+  bool help = false;
+  if (!settings.addFlags(argc, argv, &help, &error, own)) return fail(error, 2);
+  if (help) {
+    std::printf("%s", kUsage);
+    return 0;
   }
   if (out.empty()) return fail("--out FILE is required (see --help)", 2);
   train::Settings s = settings.build();

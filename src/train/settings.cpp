@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "e2dc/util/enum_names.h"
@@ -711,6 +712,39 @@ ProgramFlag ProgramFlag::text(const std::string& name, std::string* to) {
 
 ProgramFlag ProgramFlag::toggle(const std::string& name, bool* to) {
   return {name, false, [to](const std::string&, std::string*) { return *to = true; }};
+}
+
+ProgramFlag ProgramFlag::boolean(const std::string& name, bool* to) {
+  return {name, true, [name, to](const std::string& value, std::string* error) {
+            return parseBool(name, value, to, error);
+          }};
+}
+
+ProgramFlag ProgramFlag::number(const std::string& name, double lo, double hi, double* to) {
+  return {name, true, [=](const std::string& value, std::string* error) {
+            double x = 0;
+            if (!parseDouble(name, value, &x, error)) return false;
+            if (!(x > lo && x <= hi)) {
+              std::ostringstream why;
+              why << name << " = " << value << " is invalid: must be in (" << lo << ", " << hi
+                  << "]";
+              *error = why.str();
+              return false;
+            }
+            *to = x;
+            return true;
+          }};
+}
+
+bool ProgramFlag::checkedInteger(const std::string& name, const std::string& value, long long lo,
+                                 long long hi, long long* out, std::string* error) {
+  if (!parseInt(name, value, out, error)) return false;
+  if (*out >= lo && *out <= hi) return true;
+  *error = name + " = " + value + " is invalid: must be " +
+           (hi == std::numeric_limits<long long>::max()
+                ? ">= " + std::to_string(lo)
+                : std::to_string(lo) + " .. " + std::to_string(hi));
+  return false;
 }
 
 bool SettingsBuilder::addFlags(int argc, const char* const* argv, bool* help, std::string* error,

@@ -167,6 +167,24 @@ struct ProgramFlag {
   std::function<bool(const std::string& value, std::string* error)> apply;
   static ProgramFlag text(const std::string& name, std::string* to);  // `--name VALUE` into *to
   static ProgramFlag toggle(const std::string& name, bool* to);       // `--name` sets *to
+  static ProgramFlag boolean(const std::string& name, bool* to);      // `--name true|false`
+  // `--name N`, an integer in [lo, hi], into *to; the message names the bounds ("must be >= lo"
+  // when hi is the largest long long).
+  template <class Int>
+  static ProgramFlag integer(const std::string& name, long long lo, long long hi, Int* to) {
+    return {name, true, [=](const std::string& value, std::string* error) {
+              long long n = 0;
+              if (!checkedInteger(name, value, lo, hi, &n, error)) return false;
+              *to = static_cast<Int>(n);
+              return true;
+            }};
+  }
+  // `--name X`, a number in (lo, hi], into *to.
+  static ProgramFlag number(const std::string& name, double lo, double hi, double* to);
+
+ private:
+  static bool checkedInteger(const std::string& name, const std::string& value, long long lo,
+                             long long hi, long long* out, std::string* error);
 };
 
 class SettingsBuilder {
