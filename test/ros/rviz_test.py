@@ -99,9 +99,13 @@ class RvizTest(unittest.TestCase):
             if p.poll() is None:
                 os.killpg(p.pid, signal.SIGINT) if p is cls.launch else p.terminate()
                 try:
-                    p.wait(timeout=20)
+                    p.wait(timeout=30)
                 except subprocess.TimeoutExpired:
                     p.kill()
+        try:  # the launch's nodes too, should any outlive roslaunch
+            os.killpg(cls.launch.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
         cls.launch_log.close()
         shutil.rmtree(cls.tmp, ignore_errors=True)
 
