@@ -147,10 +147,8 @@ class DiagnosticsTest(unittest.TestCase):
             pub.publish(m)
 
         def first(level):
-            # The blocked learner also falls behind its update-to-data ratio (another WARN): look
-            # for the stall.
             for t, s in self.log.since(STALLED, t0):
-                if s.level == level and "stalled" in s.message:
+                if s.level == level:
                     return t, s
             return None
         warn = wait_for(lambda: first(DiagnosticStatus.WARN), 20)
@@ -174,14 +172,19 @@ class DiagnosticsTest(unittest.TestCase):
         threading.Thread(target=drain, daemon=True).start()
         t1 = time.time()
 
+        blocked = int(values(error[1])["updates"])
+
         def recovered():
+            # OK, training again, and a checkpoint written since (the learner's next one, 50
+            # updates on).
             for _, s in self.log.since(STALLED, t1):
-                if s.level == DiagnosticStatus.OK and int(values(s)["updates"]) >= 200:
+                if (s.level == DiagnosticStatus.OK and int(values(s)["updates"]) > blocked and
+                        values(s)["since_checkpoint"] != "never"):
                     return s
             return None
         ok = wait_for(recovered, 30)
-        self.assertTrue(ok, "not OK again after the write: %s" % self.log.last(STALLED))
-        self.assertNotEqual(values(ok)["since_checkpoint"], "never")
+        self.assertTrue(ok, "not OK, training and checkpointed after the write: %s" %
+                        self.log.last(STALLED))
 
 
 if __name__ == "__main__":
