@@ -4,7 +4,9 @@
 // `--build-info` what this program was built from; `--print-settings` (anywhere among the flags)
 // prints every resolved setting as flat YAML instead of training. SIGTERM or SIGINT ends a run
 // after the step in progress with its checkpoint written (exit status 3, resumable with
-// `--resume true`); a second SIGINT ends it at once.
+// `--resume true`); a second SIGINT ends it at once. At its end it prints where its wall time went
+// by phase (trainer.h's Progress::breakdown); `--log_breakdown true` adds that of each interval
+// after each progress line.
 #include <unistd.h>
 
 #include <atomic>
@@ -115,8 +117,9 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   std::signal(SIGTERM, onStopSignal);
   std::signal(SIGINT, onStopSignal);
+  const bool logBreakdown = c.run.logBreakdown;
   const bool ok = trainer->run(
-      [](const Progress& p) {
+      [logBreakdown](const Progress& p) {
         char eval[64] = "   -";
         if (p.haveEval) std::snprintf(eval, sizeof(eval), "%8.1f", p.lastEval.mean);
         std::printf(
@@ -127,6 +130,9 @@ int main(int argc, char** argv) {
             p.stepsPerSec, p.updatesPerSec, static_cast<long long>(p.episodes), eval,
             p.stats.criticLoss[0], p.stats.criticLoss[1], p.stats.policyLoss, p.stats.alpha,
             p.stats.zStd);
+        if (logBreakdown)
+          std::printf("  time by phase since the previous line: %s\n",
+                      e2dc::train::describe(p.intervalBreakdown).c_str());
         std::fflush(stdout);
       },
       &error, &stopRequested);
@@ -134,6 +140,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "e2dc_train: %s\n", error.c_str());
     return 1;
   }
+  std::printf("e2dc_train: time by phase: %s\n",
+              e2dc::train::describe(trainer->progress().breakdown).c_str());
   if (trainer->stopped()) {
     const auto& p = trainer->progress();
     if (c.loop.checkpoint.empty())

@@ -132,7 +132,15 @@ bool LearnerLoop::updateDue() const {
 }
 
 const rl::UpdateStats& LearnerLoop::update() {
+  sampleBatch();
+  return updateOnBatch();
+}
+
+void LearnerLoop::sampleBatch() {
   replay_->sample(settings_.learner.batchSize, learner_->rng(), &batch_);
+}
+
+const rl::UpdateStats& LearnerLoop::updateOnBatch() {
   last_ = learner_->update(batch_);
   return last_;
 }

@@ -277,6 +277,10 @@ const std::vector<SettingRow>& table() {
                  E2DC_INT_FIELD(run.evalEpisodes)),
       intSetting("log_every", "steps", 0, kBig, kTrainer, "progress line period (0: quiet)",
                  E2DC_INT_FIELD(run.logEvery)),
+      boolSetting("log_breakdown", kTrainer,
+                  "after each progress line, the wall time by phase since the previous one (the "
+                  "run's whole is printed at its end either way)",
+                  E2DC_INT_FIELD(run.logBreakdown)),
       textSetting("csv", kTrainer, "evaluations as CSV (empty: none)", E2DC_TEXT_FIELD(run.csv)),
       doubleSetting("stop_return", "return", -1e300, 1e300, kTrainer,
                     "stop once an evaluation reaches it", E2DC_DOUBLE_FIELD(run.stopReturn), "off",

@@ -72,6 +72,12 @@ std::unique_ptr<Trainer> Trainer::create(const TrainerConfig& config, std::strin
 }
 
 bool Trainer::step(std::string* error) {
+  clock_.start();
+  return stepTimed(error);
+}
+
+bool Trainer::stepTimed(std::string* error) {
+  StepBreakdown& b = clock_.breakdown();
   const sim::TaskSpec& spec = task_->spec();
   const int A = spec.actDim;
   for (int i = 0; i < spec.obsDim; ++i) obsF_[i] = static_cast<float>(obs_[i]);
@@ -79,9 +85,11 @@ bool Trainer::step(std::string* error) {
   const bool warmup = inWarmup(progress_.steps, config_.loop.warmupSteps, version,
                                static_cast<uint64_t>(learner().updates()));
   actF_ = step_->decide(obsF_.data(), warmup, Acting::kExplore, rng_);
+  clock_.lap(&StepBreakdown::act);
   for (int i = 0; i < A; ++i) actD_[i] = actF_[i];
   sim::StepResult r;
   if (!task_->step(actD_.data(), A, nextObs_.data(), &r, error)) return false;
+  clock_.lap(&StepBreakdown::env);
   for (int i = 0; i < spec.obsDim; ++i) nextObsF_[i] = static_cast<float>(nextObs_[i]);
   StepOutcome outcome;
   outcome.nextObs = nextObsF_.data();
@@ -94,24 +102,37 @@ bool Trainer::step(std::string* error) {
   if (!loop_->add(viewOf(transition_, &agentName_), error)) return false;
   episodeReturn_ += r.reward;
   ++progress_.steps;
+  ++b.steps;
   if (r.diverged) {
     ++progress_.diverged;
     progress_.lastWarning = r.warning;
   }
-  if (r.terminated || r.truncated) {
+  const bool ended = r.terminated || r.truncated;
+  if (ended) {
     progress_.lastEpisodeReturn = episodeReturn_;
     ++progress_.episodes;
     episodeReturn_ = 0;
-    task_->reset(rng_, obs_.data());
   } else {
     obs_.swap(nextObs_);
   }
+  clock_.lap(&StepBreakdown::store);
+  if (ended) {
+    task_->reset(rng_, obs_.data());
+    clock_.lap(&StepBreakdown::env);
+  }
   bool updated = false;
   while (loop_->updateDue()) {
-    progress_.stats = loop_->update();
+    loop_->sampleBatch();
+    clock_.lap(&StepBreakdown::sample);
+    progress_.stats = loop_->updateOnBatch();
+    clock_.lap(&StepBreakdown::update);
+    ++b.updates;
     updated = true;
   }
-  if (updated) step_->actor().syncFrom(learner());
+  if (updated) {
+    step_->actor().syncFrom(learner());
+    clock_.lap(&StepBreakdown::sync);
+  }
   progress_.updates = learner().updates();
   return true;
 }
@@ -171,13 +192,15 @@ bool Trainer::run(const std::function<void(const Progress&)>& onProgress, std::s
                   const std::atomic<bool>* stop) {
   const RunSettings& run = config_.run;
   stopped_ = false;
+  clock_.start();
   while (progress_.steps < run.steps) {
     if (stop && stop->load(std::memory_order_relaxed)) {
       stopped_ = true;
       break;
     }
-    if (!step(error)) return false;
-    const double t = now();
+    clock_.lap(&StepBreakdown::other);
+    if (!stepTimed(error)) return false;
+    const double t = clock_.lastLapSeconds();
     const double elapsed = std::max(1e-9, t - startTime_);
     progress_.stepsPerSec = (progress_.steps - startSteps_) / elapsed;
     progress_.updatesPerSec = (learner().updates() - startUpdates_) / elapsed;
@@ -187,25 +210,46 @@ bool Trainer::run(const std::function<void(const Progress&)>& onProgress, std::s
     bool report = run.logEvery > 0 && progress_.steps % run.logEvery == 0;
     bool stop = false;
     if (run.evalEvery > 0 && progress_.steps % run.evalEvery == 0) {
+      clock_.lap(&StepBreakdown::other);
       if (!evaluate(static_cast<int>(run.evalEpisodes), &progress_.lastEval, error)) return false;
+      clock_.lap(&StepBreakdown::eval);
       progress_.haveEval = true;
       evals_.push_back(progress_.lastEval);
       writeCsvRow(progress_.lastEval);
+      clock_.lap(&StepBreakdown::log);
       report = true;
       stop = !std::isnan(run.stopReturn) && progress_.lastEval.mean >= run.stopReturn;
     }
-    if (report && onProgress) onProgress(progress_);
     if (report) {
-      intervalStart_ = now();
+      clock_.lap(&StepBreakdown::other);
+      takeBreakdown(/*report=*/true);
+      if (onProgress) onProgress(progress_);
+      clock_.lap(&StepBreakdown::log);
+      intervalStart_ = clock_.lastLapSeconds();
       intervalSteps_ = progress_.steps;
       intervalUpdates_ = learner().updates();
     }
-    if (loop_->checkpointDue(t) && !saveCheckpoint(config_.loop.checkpoint, error)) return false;
+    if (loop_->checkpointDue(t)) {
+      clock_.lap(&StepBreakdown::other);
+      if (!saveCheckpoint(config_.loop.checkpoint, error)) return false;
+      clock_.lap(&StepBreakdown::checkpoint);
+    }
     if (stop) break;
   }
-  if (!config_.loop.checkpoint.empty() && !saveCheckpoint(config_.loop.checkpoint, error))
-    return false;
+  clock_.lap(&StepBreakdown::other);
+  if (!config_.loop.checkpoint.empty()) {
+    if (!saveCheckpoint(config_.loop.checkpoint, error)) return false;
+    clock_.lap(&StepBreakdown::checkpoint);
+  }
+  takeBreakdown(/*report=*/false);
   return true;
+}
+
+void Trainer::takeBreakdown(bool report) {
+  progress_.breakdown = clock_.breakdown();
+  if (!report) return;
+  progress_.intervalBreakdown = progress_.breakdown - reported_;
+  reported_ = progress_.breakdown;
 }
 
 std::vector<char> Trainer::saveState() const {

@@ -4,7 +4,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -43,6 +45,16 @@ TrainerConfig smallConfig(const std::string& variant) {
   c.run.evalEvery = 0;
   c.run.logEvery = 0;
   c.loop.replayCapacity = 150;  // smaller than the run, so the ring wraps before the checkpoint too
+  return c;
+}
+
+// smallConfig's run of `steps` steps, with an evaluation of `episodes` every `every` steps.
+TrainerConfig evaluatingConfig(const std::string& variant, int64_t steps, int64_t every,
+                               int64_t episodes) {
+  TrainerConfig c = smallConfig(variant);
+  c.run.steps = steps;
+  c.run.evalEvery = every;
+  c.run.evalEpisodes = episodes;
   return c;
 }
 
@@ -198,6 +210,9 @@ TEST(Trainer, AStopRequestSavesAndTheResumeContinuesBitIdentically) {
   EXPECT_FALSE(c->stopped());
   EXPECT_EQ(c->progress().steps, a->progress().steps);
   EXPECT_EQ(c->learner().updates(), a->learner().updates());
+  // The breakdown is the process's: the resumed one counts its own steps and updates only.
+  EXPECT_EQ(c->progress().breakdown.steps, a->progress().steps - 117);
+  EXPECT_EQ(c->progress().breakdown.updates, c->learner().updates() - b->learner().updates());
   const auto sa = a->learner().snapshot(), sc = c->learner().snapshot();
   ASSERT_EQ(sa.data.size(), sc.data.size());
   size_t differ = 0;
@@ -229,12 +244,127 @@ TEST(TrainerProgram, SigtermSavesItsCheckpointAndExitsWithStatus3) {
   std::remove(log.c_str());
 }
 
+double secondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Every phase of a run is booked: with evaluations, progress lines, a CSV and checkpoints, the
+// phases add up to the wall time of run() as measured around it, and the reports' intervals add up
+// to the breakdown at the last report.
+TEST(TrainerBreakdown, ThePhasesAddUpToTheRunsWallTime) {
+  std::string error;
+  TrainerConfig c = evaluatingConfig("e2dc", 300, 100, 2);
+  c.run.logEvery = 50;
+  c.run.csv = tempPath("breakdown.csv");
+  c.loop.checkpoint = tempPath("breakdown.ckpt");
+  c.loop.overwrite = true;
+  c.loop.checkpointEveryUpdates = 100;
+  auto t = Trainer::create(c, &error);
+  ASSERT_TRUE(t) << error;
+  std::vector<StepBreakdown> intervals;
+  StepBreakdown atLastReport;
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_TRUE(t->run(
+      [&](const Progress& p) {
+        intervals.push_back(p.intervalBreakdown);
+        atLastReport = p.breakdown;
+      },
+      &error))
+      << error;
+  const double wall = secondsSince(start);
+  const StepBreakdown& b = t->progress().breakdown;
+  EXPECT_NEAR(b.seconds(), wall, 0.02 * wall + 0.005);
+  EXPECT_EQ(b.steps, 300);
+  EXPECT_EQ(b.updates, t->learner().updates());
+  for (const StepPhase& phase : stepPhases()) {
+    SCOPED_TRACE(phase.name);
+    EXPECT_GT(b.*phase.seconds, 0.0);  // each of them happened in this run
+  }
+  ASSERT_EQ(intervals.size(), 6u);
+  StepBreakdown sum;
+  for (const StepBreakdown& i : intervals) {
+    EXPECT_EQ(i.steps, 50);
+    for (const StepPhase& phase : stepPhases()) sum.*phase.seconds += i.*phase.seconds;
+    sum.updates += i.updates;
+  }
+  EXPECT_EQ(sum.updates, atLastReport.updates);
+  EXPECT_NEAR(sum.seconds(), atLastReport.seconds(), 1e-9);
+  EXPECT_GT(intervals[1].eval, 0.0);  // the report at 100 steps follows an evaluation
+  EXPECT_EQ(intervals[2].eval, 0.0);  // the one at 150 steps does not
+  for (const char* companion : {"", ".weights", ".yaml"})
+    std::remove((c.loop.checkpoint + companion).c_str());
+  std::remove(c.run.csv.c_str());
+}
+
+// A run without evaluations, progress lines, CSV or checkpoint books none of their time; step()
+// outside run() books its own.
+TEST(TrainerBreakdown, ARunWithoutEvaluationsBooksNoEvaluationTime) {
+  std::string error;
+  auto t = Trainer::create(smallConfig("sac"), &error);
+  ASSERT_TRUE(t) << error;
+  ASSERT_TRUE(t->run(nullptr, &error)) << error;
+  const StepBreakdown& b = t->progress().breakdown;
+  EXPECT_EQ(b.eval, 0.0);
+  EXPECT_EQ(b.log, 0.0);
+  EXPECT_EQ(b.checkpoint, 0.0);
+  EXPECT_GT(b.act, 0.0);
+  EXPECT_GT(b.update, 0.0);
+  EXPECT_EQ(b.steps, 200);
+
+  auto e = Trainer::create(evaluatingConfig("sac", 200, 100, 1), &error);
+  ASSERT_TRUE(e) << error;
+  ASSERT_TRUE(e->run(nullptr, &error)) << error;
+  EXPECT_GT(e->progress().breakdown.eval, 0.0);
+}
+
+// e2dc_train with --log_breakdown true prints each interval's breakdown and changes no number:
+// the evaluations in the CSV (all but their wall time) and the final weights are those of a run
+// with it off, bit for bit.
+TEST(TrainerProgram, LogBreakdownChangesNoNumber) {
+  struct Run {
+    std::string output, csv, weights;
+  };
+  auto read = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  auto trainRun = [&](bool breakdown) {
+    const std::string base = tempPath(breakdown ? "breakdown_on" : "breakdown_off");
+    const auto r = e2dc::testing::runCommand(
+        binDir() + "/e2dc_train --config " + std::string(E2DC_SOURCE_DIR) +
+        "/config/presets/smoke.yaml --stop_return off --steps 2500 --eval_every 1000 "
+        "--log_every 500 --overwrite true --csv " +
+        base + ".csv --checkpoint " + base + ".ckpt --log_breakdown " +
+        (breakdown ? "true" : "false"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    Run run{r.output, "", read(base + ".ckpt.weights")};
+    std::istringstream csv(read(base + ".csv"));
+    for (std::string row; std::getline(csv, row);)
+      run.csv += row.substr(0, row.rfind(',')) + "\n";  // without wall_s
+    for (const char* companion : {".csv", ".ckpt", ".ckpt.weights", ".ckpt.yaml"})
+      std::remove((base + companion).c_str());
+    return run;
+  };
+  const Run on = trainRun(true), off = trainRun(false);
+  const std::string line = "time by phase since the previous line: act ";
+  size_t lines = 0;
+  for (size_t at = on.output.find(line); at != std::string::npos; at = on.output.find(line, at + 1))
+    ++lines;
+  EXPECT_EQ(lines, 5u) << on.output;
+  EXPECT_FALSE(e2dc::testing::contains(off.output, line)) << off.output;
+  for (const Run* r : {&on, &off})
+    EXPECT_TRUE(e2dc::testing::contains(r->output, "e2dc_train: time by phase: act ")) << r->output;
+  EXPECT_EQ(std::count(on.csv.begin(), on.csv.end(), '\n'), 3) << on.csv;  // header, 2 rows
+  EXPECT_EQ(on.csv, off.csv);
+  EXPECT_FALSE(on.weights.empty());
+  EXPECT_TRUE(on.weights == off.weights) << "the final weights differ";
+}
+
 TEST(Trainer, WritesEvaluationsToCsv) {
   std::string error;
-  TrainerConfig c = smallConfig("iqn");
-  c.run.steps = 100;
-  c.run.evalEvery = 50;
-  c.run.evalEpisodes = 2;
+  TrainerConfig c = evaluatingConfig("iqn", 100, 50, 2);
   c.run.csv = tempPath("evals.csv");
   auto t = Trainer::create(c, &error);
   ASSERT_TRUE(t) << error;
@@ -324,11 +454,8 @@ TEST(Trainer, AFailedEvaluationStepEndsTheRunWithItsError) {
       },
       &error))
       << error;
-  TrainerConfig c = smallConfig("sac");
+  TrainerConfig c = evaluatingConfig("sac", 100, 50, 2);
   c.task.task = BreaksInEvaluation::kName;
-  c.run.steps = 100;
-  c.run.evalEvery = 50;
-  c.run.evalEpisodes = 2;
   auto t = Trainer::create(c, &error);
   ASSERT_TRUE(t) << error;
   EXPECT_FALSE(t->run(nullptr, &error));

@@ -80,8 +80,11 @@ class LearnerLoop {
 
   // The schedule (learner_schedule.h) on the loop's counters.
   bool updateDue() const;
-  // One gradient step on a batch drawn with the learner's generator.
+  // One gradient step on a batch drawn with the learner's generator: sampleBatch(), then
+  // updateOnBatch(), the halves a caller that times them calls itself.
   const rl::UpdateStats& update();
+  void sampleBatch();
+  const rl::UpdateStats& updateOnBatch();
   uint64_t allowedTransitions() const;
   // The agents (agent_registry.h).
   uint64_t agentAllowed(const std::string& id) const { return agents_.allowed(id); }

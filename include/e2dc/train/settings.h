@@ -55,7 +55,8 @@ struct RunSettings {
   int64_t steps = 100000;    // environment steps in total
   int64_t evalEvery = 5000;  // steps; 0: never
   int64_t evalEpisodes = 10;
-  int64_t logEvery = 1000;  // steps; 0: quiet
+  int64_t logEvery = 1000;    // steps; 0: quiet
+  bool logBreakdown = false;  // each progress line also gives the time by phase since the last
   std::string csv;
   double stopReturn = std::numeric_limits<double>::quiet_NaN();  // NaN: off
 };

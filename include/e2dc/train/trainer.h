@@ -2,7 +2,8 @@
 // AgentLoop takes too: uniform-random warm-up, then the actor's UCB or plain sampling) feeding a
 // train::LearnerLoop (the learner, the replay buffer and the update-to-data schedule that
 // learner_node runs too): the schedule's updates after each step, and a deterministic evaluation
-// every eval_every steps. Saves and resumes checkpoints that continue bit for bit.
+// every eval_every steps. Saves and resumes checkpoints that continue bit for bit. Its wall time
+// is booked by phase (step_breakdown.h) into Progress::breakdown.
 #pragma once
 
 #include <atomic>
@@ -21,6 +22,7 @@
 #include "e2dc/train/agent_step.h"
 #include "e2dc/train/learner_loop.h"
 #include "e2dc/train/settings.h"
+#include "e2dc/train/step_breakdown.h"
 
 namespace e2dc {
 namespace train {
@@ -47,6 +49,13 @@ struct Progress {
   bool haveEval = false;
   Evaluation lastEval;
   rl::UpdateStats stats;
+  // This process's wall time in run() and step() by phase, from its first call on (a resumed
+  // run's counts from the resume: the breakdown is not in the checkpoint); set at each report and
+  // at the end of run(). The phases add up to the time in those calls.
+  StepBreakdown breakdown;
+  // The part of `breakdown` since the previous report (the first: since the start), this
+  // report's evaluation included.
+  StepBreakdown intervalBreakdown;
 };
 
 class Trainer {
@@ -62,10 +71,11 @@ class Trainer {
            const std::atomic<bool>* stop = nullptr);
   bool stopped() const { return stopped_; }
 
-  // One environment step (plus its updates after warm-up).
+  // One environment step (plus its updates after warm-up), booked in the breakdown.
   bool step(std::string* error);
-  // Deterministic policy for n episodes on a separate copy of the task. False with *error naming
-  // the episode and step when the task refuses a step.
+  // Deterministic policy for n episodes on a separate copy of the task (booked in the breakdown
+  // when run() calls it). False with *error naming the episode and step when the task refuses a
+  // step.
   bool evaluate(int episodes, Evaluation* out, std::string* error);
 
   bool saveCheckpoint(const std::string& path, std::string* error);
@@ -88,6 +98,10 @@ class Trainer {
  private:
   Trainer() = default;
   std::vector<char> saveState() const;
+  // step() after a lap of the clock: each phase of it ends with a lap.
+  bool stepTimed(std::string* error);
+  // Sets the progress's breakdowns to the clock's; `report` starts the next interval.
+  void takeBreakdown(bool report);
   bool loadState(const std::vector<char>& bytes, std::string* error);
   void writeCsvRow(const Evaluation& e) const;
 
@@ -108,6 +122,8 @@ class Trainer {
   double intervalStart_ = 0;  // when the previous report (and its evaluation) ended
   int64_t intervalSteps_ = 0, intervalUpdates_ = 0;
   bool stopped_ = false;
+  PhaseClock clock_;
+  StepBreakdown reported_;  // the breakdown at the previous report
 };
 
 }  // namespace train
