@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -77,17 +78,53 @@ int main(int argc, char** argv) {
   const char* dims[] = {"halfcheetah", "humanoid"};
   const char* libs[] = {"Eigen", "oneDNN f32", "oneDNN bf16"};
   const char* precisions[] = {"float", "bfloat16"};
-  auto gemmRate = [&](int lib, int t) {
-    return counter(reporter.find("BM_Gemm/" + std::to_string(lib) + "/" + std::to_string(t)),
+  const char* layouts[] = {"W transposed", "W row-major"};
+  auto layoutRate = [&](int lib, int t, int layout) {
+    return counter(reporter.find("BM_Gemm/" + std::to_string(lib) + "/" + std::to_string(t) + "/" +
+                                 std::to_string(layout) + "/"),
                    "GFLOP_per_s");
+  };
+  // The yardstick: the faster layout's rate.
+  auto gemmRate = [&](int lib, int t) {
+    return std::max(layoutRate(lib, t, 0), layoutRate(lib, t, 1));
+  };
+  auto twinRate = [&](int p) {
+    return std::max(
+        counter(reporter.find("BM_GemmTwinTiles/" + std::to_string(p) + "/0/"), "GFLOP_per_s"),
+        counter(reporter.find("BM_GemmTwinTiles/" + std::to_string(p) + "/1/"), "GFLOP_per_s"));
   };
   std::vector<int> threadCounts = {1, 2};
   if (omp_get_num_procs() > 2) threadCounts.push_back(omp_get_num_procs());
   for (int t : threadCounts)
     for (int lib = 0; lib < 3; ++lib)
-      if (gemmRate(lib, t) > 0)
-        std::printf("GEMM 16384x256x256 %-11s %d thread(s): %6.1f GFLOP/s\n", libs[lib], t,
-                    gemmRate(lib, t));
+      for (int layout = 0; layout < 2; ++layout)
+        if (layoutRate(lib, t, layout) > 0)
+          std::printf("GEMM 16384x256x256 %-11s %d thread(s) %-12s: %6.1f GFLOP/s\n", libs[lib], t,
+                      layouts[layout], layoutRate(lib, t, layout));
+  for (int p = 0; p < 2; ++p)
+    for (int layout = 0; layout < 2; ++layout)
+      if (const auto* r = reporter.find("BM_GemmTwinTiles/" + std::to_string(p) + "/" +
+                                        std::to_string(layout) + "/"))
+        std::printf(
+            "GEMM two 1-thread 1024x256x256 tiles side by side, oneDNN %-4s %-12s: %6.1f "
+            "GFLOP/s\n",
+            p ? "bf16" : "f32", layouts[layout], counter(r, "GFLOP_per_s"));
+  // The critic's products at a tile on one thread and a whole pass on two, by layout.
+  const char* products[] = {"x W^T", "x W^T (K 64)", "dy W", "dy^T x"};
+  for (int size = 0; size < 2; ++size)
+    for (int p = 0; p < 2; ++p)
+      for (int product = 0; product < 4; ++product) {
+        const std::string key = "BM_GemmLayout/" + std::to_string(product) + "/";
+        const auto* tr = reporter.find(key + "0/" + std::to_string(p) + "/" + std::to_string(size));
+        const auto* rm = reporter.find(key + "1/" + std::to_string(p) + "/" + std::to_string(size));
+        if (!tr || !rm) continue;
+        const double a = counter(tr, "GFLOP_per_s"), b = counter(rm, "GFLOP_per_s");
+        std::printf(
+            "product %-13s %-4s %s: transposed operand %6.1f GFLOP/s, row-major %6.1f GFLOP/s, "
+            "%.2fx\n",
+            products[product], p ? "bf16" : "f32",
+            size ? "16384 rows, 2 threads" : "1024 rows, 1 thread ", a, b, a > 0 ? b / a : 0.0);
+      }
   for (int t : threadCounts) {
     for (int d = 0; d < 2; ++d) {
       double floatUpdates = 0;
@@ -101,9 +138,11 @@ int main(int argc, char** argv) {
         if (p == 0) floatUpdates = ups;
         std::printf(
             "update %-11s %d thread(s) %-8s: %5.2f updates/s, %.1f GFLOP/update, %6.1f GFLOP/s, "
-            "%3.0f%% of the same-run oneDNN %s GEMM rate",
+            "%3.0f%% of the same-run oneDNN %s GEMM rate (faster layout)",
             dims[d], t, precisions[p], ups, counter(u, "GFLOP_per_update"), rate,
             gemm > 0 ? 100 * rate / gemm : 0.0, p == 0 ? "f32" : "bf16");
+        if (t == 2 && twinRate(p) > 0)
+          std::printf(", %3.0f%% of the twin tiles' rate", 100 * rate / twinRate(p));
         if (p == 1 && floatUpdates > 0)
           std::printf(", %.2fx the float updates/s", ups / floatUpdates);
         std::printf("\n");
@@ -135,6 +174,17 @@ int main(int argc, char** argv) {
         "update halfcheetah 2 thread(s) %-8s: twins one after the other %5.2f updates/s, side by "
         "side %5.2f updates/s, %.2fx\n",
         precisions[p], a, b, a > 0 ? b / a : 0.0);
+  }
+  for (int p = 0; p < 2; ++p) {
+    const auto* u = reporter.find("BM_LearnerUpdateMedium/" + std::to_string(p));
+    if (!u) continue;
+    const double rate = counter(u, "GFLOP_per_s"), gemm = gemmRate(1 + p, 2);
+    std::printf(
+        "update at the medium sizes (humanoid, H 128) 2 thread(s) %-8s: %6.1f updates/s, %.2f "
+        "GFLOP/update, %5.1f GFLOP/s, %3.0f%% of the same-run 2-thread oneDNN %s GEMM rate\n",
+        precisions[p], counter(u, "updates_per_s"), counter(u, "GFLOP_per_update"), rate,
+        gemm > 0 ? 100 * rate / gemm : 0.0, p == 0 ? "f32" : "bf16");
+    printBreakdown(u);
   }
   for (int p = 0; p < 2; ++p) {
     const auto* u = reporter.find("BM_LearnerUpdateStudy/" + std::to_string(p));

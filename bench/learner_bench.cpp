@@ -18,6 +18,7 @@
 #include "e2dc/rl/actor.h"
 #include "e2dc/rl/learner.h"
 #include "e2dc/rl/replay_buffer.h"
+#include "e2dc/rl/twin_pipelines.h"
 #include "e2dc/util/aligned_vector.h"
 #include "e2dc/util/threads.h"
 #include "e2dc/util/time_split.h"
@@ -52,6 +53,18 @@ LearnerConfig paperConfig(const Dims& d, int threads) {
   c.obsDim = d.obs;
   c.actDim = d.act;
   c.threads = threads;
+  return c;
+}
+
+// Network and batch sizes below the paper's.
+struct Sizes {
+  int hidden, embed, batch, quantiles;
+};
+LearnerConfig withSizes(LearnerConfig c, const Sizes& s) {
+  c.hidden = s.hidden;
+  c.embedDim = s.embed;
+  c.batchSize = s.batch;
+  c.numQuantiles = s.quantiles;
   return c;
 }
 
@@ -173,17 +186,9 @@ BENCHMARK(BM_LearnerUpdatePipelines)
 // hopper dims), one thread. Arg: precision (0 float, 1 bfloat16).
 void BM_LearnerUpdateStudy(benchmark::State& state) {
   e2dc::setThreads(1);
-  LearnerConfig c;
-  applyVariant(Variant::kE2dc, &c, nullptr);
-  c.obsDim = 11;
-  c.actDim = 3;
-  c.hidden = 64;
-  c.embedDim = 32;
-  c.batchSize = 128;
-  c.numQuantiles = 16;
+  LearnerConfig c = withSizes(paperConfig({"hopper", 11, 3}, 1), {64, 32, 128, 16});
   c.targetQuantiles = 8;
   c.targetActions = 4;
-  c.threads = 1;
   c.precision = kPrecisions[state.range(0)];
   runUpdates(state, c);
   state.SetLabel(std::string("study sizes (hopper, H 64, B 128, N 16, M 8 x K 4) threads 1 ") +
@@ -196,12 +201,33 @@ BENCHMARK(BM_LearnerUpdateStudy)
     ->MinTime(2.0)
     ->UseRealTime();
 
+// The Humanoid study's sizes (config/presets/medium.yaml: humanoid dims, H 128, B 256, N 32, embed
+// 64, e2dc M 8 x K 8), two threads. Arg: precision (0 float, 1 bfloat16).
+void BM_LearnerUpdateMedium(benchmark::State& state) {
+  e2dc::setThreads(2);
+  LearnerConfig c = withSizes(paperConfig(kDims[1], 2), {128, 64, 256, 32});
+  c.precision = kPrecisions[state.range(0)];
+  runUpdates(state, c);
+  state.SetLabel(std::string("medium sizes (humanoid, H 128, B 256, N 32, M 8 x K 8) threads 2 ") +
+                 precisionName(c.precision));
+  e2dc::setThreads(1);
+}
+BENCHMARK(BM_LearnerUpdateMedium)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
+
 // The update's dominant product, the merge layer's (B*N x H) by (H x H) = 16384x256x256, as the
 // yardsticks: Eigen's float GEMM (its own parallel GEMM) and oneDNN's matmul in f32 and bf16 (the
-// kernels nn::Linear runs). Args: library (0 Eigen, 1 oneDNN f32, 2 oneDNN bf16), threads.
+// kernels nn::Linear runs), with the weights as nn::Linear stores them (out x in, transposed for
+// the product) and row-major (in x out); the summary's yardstick is the faster of the two. Args:
+// library (0 Eigen, 1 oneDNN f32, 2 oneDNN bf16), threads, layout (0 transposed, 1 row-major).
 void BM_Gemm(benchmark::State& state) {
   const int lib = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
+  const bool rowMajor = state.range(2) == 1;
   e2dc::setThreads(threads);
   const int rows = 256 * 64, H = 256;
   e2dc::nn::RowMat<float> X = e2dc::nn::RowMat<float>::Random(rows, H);
@@ -211,14 +237,17 @@ void BM_Gemm(benchmark::State& state) {
   if (lib == 0) {
     Eigen::setNbThreads(threads);
     for (auto _ : state) {
-      Y.noalias() = X * W.transpose();
+      if (rowMajor)
+        Y.noalias() = X * W;
+      else
+        Y.noalias() = X * W.transpose();
       benchmark::DoNotOptimize(Y.data());
     }
     Eigen::setNbThreads(1);
     label += " Eigen";
   } else {
     e2dc::nn::MatMulShape s;
-    s.m = rows, s.k = H, s.n = H, s.transB = true;
+    s.m = rows, s.k = H, s.n = H, s.transB = !rowMajor;
     s.precision = lib == 2 ? e2dc::nn::Precision::kBfloat16 : e2dc::nn::Precision::kFloat;
     e2dc::nn::MatMul mm(s);
     e2dc::AlignedVector<unsigned char> scratch(mm.scratchpadBytes() + 64);
@@ -233,6 +262,7 @@ void BM_Gemm(benchmark::State& state) {
     }
     label += std::string(" oneDNN ") + (lib == 2 ? "bf16 " : "f32 ") + mm.implementation();
   }
+  label += rowMajor ? " W row-major" : " W transposed";
   const double flops = 2.0 * rows * H * H;
   state.counters["GFLOP_per_s"] =
       benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
@@ -240,9 +270,122 @@ void BM_Gemm(benchmark::State& state) {
   e2dc::setThreads(1);
 }
 BENCHMARK(BM_Gemm)
-    ->ArgsProduct({{0, 1, 2}, threadCounts()})
+    ->ArgsProduct({{0, 1, 2}, threadCounts(), {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)
+    ->UseRealTime();
+
+// The critic's products in each memory layout oneDNN can take them, at the shapes the update runs:
+// a row tile of 1024 rows on one thread (the twin pipelines) and a whole pass of 16384 rows on two.
+// Args: product (0: y = x W^T with K = 256, 1: the same with the tau embedding's K = 64, 2: dx = dy
+// W, 3: the weight gradient dW += dy^T x, 256 x rows x 256), layout (0: B transposed / for 3 A
+// transposed, as the data lies in the update; 1: B / A as row-major (K, N) / (M, K)), precision,
+// size (0: 1024 rows on 1 thread, 1: 16384 rows on 2 threads).
+void BM_GemmLayout(benchmark::State& state) {
+  const int product = static_cast<int>(state.range(0));
+  const bool transposed = state.range(1) == 0;
+  const bool bf16 = state.range(2) == 1;
+  const bool big = state.range(3) == 1;
+  const int threads = big ? 2 : 1, rows = big ? 16384 : 1024, H = 256;
+  e2dc::setThreads(threads);
+  e2dc::nn::MatMulShape s;
+  if (product == 3) {
+    s.m = H, s.k = rows, s.n = H, s.transA = transposed, s.accumulate = true;
+  } else {
+    s.m = rows, s.k = product == 1 ? 64 : H, s.n = H, s.transB = transposed;
+  }
+  s.precision = bf16 ? e2dc::nn::Precision::kBfloat16 : e2dc::nn::Precision::kFloat;
+  e2dc::nn::MatMul mm(s);
+  e2dc::AlignedVector<unsigned char> scratch(mm.scratchpadBytes() + 64);
+  const size_t aSize = static_cast<size_t>(s.m) * s.k, bSize = static_cast<size_t>(s.k) * s.n;
+  Rng rng(3);
+  e2dc::AlignedVector<float> a(aSize), b(bSize), c(static_cast<size_t>(s.m) * s.n, 0.0f);
+  for (auto& v : a) v = static_cast<float>(rng.uniform(-1, 1));
+  for (auto& v : b) v = static_cast<float>(rng.uniform(-1, 1));
+  e2dc::AlignedVector<uint16_t> ab(aSize), bb(bSize);
+  e2dc::nn::toBfloat16(a.data(), aSize, ab.data());
+  e2dc::nn::toBfloat16(b.data(), bSize, bb.data());
+  const void* pa = bf16 ? static_cast<const void*>(ab.data()) : a.data();
+  const void* pb = bf16 ? static_cast<const void*>(bb.data()) : b.data();
+  for (auto _ : state) {
+    mm.run(pa, pb, nullptr, c.data(), scratch.data());
+    benchmark::DoNotOptimize(c.data());
+  }
+  const double flops = 2.0 * s.m * s.n * s.k;
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  static const char* kNames[] = {"x W^T", "x W^T (K 64)", "dy W", "dy^T x"};
+  state.SetLabel(std::string(kNames[product]) + (transposed ? " transposed" : " row-major") +
+                 (bf16 ? " bf16 " : " f32 ") + std::to_string(s.m) + "x" + std::to_string(s.k) +
+                 "x" + std::to_string(s.n) + " threads " + std::to_string(threads) + " " +
+                 mm.implementation());
+  e2dc::setThreads(1);
+}
+BENCHMARK(BM_GemmLayout)
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}, {0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.5)
+    ->UseRealTime();
+
+// What the update's critic products can reach on two threads: the twin pipelines' shape, two
+// one-thread products of a 1024-row tile (x W^T, 1024x256x256) side by side, each over the 16
+// tiles of a 16384-row pass. Args: precision, layout (0 W transposed, 1 row-major).
+void BM_GemmTwinTiles(benchmark::State& state) {
+  const bool bf16 = state.range(0) == 1;
+  const bool rowMajor = state.range(1) == 1;
+  const int rows = 1024, H = 256, tiles = 16;
+  e2dc::setThreads(2);
+  e2dc::nn::MatMulShape s;
+  s.m = rows, s.k = H, s.n = H, s.transB = !rowMajor;
+  s.precision = bf16 ? e2dc::nn::Precision::kBfloat16 : e2dc::nn::Precision::kFloat;
+  struct Twin {
+    e2dc::nn::MatMul mm;
+    e2dc::AlignedVector<unsigned char> scratch;
+    e2dc::AlignedVector<float> a, b, c;
+    e2dc::AlignedVector<uint16_t> ab, bb;
+  } twin[2];
+  Rng rng(4);
+  for (Twin& t : twin) {
+    {
+      e2dc::ScopedThreads one(1);
+      t.mm = e2dc::nn::MatMul(s);
+    }
+    t.scratch.resize(t.mm.scratchpadBytes() + 64);
+    t.a.resize(static_cast<size_t>(rows) * tiles * H);
+    t.b.resize(static_cast<size_t>(H) * H);
+    t.c.assign(static_cast<size_t>(rows) * H, 0.0f);
+    for (auto& v : t.a) v = static_cast<float>(rng.uniform(-1, 1));
+    for (auto& v : t.b) v = static_cast<float>(rng.uniform(-1, 1));
+    t.ab.resize(t.a.size());
+    t.bb.resize(t.b.size());
+    e2dc::nn::toBfloat16(t.a.data(), t.a.size(), t.ab.data());
+    e2dc::nn::toBfloat16(t.b.data(), t.b.size(), t.bb.data());
+  }
+  auto pass = [&](int i) {
+    Twin& t = twin[i];
+    for (int k = 0; k < tiles; ++k) {
+      const size_t off = static_cast<size_t>(k) * rows * H;
+      const void* pa = bf16 ? static_cast<const void*>(t.ab.data() + off) : t.a.data() + off;
+      const void* pb = bf16 ? static_cast<const void*>(t.bb.data()) : t.b.data();
+      t.mm.run(pa, pb, nullptr, t.c.data(), t.scratch.data());
+    }
+  };
+  for (auto _ : state) {
+    e2dc::rl::forTwins(true, pass);
+    benchmark::DoNotOptimize(twin[0].c.data());
+    benchmark::DoNotOptimize(twin[1].c.data());
+  }
+  const double flops = 2 * 2.0 * rows * tiles * H * H;
+  state.counters["GFLOP_per_s"] =
+      benchmark::Counter(flops / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  state.SetLabel(std::string("two 1-thread 1024x256x256 products side by side ") +
+                 (bf16 ? "bf16" : "f32") + (rowMajor ? " W row-major" : " W transposed"));
+  e2dc::setThreads(1);
+}
+BENCHMARK(BM_GemmTwinTiles)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0)
     ->UseRealTime();
 
 // The agent's decision (humanoid dims, one thread); with range(0) = 1, while a learner runs
