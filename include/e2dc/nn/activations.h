@@ -2,8 +2,9 @@
 // all ReLU and Sigmoid need, so no pre-activation copy is kept.
 #pragma once
 
-#include <cmath>
 #include <cstddef>
+
+#include "e2dc/nn/fast_math.h"
 
 namespace e2dc {
 namespace nn {
@@ -16,7 +17,7 @@ inline T activate(Activation a, T x) {
     case Activation::kReLU:
       return x > T(0) ? x : T(0);
     case Activation::kSigmoid:
-      return T(1) / (T(1) + std::exp(-x));
+      return sigmoid(x);
     default:
       return x;
   }
