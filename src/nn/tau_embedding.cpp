@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <type_traits>
+
+#include "e2dc/nn/matmul.h"
 
 namespace e2dc {
 namespace nn {
@@ -67,27 +70,41 @@ void recurrenceRows(const T* tau, int rows, int embedDim, T* cosines) {
   }
 }
 
-// The float features: each entry on its own, vectorised along the row. i * |t| is split exactly
-// into p + e (FMA), p reduced mod 2 exactly, and cos(pi t) = cos(pi (2 - t)) folds the rest into
-// [0, 1]: within 3e-7 of the exact cosine, the float rounding of the sum being the one error of
-// note (a float product i * pi * t, as PyTorch forms it, is off by up to 1e-5 at i = 64).
-// Fractions outside [-1, 1] (or NaN) take the double recurrence.
-void directRows(const float* tau, int rows, int embedDim, float* cosines) {
+// One row's float features from t0 = |tau| in [0, 1], each entry on its own, vectorised along the
+// row. i * t0 is split exactly into p + e (FMA), p reduced mod 2 exactly, and cos(pi t) =
+// cos(pi (2 - t)) folds the rest into [0, 1]: within 3e-7 of the exact cosine, the float rounding
+// of the sum being the one error of note (a float product i * pi * t, as PyTorch forms it, is off
+// by up to 1e-5 at i = 64). With kBf16, cb receives each feature's bf16 rounding as well.
+template <bool kBf16>
+void directRow(float t0, int embedDim, float* c, uint16_t* cb) {
+  for (int i = 0; i < embedDim; ++i) {
+    const float k = static_cast<float>(i + 1);
+    const float p = k * t0;
+    const float e = std::fma(k, t0, -p);
+    float t = p - 2.0f * static_cast<float>(static_cast<int>(0.5f * p)) + e;
+    t = std::min(t, 2.0f - t);
+    const float v = cosPiUnit(t);
+    c[i] = v;
+    if constexpr (kBf16) cb[i] = toBfloat16(v);
+  }
+}
+
+// The float features row by row; fractions outside [-1, 1] (or NaN) take the double recurrence.
+void directRows(const float* tau, int rows, int embedDim, float* cosines, uint16_t* cosinesBf16) {
 #pragma omp parallel for schedule(static) if (rows >= 1024)
   for (int r = 0; r < rows; ++r) {
-    float* c = cosines + static_cast<size_t>(r) * embedDim;
+    const size_t off = static_cast<size_t>(r) * embedDim;
+    float* c = cosines + off;
+    uint16_t* cb = cosinesBf16 ? cosinesBf16 + off : nullptr;
     const float t0 = std::fabs(tau[r]);
     if (!(t0 <= 1.0f)) {
       recurrenceRows(tau + r, 1, embedDim, c);
-      continue;
-    }
-    for (int i = 0; i < embedDim; ++i) {
-      const float k = static_cast<float>(i + 1);
-      const float p = k * t0;
-      const float e = std::fma(k, t0, -p);
-      float t = p - 2.0f * static_cast<float>(static_cast<int>(0.5f * p)) + e;
-      t = std::min(t, 2.0f - t);
-      c[i] = cosPiUnit(t);
+      if (cb)
+        for (int i = 0; i < embedDim; ++i) cb[i] = toBfloat16(c[i]);
+    } else if (cb) {
+      directRow<true>(t0, embedDim, c, cb);
+    } else {
+      directRow<false>(t0, embedDim, c, nullptr);
     }
   }
 }
@@ -95,18 +112,31 @@ void directRows(const float* tau, int rows, int embedDim, float* cosines) {
 }  // namespace
 
 template <class T>
-void TauEmbedding<T>::cosineFeatures(const T* tau, int rows, int embedDim, T* cosines) {
+void TauEmbedding<T>::cosineFeatures(const T* tau, int rows, int embedDim, T* cosines,
+                                     uint16_t* cosinesBf16) {
   if constexpr (std::is_same_v<T, float>) {
-    directRows(tau, rows, embedDim, cosines);
+    directRows(tau, rows, embedDim, cosines, cosinesBf16);
   } else {
+    if (cosinesBf16)
+      throw std::invalid_argument("TauEmbedding::cosineFeatures: no bfloat16 features in double");
     recurrenceRows(tau, rows, embedDim, cosines);
   }
 }
 
 template <class T>
-void TauEmbedding<T>::forward(const T* tau, int rows, const Buffers& b) const {
-  cosineFeatures(tau, rows, embed_, b.cosines);
-  linear_.forward(b.cosines, rows, b.xhat);
+void TauEmbedding<T>::projectFeatures(const T* tau, int rows, T* cosines, T* x) {
+  if (uint16_t* xb = linear_.bf16Input(rows)) {
+    cosineFeatures(tau, rows, embed_, cosines, xb);
+    linear_.forwardBf16(cosines, rows, x);
+  } else {
+    cosineFeatures(tau, rows, embed_, cosines);
+    linear_.forward(cosines, rows, x);
+  }
+}
+
+template <class T>
+void TauEmbedding<T>::forward(const T* tau, int rows, const Buffers& b) {
+  projectFeatures(tau, rows, b.cosines, b.xhat);
   norm_.forward(b.xhat, b.rstd, rows, b.out);
 }
 

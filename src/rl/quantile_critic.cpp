@@ -166,8 +166,7 @@ void QuantileCritic<T>::embedTile(const T* tauHat, int r0, int n, int s0, bool k
   const size_t s = s0, H = hidden_;
   T* cos = cos_.data() + s * embedDim_;
   T* x = tauXhat_.data() + s * H;
-  nn::TauEmbedding<T>::cosineFeatures(tauHat + r0, n, embedDim_, cos);
-  tau_.linear().forward(cos, n, x);
+  tau_.projectFeatures(tauHat + r0, n, cos, x);
   // In bfloat16 the merge goes straight into the product's bf16 input; without a backward to
   // come, the embedding itself is not stored.
   const bool bf16 = mergeInBf16(n);

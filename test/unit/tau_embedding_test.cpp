@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
 #include <vector>
 
+#include "e2dc/nn/matmul.h"
 #include "gradient_check.h"
 
 namespace e2dc {
@@ -46,6 +49,50 @@ TEST(TauEmbedding, FloatCosineFeaturesAreWithinRounding) {
   EXPECT_LT(worst, 3e-7);
   EXPECT_EQ(c[0], 1.0f) << "cos(0)";
   EXPECT_EQ(c[static_cast<size_t>(1) * E], -1.0f) << "cos(pi)";
+}
+
+// The bf16 features are each float feature's toBfloat16(), the float features unchanged by
+// writing them, for fractions in [0, 1] and outside it (the other path).
+TEST(TauEmbedding, Bfloat16FeaturesAreTheFloatOnesRounded) {
+  const int E = 64;
+  std::vector<float> tau = {0.0f, 1.0f, 0.5f, -0.3f, 1.7f, -1.0f};
+  Rng rng(6);
+  for (int i = 0; i < 200; ++i) tau.push_back(static_cast<float>(rng.uniform()));
+  const int rows = static_cast<int>(tau.size());
+  std::vector<float> c(static_cast<size_t>(rows) * E), c2(c.size());
+  std::vector<uint16_t> cb(c.size());
+  TauEmbedding<float>::cosineFeatures(tau.data(), rows, E, c.data());
+  TauEmbedding<float>::cosineFeatures(tau.data(), rows, E, c2.data(), cb.data());
+  EXPECT_EQ(c, c2);
+  for (size_t i = 0; i < c.size(); ++i) ASSERT_EQ(cb[i], toBfloat16(c[i])) << "entry " << i;
+  double d[4];
+  const double t[] = {0.5};
+  EXPECT_THROW(TauEmbedding<double>::cosineFeatures(t, 1, 4, d, cb.data()), std::invalid_argument);
+}
+
+// In bfloat16 the product's operand comes from the features' pass: the same bits as the product
+// that converts the float features itself.
+TEST(TauEmbedding, Bfloat16ForwardMatchesTheProductOnTheFloatFeatures) {
+  const int E = 16, H = 32, rows = 40;
+  ParamSet<float> ps;
+  TauEmbedding<float> emb(&ps, "tau", E, H);
+  ps.finalize();
+  ps.setPrecision(Precision::kBfloat16);
+  Rng rng(7);
+  emb.init(rng);
+  std::vector<float> tau(rows);
+  for (auto& t : tau) t = static_cast<float>(rng.uniform());
+  std::vector<float> cos(rows * E), xhat(rows * H), rstd(rows), out(rows * H);
+  typename TauEmbedding<float>::Buffers b{cos.data(), xhat.data(), rstd.data(), out.data()};
+  emb.forward(tau.data(), rows, b);
+  ASSERT_NE(emb.linear().bf16Input(rows), nullptr) << "the product runs in bfloat16";
+  std::vector<float> cos2(rows * E), x2(rows * H), rstd2(rows), out2(rows * H);
+  TauEmbedding<float>::cosineFeatures(tau.data(), rows, E, cos2.data());
+  emb.linear().forward(cos2.data(), rows, x2.data());
+  emb.norm().forward(x2.data(), rstd2.data(), rows, out2.data());
+  EXPECT_EQ(cos, cos2);
+  EXPECT_EQ(xhat, x2);
+  EXPECT_EQ(out, out2);
 }
 
 TEST(TauEmbedding, ParameterGradientsMatchFiniteDifferences) {

@@ -2,6 +2,7 @@
 // Sigmoid(LayerNorm(Linear(E -> H))). One row per (sample, fraction).
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "e2dc/nn/layer_norm.h"
@@ -30,9 +31,15 @@ class TauEmbedding {
   // Linear::prepare() for blocks of `rows` fractions.
   void prepare(int rows) { linear_.prepare(rows); }
 
-  // cos(pi i tau), i = 1..embedDim, per row: in double to about 1e-15, in float within 3e-7.
-  static void cosineFeatures(const T* tau, int rows, int embedDim, T* cosines);
-  void forward(const T* tau, int rows, const Buffers& b) const;
+  // cos(pi i tau), i = 1..embedDim, per row: in double to about 1e-15, in float within 3e-7. In
+  // float, cosinesBf16 (rows x embedDim) receives each feature's toBfloat16() from the same pass
+  // unless it is null; in double it must be null.
+  static void cosineFeatures(const T* tau, int rows, int embedDim, T* cosines,
+                             uint16_t* cosinesBf16 = nullptr);
+  // The features (rows x E) into cosines and the linear layer's output into x (rows x H): where
+  // that product runs in bfloat16, its bf16 operand is written by the features' pass.
+  void projectFeatures(const T* tau, int rows, T* cosines, T* x);
+  void forward(const T* tau, int rows, const Buffers& b);
   // dOut (rows x H) is consumed (overwritten). Accumulates parameter gradients only: the fractions
   // are inputs that need no gradient.
   void backward(const Buffers& b, T* dOut, int rows);
