@@ -39,9 +39,13 @@ YAML
 port="$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("", 0)); print(s.getsockname()[1])')"
 export ROS_MASTER_URI="http://localhost:$port" ROS_HOME="$tmp/ros"
 log="$tmp/stack.log"
+# In a process group of its own (job control on), so that the SIGINT below reaches roslaunch
+# itself: $! may name a subshell that bash keeps between this script and roslaunch.
+set -m
 roslaunch -p "$port" e2dc train.launch task:=halfcheetah variant:=e2dc \
   overrides:="$tmp/overrides.yaml" output:=screen >"$log" 2>&1 &
 launch=$!
+set +m
 # Progress lines "[ INFO] [<wall time>]: learner: <updates> updates (...)": the rate between the
 # first with at least $settle updates and the first with $updates more, at their own stamps.
 pattern='s/.*\[\([0-9.]*\)\]: learner: \([0-9]*\) updates.*/\1 \2/p'
@@ -53,7 +57,7 @@ for _ in $(seq 900); do
   rate="$(sed -n "$pattern" "$log" | awk -v s="$settle" -v n="$updates" "$measure")"
   [[ -n "$rate" ]] && break
 done
-kill -INT "$launch" 2>/dev/null || true
+kill -INT -- "-$launch" 2>/dev/null || true
 wait "$launch" 2>/dev/null || true
 if [[ -z "$rate" ]]; then
   echo "stack_bench: no rate measured; the end of the launch log:" >&2
