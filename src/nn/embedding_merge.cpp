@@ -30,8 +30,7 @@ E2DC_FLATTEN void forwardGroup(T* x, T* rstd, int i0, int n, const T* g, const T
   ConstRow<T, N> gamma(g, n), beta(b, n);
   rows::normaliseGroup<N, G>(x, rstd, i0, n, eps, [&](int i, const Row<T, N>& xr) {
     Row<T, N> e(eOut + static_cast<size_t>(eKept ? i : i - i0) * n, n);
-    e = gamma * xr + beta;
-    rows::sigmoidInPlace(e);
+    e = T(1) / (T(1) + (-(gamma * xr + beta)).exp());
     ConstRow<T, N> hb(h + static_cast<size_t>((r0 + i) / nFrac) * n, n);
     if (m) {
       Row<T, N>(m + static_cast<size_t>(i) * n, n) = e * hb;

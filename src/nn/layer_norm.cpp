@@ -43,15 +43,14 @@ using rows::kGroup;
 using rows::Row;
 using rows::withWidth;
 
-// y = act(v), vectorised (the sigmoid by nn::sigmoid()).
+// y = act(v), vectorised by Eigen (its exp is its own, not libm's).
 template <Activation A, class V, class Y>
 void applyActivation(const V& v, Y& y) {
   using T = typename Y::Scalar;
   if constexpr (A == Activation::kReLU) {
     y = v.max(T(0));
   } else if constexpr (A == Activation::kSigmoid) {
-    y = v;
-    rows::sigmoidInPlace(y);
+    y = T(1) / (T(1) + (-v).exp());
   } else {
     y = v;
   }

@@ -13,8 +13,6 @@
 #include <cstddef>
 #include <type_traits>
 
-#include "e2dc/nn/fast_math.h"
-
 namespace e2dc {
 namespace nn {
 namespace rows {
@@ -46,13 +44,6 @@ void withWidth(int n, F&& f) {
     default:
       return f(Width<Eigen::Dynamic>());
   }
-}
-
-// y = sigmoid(y) entry by entry by nn::sigmoid(): in float vectorised along the row, each entry
-// the bits of the scalar function.
-template <class T, int N>
-inline void sigmoidInPlace(Row<T, N>& y) {
-  sigmoid(y.data(), static_cast<int>(y.size()), y.data());
 }
 
 // Rows advance kGroup at a time, stage by stage: a row's statistics are a chain of dependent

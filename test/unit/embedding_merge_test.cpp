@@ -6,7 +6,6 @@
 #include <tuple>
 #include <vector>
 
-#include "e2dc/nn/fast_math.h"
 #include "e2dc/nn/matmul.h"
 #include "gradient_check.h"
 
@@ -117,25 +116,6 @@ TEST(EmbeddingMerge, Bfloat16MergeIsTheFloatOneRounded) {
   merge.forward(xa.data(), rstd.data(), kRows, 0, kFrac, h.data(), nullptr, m.data(), nullptr);
   merge.forward(xb.data(), rstd.data(), kRows, 0, kFrac, h.data(), nullptr, nullptr, mb.data());
   for (size_t i = 0; i < m.size(); ++i) ASSERT_EQ(mb[i], toBfloat16(m[i])) << "entry " << i;
-}
-
-// The float embedding is nn::fastSigmoid() of each normalised entry (gamma = 1, beta = 0), at a
-// compile-time width and at any width.
-TEST(EmbeddingMerge, FloatEmbeddingIsTheFastSigmoidOfEachEntry) {
-  for (int dim : {6, 64}) {
-    ParamSet<float> ps;
-    LayerNorm<float> norm(&ps, "norm", dim, Activation::kSigmoid);
-    ps.finalize();
-    norm.init();
-    EmbeddingMerge<float> merge(&norm);
-    Rng rng(15);
-    std::vector<float> x(kRows * dim), h(kBase * dim), rstd(kRows), e(x.size()), m(x.size());
-    for (auto& v : x) v = static_cast<float>(rng.uniform(-2, 2));
-    for (auto& v : h) v = static_cast<float>(rng.uniform(-1, 1));
-    merge.forward(x.data(), rstd.data(), kRows, 0, kFrac, h.data(), e.data(), m.data(), nullptr);
-    for (size_t i = 0; i < e.size(); ++i)
-      ASSERT_EQ(e[i], fastSigmoid(x[i])) << "width " << dim << ", entry " << i;
-  }
 }
 
 TEST(EmbeddingMerge, RefusesWhatItCannotRun) {

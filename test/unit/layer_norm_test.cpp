@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "e2dc/nn/activations.h"
-#include "e2dc/nn/fast_math.h"
 #include "gradient_check.h"
 
 namespace e2dc {
@@ -114,24 +113,6 @@ TEST(LayerNorm, GroupedRowsMatchRowsAlone) {
     EXPECT_EQ(ra, rb);
     for (size_t i = 0; i < gradA.size(); ++i)
       EXPECT_NEAR(gradA[i], gradB[i], 1e-5f * (1 + std::fabs(gradA[i]))) << "parameter " << i;
-  }
-}
-
-// The float Sigmoid is nn::fastSigmoid() entry by entry, at a compile-time width and at any
-// width: with gamma = 1 and beta = 0 its input is the normalised row, which forward() leaves in x.
-TEST(LayerNorm, FloatSigmoidIsTheFastSigmoidOfEachEntry) {
-  const int rows = 11;
-  for (int dim : {6, 64, 256}) {
-    ParamSet<float> ps;
-    LayerNorm<float> ln(&ps, "ln", dim, Activation::kSigmoid);
-    ps.finalize();
-    ln.init();
-    Rng rng(14);
-    std::vector<float> x(rows * dim), rstd(rows), y(rows * dim);
-    for (auto& v : x) v = static_cast<float>(rng.uniform(-2, 2));
-    ln.forward(x.data(), rstd.data(), rows, y.data());
-    for (size_t i = 0; i < y.size(); ++i)
-      ASSERT_EQ(y[i], fastSigmoid(x[i])) << "width " << dim << ", entry " << i;
   }
 }
 

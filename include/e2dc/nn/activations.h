@@ -2,9 +2,8 @@
 // all ReLU and Sigmoid need, so no pre-activation copy is kept.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
-
-#include "e2dc/nn/fast_math.h"
 
 namespace e2dc {
 namespace nn {
@@ -17,7 +16,7 @@ inline T activate(Activation a, T x) {
     case Activation::kReLU:
       return x > T(0) ? x : T(0);
     case Activation::kSigmoid:
-      return sigmoid(x);
+      return T(1) / (T(1) + std::exp(-x));
     default:
       return x;
   }
