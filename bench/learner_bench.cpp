@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -219,6 +220,37 @@ BENCHMARK(BM_LearnerUpdateMedium)
     ->MinTime(2.0)
     ->UseRealTime();
 
+// One oneDNN product of a benchmark with its operands, uniform in [-1, 1] in f32 and their bf16
+// copies: A holds `blocks` blocks of (m x k), each a product's A in turn; C one block of (m x n).
+struct BenchProduct {
+  e2dc::nn::MatMul mm;
+  e2dc::AlignedVector<unsigned char> scratch;
+  e2dc::AlignedVector<float> a, b, c;
+  e2dc::AlignedVector<uint16_t> ab, bb;
+  bool bf16 = false;
+
+  BenchProduct(const e2dc::nn::MatMulShape& s, int blocks, Rng& rng)
+      : mm(s), bf16(s.precision == e2dc::nn::Precision::kBfloat16) {
+    scratch.resize(mm.scratchpadBytes() + 64);
+    a.resize(static_cast<size_t>(blocks) * s.m * s.k);
+    b.resize(static_cast<size_t>(s.k) * s.n);
+    c.assign(static_cast<size_t>(s.m) * s.n, 0.0f);
+    for (auto& v : a) v = static_cast<float>(rng.uniform(-1, 1));
+    for (auto& v : b) v = static_cast<float>(rng.uniform(-1, 1));
+    ab.resize(a.size());
+    bb.resize(b.size());
+    e2dc::nn::toBfloat16(a.data(), a.size(), ab.data());
+    e2dc::nn::toBfloat16(b.data(), b.size(), bb.data());
+  }
+  // The product on A's block `block`.
+  void run(int block = 0) {
+    const size_t off = static_cast<size_t>(block) * mm.shape().m * mm.shape().k;
+    const void* pa = bf16 ? static_cast<const void*>(ab.data() + off) : a.data() + off;
+    const void* pb = bf16 ? static_cast<const void*>(bb.data()) : b.data();
+    mm.run(pa, pb, nullptr, c.data(), scratch.data());
+  }
+};
+
 // The update's dominant product, the merge layer's (B*N x H) by (H x H) = 16384x256x256, as the
 // yardsticks: Eigen's float GEMM (its own parallel GEMM) and oneDNN's matmul in f32 and bf16 (the
 // kernels nn::Linear runs), with the weights as nn::Linear stores them (out x in, transposed for
@@ -249,17 +281,13 @@ void BM_Gemm(benchmark::State& state) {
     e2dc::nn::MatMulShape s;
     s.m = rows, s.k = H, s.n = H, s.transB = !rowMajor;
     s.precision = lib == 2 ? e2dc::nn::Precision::kBfloat16 : e2dc::nn::Precision::kFloat;
-    e2dc::nn::MatMul mm(s);
-    e2dc::AlignedVector<unsigned char> scratch(mm.scratchpadBytes() + 64);
-    e2dc::AlignedVector<uint16_t> xb(X.size()), wb(W.size());
-    e2dc::nn::toBfloat16(X.data(), X.size(), xb.data());
-    e2dc::nn::toBfloat16(W.data(), W.size(), wb.data());
-    const void* a = lib == 2 ? static_cast<const void*>(xb.data()) : X.data();
-    const void* b = lib == 2 ? static_cast<const void*>(wb.data()) : W.data();
+    Rng rng(5);
+    BenchProduct p(s, 1, rng);
     for (auto _ : state) {
-      mm.run(a, b, nullptr, Y.data(), scratch.data());
-      benchmark::DoNotOptimize(Y.data());
+      p.run();
+      benchmark::DoNotOptimize(p.c.data());
     }
+    const e2dc::nn::MatMul& mm = p.mm;
     label += std::string(" oneDNN ") + (lib == 2 ? "bf16 " : "f32 ") + mm.implementation();
   }
   label += rowMajor ? " W row-major" : " W transposed";
@@ -295,21 +323,11 @@ void BM_GemmLayout(benchmark::State& state) {
     s.m = rows, s.k = product == 1 ? 64 : H, s.n = H, s.transB = transposed;
   }
   s.precision = bf16 ? e2dc::nn::Precision::kBfloat16 : e2dc::nn::Precision::kFloat;
-  e2dc::nn::MatMul mm(s);
-  e2dc::AlignedVector<unsigned char> scratch(mm.scratchpadBytes() + 64);
-  const size_t aSize = static_cast<size_t>(s.m) * s.k, bSize = static_cast<size_t>(s.k) * s.n;
   Rng rng(3);
-  e2dc::AlignedVector<float> a(aSize), b(bSize), c(static_cast<size_t>(s.m) * s.n, 0.0f);
-  for (auto& v : a) v = static_cast<float>(rng.uniform(-1, 1));
-  for (auto& v : b) v = static_cast<float>(rng.uniform(-1, 1));
-  e2dc::AlignedVector<uint16_t> ab(aSize), bb(bSize);
-  e2dc::nn::toBfloat16(a.data(), aSize, ab.data());
-  e2dc::nn::toBfloat16(b.data(), bSize, bb.data());
-  const void* pa = bf16 ? static_cast<const void*>(ab.data()) : a.data();
-  const void* pb = bf16 ? static_cast<const void*>(bb.data()) : b.data();
+  BenchProduct p(s, 1, rng);
   for (auto _ : state) {
-    mm.run(pa, pb, nullptr, c.data(), scratch.data());
-    benchmark::DoNotOptimize(c.data());
+    p.run();
+    benchmark::DoNotOptimize(p.c.data());
   }
   const double flops = 2.0 * s.m * s.n * s.k;
   state.counters["GFLOP_per_s"] =
@@ -318,7 +336,7 @@ void BM_GemmLayout(benchmark::State& state) {
   state.SetLabel(std::string(kNames[product]) + (transposed ? " transposed" : " row-major") +
                  (bf16 ? " bf16 " : " f32 ") + std::to_string(s.m) + "x" + std::to_string(s.k) +
                  "x" + std::to_string(s.n) + " threads " + std::to_string(threads) + " " +
-                 mm.implementation());
+                 p.mm.implementation());
   e2dc::setThreads(1);
 }
 BENCHMARK(BM_GemmLayout)
@@ -338,42 +356,19 @@ void BM_GemmTwinTiles(benchmark::State& state) {
   e2dc::nn::MatMulShape s;
   s.m = rows, s.k = H, s.n = H, s.transB = !rowMajor;
   s.precision = bf16 ? e2dc::nn::Precision::kBfloat16 : e2dc::nn::Precision::kFloat;
-  struct Twin {
-    e2dc::nn::MatMul mm;
-    e2dc::AlignedVector<unsigned char> scratch;
-    e2dc::AlignedVector<float> a, b, c;
-    e2dc::AlignedVector<uint16_t> ab, bb;
-  } twin[2];
+  std::unique_ptr<BenchProduct> twin[2];
   Rng rng(4);
-  for (Twin& t : twin) {
-    {
-      e2dc::ScopedThreads one(1);
-      t.mm = e2dc::nn::MatMul(s);
-    }
-    t.scratch.resize(t.mm.scratchpadBytes() + 64);
-    t.a.resize(static_cast<size_t>(rows) * tiles * H);
-    t.b.resize(static_cast<size_t>(H) * H);
-    t.c.assign(static_cast<size_t>(rows) * H, 0.0f);
-    for (auto& v : t.a) v = static_cast<float>(rng.uniform(-1, 1));
-    for (auto& v : t.b) v = static_cast<float>(rng.uniform(-1, 1));
-    t.ab.resize(t.a.size());
-    t.bb.resize(t.b.size());
-    e2dc::nn::toBfloat16(t.a.data(), t.a.size(), t.ab.data());
-    e2dc::nn::toBfloat16(t.b.data(), t.b.size(), t.bb.data());
+  for (auto& t : twin) {
+    e2dc::ScopedThreads one(1);  // each a one-thread product
+    t = std::make_unique<BenchProduct>(s, tiles, rng);
   }
   auto pass = [&](int i) {
-    Twin& t = twin[i];
-    for (int k = 0; k < tiles; ++k) {
-      const size_t off = static_cast<size_t>(k) * rows * H;
-      const void* pa = bf16 ? static_cast<const void*>(t.ab.data() + off) : t.a.data() + off;
-      const void* pb = bf16 ? static_cast<const void*>(t.bb.data()) : t.b.data();
-      t.mm.run(pa, pb, nullptr, t.c.data(), t.scratch.data());
-    }
+    for (int k = 0; k < tiles; ++k) twin[i]->run(k);
   };
   for (auto _ : state) {
     e2dc::rl::forTwins(true, pass);
-    benchmark::DoNotOptimize(twin[0].c.data());
-    benchmark::DoNotOptimize(twin[1].c.data());
+    benchmark::DoNotOptimize(twin[0]->c.data());
+    benchmark::DoNotOptimize(twin[1]->c.data());
   }
   const double flops = 2 * 2.0 * rows * tiles * H * H;
   state.counters["GFLOP_per_s"] =
