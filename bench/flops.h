@@ -27,12 +27,19 @@ inline double policyForwardFlops(const rl::LearnerConfig& c, double rows) {
   return 2 * rows * (c.obsDim * H + H * H + 2 * H * c.actDim);
 }
 
+// The target critics' forward on B next states with K actions each: the states' part of the first
+// layer runs once per state (Critic::evaluateRepeated).
+inline double targetCriticFlops(const rl::LearnerConfig& c, double B, double K, double M) {
+  const double H = c.hidden, O = c.obsDim;
+  return criticForwardFlops(c, B * K, M) - 2 * B * K * O * H + 2 * B * O * H;
+}
+
 inline double updateFlops(const rl::LearnerConfig& c) {
   const double B = c.batchSize, N = c.numQuantiles, M = c.targetQuantiles, K = c.targetActions;
   double f = 0;
-  f += 2 * policyForwardFlops(c, B);         // step 1 and again for step 6
-  f += policyForwardFlops(c, B * K);         // target actions
-  f += 2 * criticForwardFlops(c, B * K, M);  // target critics
+  f += 2 * policyForwardFlops(c, B);       // step 1 and again for step 6
+  f += policyForwardFlops(c, B);           // target actions: one trunk pass per next state
+  f += 2 * targetCriticFlops(c, B, K, M);  // target critics
   f += 2 * (criticForwardFlops(c, B, N) + criticBackwardFlops(c, B, N, true));   // critic steps
   f += 2 * (criticForwardFlops(c, B, N) + criticBackwardFlops(c, B, N, false));  // policy term
   f += 2 * policyForwardFlops(c, B);  // policy backward, about its forward twice

@@ -58,28 +58,59 @@ void GaussianPolicy<T>::trunk(const T* obs, int rows) {
   mean_.forward(h2_.data(), rows, mu_.data());
 }
 
+namespace {
+
+// One squashed sample: a = tanh(mu + exp(ls) e), ls the clamped log_std; returns its term of
+// log pi.
+template <class T>
+T squashedSample(T mu, T lsRaw, T e, T lsMin, T lsMax, T* z, T* a) {
+  const T halfLog2Pi = static_cast<T>(0.91893853320467274178);
+  const T ls = std::clamp(lsRaw, lsMin, lsMax);
+  *z = mu + std::exp(ls) * e;
+  *a = std::tanh(*z);
+  return -T(0.5) * e * e - ls - halfLog2Pi - std::log(T(1) - *a * *a + T(1e-6));
+}
+
+}  // namespace
+
 template <class T>
 void GaussianPolicy<T>::sample(const T* obs, const T* eps, int rows, T* action, T* logProb) {
   trunk(obs, rows);
   logStd_.forward(h2_.data(), rows, logStd_raw_.data());
-  const T halfLog2Pi = static_cast<T>(0.91893853320467274178);
   const int A = actDim_;
   for (int r = 0; r < rows; ++r) {
     T lp = 0;
     for (int d = 0; d < A; ++d) {
       const size_t i = static_cast<size_t>(r) * A + d;
-      const T ls = std::clamp(logStd_raw_[i], T(kLogStdMin), T(kLogStdMax));
-      const T e = eps[i];
-      eps_[i] = e;
-      const T z = mu_[i] + std::exp(ls) * e;
-      const T a = std::tanh(z);
-      z_[i] = z;
-      a_[i] = a;
-      action[i] = a;
-      lp += -T(0.5) * e * e - ls - halfLog2Pi - std::log(T(1) - a * a + T(1e-6));
+      eps_[i] = eps[i];
+      lp += squashedSample(mu_[i], logStd_raw_[i], eps[i], T(kLogStdMin), T(kLogStdMax), &z_[i],
+                           &a_[i]);
+      action[i] = a_[i];
     }
     logProb[r] = lp;
   }
+}
+
+template <class T>
+void GaussianPolicy<T>::sampleRepeated(const T* obs, const T* eps, int rows, int repeats, T* action,
+                                       T* logProb) {
+  if (repeats < 1) throw std::invalid_argument("GaussianPolicy::sampleRepeated: repeats < 1");
+  trunk(obs, rows);
+  logStd_.forward(h2_.data(), rows, logStd_raw_.data());
+  rows_ = 0;  // nothing kept for backward()
+  const int A = actDim_;
+  for (int r = 0; r < rows; ++r)
+    for (int k = 0; k < repeats; ++k) {
+      const size_t rk = static_cast<size_t>(r) * repeats + k;
+      T lp = 0;
+      for (int d = 0; d < A; ++d) {
+        const size_t i = static_cast<size_t>(r) * A + d, j = rk * A + d;
+        T z;
+        lp += squashedSample(mu_[i], logStd_raw_[i], eps[j], T(kLogStdMin), T(kLogStdMax), &z,
+                             &action[j]);
+      }
+      logProb[rk] = lp;
+    }
 }
 
 template <class T>
@@ -91,6 +122,8 @@ void GaussianPolicy<T>::deterministic(const T* obs, int rows, T* action) {
 
 template <class T>
 void GaussianPolicy<T>::backward(const T* dAction, const T* dLogProb, int rows) {
+  if (rows_ == 0)
+    throw std::logic_error("GaussianPolicy::backward: no sample() since the last sampleRepeated()");
   if (rows != rows_) throw std::logic_error("GaussianPolicy::backward: rows differ from sample()");
   const int A = actDim_;
   for (int r = 0; r < rows; ++r) {

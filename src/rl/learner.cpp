@@ -68,9 +68,8 @@ Learner<T>::Learner(const LearnerConfig& config)
       actDim_(config.actDim),
       rng_(config.seed) {
   const int BK = batch_ * targetActions_;
-  policy_ =
-      std::make_unique<GaussianPolicy<T>>(obsDim_, actDim_, config.hidden, std::max(batch_, BK));
-  targetPolicy_ = std::make_unique<GaussianPolicy<T>>(obsDim_, actDim_, config.hidden, BK);
+  policy_ = std::make_unique<GaussianPolicy<T>>(obsDim_, actDim_, config.hidden, batch_);
+  targetPolicy_ = std::make_unique<GaussianPolicy<T>>(obsDim_, actDim_, config.hidden, batch_);
   for (int c = 0; c < 2; ++c) {
     critic_[c] = makeCritic<T>(config, batch_, batch_ * quantiles_);
     targetCritic_[c] = makeCritic<T>(config, BK, BK * targetQuantiles_);
@@ -79,6 +78,7 @@ Learner<T>::Learner(const LearnerConfig& config)
   for (auto* p : {&policy_->params(), &targetPolicy_->params(), &critic_[0]->params(),
                   &critic_[1]->params(), &targetCritic_[0]->params(), &targetCritic_[1]->params()})
     p->setPrecision(config.precision);
+  for (int c = 0; c < 2; ++c) targetCritic_[c]->prepareRepeated(batch_, targetActions_);
   // Initialise in a fixed order from the seed, then copy into the targets.
   policy_->init(rng_);
   for (int c = 0; c < 2; ++c) critic_[c]->init(rng_);
@@ -105,10 +105,8 @@ Learner<T>::Learner(const LearnerConfig& config)
   noise_.policyW.resize(B * N);
   policyAct_.resize(B * A);
   policyLogProb_.resize(B);
-  nextObsRepeated_.resize(B * K * O);
   nextAct_.resize(B * K * A);
   nextLogProb_.resize(B * K);
-  nextSa_.resize(B * K * (O + A));
   targetAtoms_.resize(B * K * M);
   targetAtomWeights_.resize(B * K * M);
   policySa_.resize(B * (O + A));
@@ -154,18 +152,14 @@ void Learner<T>::drawNoise(Noise* n) {
 
 template <class T>
 void Learner<T>::computeTarget(const Batch<T>& batch, const Noise& noise, double alpha) {
-  const int B = batch_, K = targetActions_, M = targetQuantiles_, O = obsDim_, BK = B * K;
-  for (int b = 0; b < B; ++b)
-    for (int k = 0; k < K; ++k)
-      std::copy(batch.nextObs + static_cast<size_t>(b) * O,
-                batch.nextObs + static_cast<size_t>(b + 1) * O,
-                nextObsRepeated_.data() + (static_cast<size_t>(b) * K + k) * O);
+  const int B = batch_, K = targetActions_, M = targetQuantiles_;
+  // K actions per next state: the policy's trunk and the critics' state part run once per state.
   GaussianPolicy<T>& next = config_.targetPolicy ? *targetPolicy_ : *policy_;
-  next.sample(nextObsRepeated_.data(), noise.targetEps.data(), BK, nextAct_.data(),
-              nextLogProb_.data());
-  concatSa(nextObsRepeated_.data(), nextAct_.data(), BK, nextSa_.data());
+  next.sampleRepeated(batch.nextObs, noise.targetEps.data(), B, K, nextAct_.data(),
+                      nextLogProb_.data());
   forTwins(twinPipelines_, [&](int c) {
-    targetCritic_[c]->evaluate(nextSa_.data(), noise.targetTau.data(), BK, M, targetZ_[c].data());
+    targetCritic_[c]->evaluateRepeated(batch.nextObs, nextAct_.data(), B, K, noise.targetTau.data(),
+                                       M, targetZ_[c].data());
   });
   const T g = static_cast<T>(config_.gamma), a = static_cast<T>(alpha);
   const T invK = T(1) / T(K);

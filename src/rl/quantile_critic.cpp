@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 namespace e2dc {
@@ -10,13 +11,15 @@ namespace rl {
 template <class T>
 QuantileCritic<T>::QuantileCritic(int obsDim, int actDim, int hidden, int embedDim, int maxBase,
                                   int maxRows)
-    : inputDim_(obsDim + actDim),
+    : obsDim_(obsDim),
+      inputDim_(obsDim + actDim),
       hidden_(hidden),
       embedDim_(embedDim),
       maxBase_(maxBase),
       maxRows_(maxRows),
       tileRows_(defaultTileRows(hidden)),
       baseLinear_(&params_, "base.linear", obsDim + actDim, hidden),
+      baseSplit_(&params_, &baseLinear_, obsDim, maxBase),
       baseNorm_(&params_, "base.norm", hidden, nn::Activation::kReLU),
       tau_(&params_, "tau", embedDim, hidden),
       mergeLinear_(&params_, "merge.linear", hidden, hidden),
@@ -112,23 +115,52 @@ void QuantileCritic<T>::evaluate(const T* sa, const T* tauHat, int nBase, int nF
 }
 
 template <class T>
-void QuantileCritic<T>::pass(const T* sa, const T* tauHat, int nBase, int nFrac, T* out,
-                             bool keep) {
-  const int rows = nBase * nFrac;
-  if (nBase > maxBase_ || rows > maxRows_ || nBase < 1 || nFrac < 1)
-    throw std::out_of_range("QuantileCritic::forward: rows exceed the workspace");
+void QuantileCritic<T>::startPass(const char* what, int nBase, int nFrac, const T* sharedEmb,
+                                  bool keep) {
+  if (nBase > maxBase_ || nBase * nFrac > maxRows_ || nBase < 1 || nFrac < 1)
+    throw std::out_of_range(std::string("QuantileCritic::") + what + ": rows exceed the workspace");
   nBase_ = nBase;
   nFrac_ = nFrac;
-  sharedEmbedding_ = false;
-  embUsed_ = emb_.data();
+  sharedEmbedding_ = sharedEmb != nullptr;
+  embUsed_ = sharedEmb ? sharedEmb : emb_.data();
   kept_ = keep;
+}
+
+template <class T>
+void QuantileCritic<T>::pass(const T* sa, const T* tauHat, int nBase, int nFrac, T* out,
+                             bool keep) {
+  startPass("forward", nBase, nFrac, nullptr, keep);
   baseForward(sa, nBase);
-  // Without a backward to come, every tile reuses the first tile's rows: they stay in cache.
+  if (!keep) return evaluateTiles(tauHat, out);
   forEachTile([&](int r0, int n) {
-    const int s0 = keep ? r0 : 0;
-    embedTile(tauHat, r0, n, s0, keep);
-    headTile(r0, n, s0, out);
+    embedTile(tauHat, r0, n, r0, true);
+    headTile(r0, n, r0, out);
   });
+}
+
+// Without a backward to come, every tile reuses the first tile's rows: they stay in cache.
+template <class T>
+void QuantileCritic<T>::evaluateTiles(const T* tauHat, T* out) {
+  forEachTile([&](int r0, int n) {
+    embedTile(tauHat, r0, n, 0, false);
+    headTile(r0, n, 0, out);
+  });
+}
+
+template <class T>
+void QuantileCritic<T>::prepareRepeated(int nObs, int repeats) {
+  baseSplit_.prepare(nObs, repeats);
+}
+
+template <class T>
+void QuantileCritic<T>::evaluateRepeated(const T* obs, const T* act, int nObs, int repeats,
+                                         const T* tauHat, int nFrac, T* out) {
+  if (repeats < 1) throw std::out_of_range("QuantileCritic::evaluateRepeated: repeats < 1");
+  const int nBase = nObs * repeats;
+  startPass("evaluateRepeated", nBase, nFrac, nullptr, false);
+  baseSplit_.forward(obs, act, nObs, repeats, baseXhat_.data());
+  baseNorm_.forward(baseXhat_.data(), baseRstd_.data(), nBase, h_.data());
+  evaluateTiles(tauHat, out);
 }
 
 template <class T>
@@ -141,14 +173,8 @@ void QuantileCritic<T>::embedFractions(const T* tauHat, int n, T* emb) {
 template <class T>
 void QuantileCritic<T>::forwardWithEmbedding(const T* sa, const T* emb, int nBase, int nFrac,
                                              T* out) {
-  const int rows = nBase * nFrac;
-  if (nBase > maxBase_ || rows > maxRows_ || nBase < 1 || nFrac < 1)
-    throw std::out_of_range("QuantileCritic::forwardWithEmbedding: rows exceed the workspace");
-  nBase_ = nBase;
-  nFrac_ = nFrac;
-  sharedEmbedding_ = true;
-  embUsed_ = emb;
-  kept_ = true;
+  if (!emb) throw std::invalid_argument("QuantileCritic::forwardWithEmbedding: no embedding");
+  startPass("forwardWithEmbedding", nBase, nFrac, emb, true);
   baseForward(sa, nBase);
   forEachTile([&](int r0, int n) {
     mergeShared(r0, n, r0);

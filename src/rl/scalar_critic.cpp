@@ -16,7 +16,8 @@ ScalarCritic<T>::ScalarCritic(int obsDim, int actDim, int hidden, int maxBase)
       maxBase_(maxBase),
       l1_(&params_, "l1", obsDim + actDim, hidden),
       l2_(&params_, "l2", hidden, hidden),
-      l3_(&params_, "out", hidden, 1) {
+      l3_(&params_, "out", hidden, 1),
+      l1Split_(&params_, &l1_, obsDim, maxBase) {
   params_.finalize();
   sa_.resize(static_cast<size_t>(maxBase) * inputDim_);
   h1_.resize(static_cast<size_t>(maxBase) * hidden);
@@ -39,9 +40,16 @@ void ScalarCritic<T>::forward(const T* sa, const T* /*tauHat*/, int nBase, int n
   if (nBase > maxBase_ || nBase < 1)
     throw std::out_of_range("ScalarCritic::forward: rows exceed the workspace");
   n_ = nBase;
-  const size_t nh = static_cast<size_t>(nBase) * hidden_;
+  kept_ = true;
   std::copy(sa, sa + static_cast<size_t>(nBase) * inputDim_, sa_.data());
   l1_.forward(sa_.data(), nBase, h1_.data());
+  hiddenLayers(nBase, out);
+}
+
+// From l1's output in h1_ on.
+template <class T>
+void ScalarCritic<T>::hiddenLayers(int nBase, T* out) {
+  const size_t nh = static_cast<size_t>(nBase) * hidden_;
   nn::activationForward(nn::Activation::kReLU, h1_.data(), nh, h1_.data());
   l2_.forward(h1_.data(), nBase, h2_.data());
   nn::activationForward(nn::Activation::kReLU, h2_.data(), nh, h2_.data());
@@ -49,8 +57,27 @@ void ScalarCritic<T>::forward(const T* sa, const T* /*tauHat*/, int nBase, int n
 }
 
 template <class T>
+void ScalarCritic<T>::prepareRepeated(int nObs, int repeats) {
+  l1Split_.prepare(nObs, repeats);
+}
+
+template <class T>
+void ScalarCritic<T>::evaluateRepeated(const T* obs, const T* act, int nObs, int repeats,
+                                       const T* /*tauHat*/, int nFrac, T* out) {
+  if (nFrac != 1) throw std::invalid_argument("ScalarCritic::evaluateRepeated: nFrac must be 1");
+  const int nBase = nObs * repeats;
+  if (nBase > maxBase_ || nObs < 1 || repeats < 1)
+    throw std::out_of_range("ScalarCritic::evaluateRepeated: rows exceed the workspace");
+  n_ = nBase;
+  kept_ = false;
+  l1Split_.forward(obs, act, nObs, repeats, h1_.data());
+  hiddenLayers(nBase, out);
+}
+
+template <class T>
 void ScalarCritic<T>::backward(const T* dOut, bool paramGrad, T* dSa) {
   if (!paramGrad && !dSa) return;
+  if (!kept_) throw std::logic_error("ScalarCritic::backward: evaluateRepeated() keeps no input");
   const size_t nh = static_cast<size_t>(n_) * hidden_;
   l3_.backward(h2_.data(), dOut, n_, d2_.data(), paramGrad);
   nn::activationBackward(nn::Activation::kReLU, h2_.data(), d2_.data(), nh, d2_.data());

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -42,6 +43,32 @@ TEST(GaussianPolicy, GradientsMatchFiniteDifferences) {
   EXPECT_GRADIENT_OK(checkGradient(policy.params().value(), policy.params().grad(),
                                    policy.params().size(), loss, 1000, rng),
                      "policy parameters through action and log-probability");
+}
+
+// K samples per state from one trunk pass: the same actions and log-probabilities as sample() on
+// each state written out K times with the same noise.
+TEST(GaussianPolicy, SampleRepeatedMatchesSampleOnWrittenOutStates) {
+  const int obs = 4, act = 3, H = 8, rows = 3, K = 4, n = rows * K;
+  GaussianPolicy<double> policy(obs, act, H, n);
+  Rng rng(53);
+  policy.init(rng);
+  for (size_t i = 0; i < policy.params().size(); ++i)
+    policy.params().value()[i] += rng.uniform(-0.5, 0.5);
+  std::vector<double> o(rows * obs), oK(n * obs), eps(n * act), a(n * act), lp(n), aK(n * act),
+      lpK(n);
+  fillUniform(o.data(), o.size(), rng);
+  for (auto& e : eps) e = rng.normal();
+  for (int r = 0; r < n; ++r)
+    std::copy(o.begin() + (r / K) * obs, o.begin() + (r / K + 1) * obs, oK.begin() + r * obs);
+  policy.sample(oK.data(), eps.data(), n, a.data(), lp.data());
+  policy.sampleRepeated(o.data(), eps.data(), rows, K, aK.data(), lpK.data());
+  for (int i = 0; i < n * act; ++i) EXPECT_NEAR(aK[i], a[i], 1e-14) << i;
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(lpK[i], lp[i], 1e-13) << i;
+  // The K samples of a state differ (different noise).
+  EXPECT_NE(aK[0], aK[act]);
+  EXPECT_THROW(policy.backward(a.data(), lp.data(), rows), std::logic_error);
+  EXPECT_THROW(policy.sampleRepeated(o.data(), eps.data(), rows, 0, aK.data(), lpK.data()),
+               std::invalid_argument);
 }
 
 // log pi(a|s) for a one-dimensional policy against the density of a = tanh(z), z ~ N(mu, sigma),

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -162,40 +163,56 @@ TEST(Learner, AutomaticTemperatureStartsAtOneAndFixedAtAlpha) {
   }
 }
 
-// With K = 1 the multi-sample target is the IQN/DSAC target: atoms r + gamma (1 - d) (min of the
-// target critics at each fraction - alpha log pi(a'|s')) with the fractions' own weights. Built
-// here by hand from the target networks.
-TEST(Learner, MtvWithOneActionIsTheIqnTarget) {
-  LearnerConfig c = smallConfig(Variant::kIqn);
-  ASSERT_EQ(c.targetActions, 1);
-  Learner<double> learner(c);
-  Rng rng(5);
-  perturb(learner.targetCritic(0).params(), rng, 0.2);
-  perturb(learner.targetCritic(1).params(), rng, 0.2);
-  OwnedBatch batch(c.batchSize, c.obsDim, c.actDim, rng);
-  auto& noise = learner.noise();
-  learner.drawNoise(&noise);
-  const double alpha = 0.25;
-  learner.computeTarget(batch.view, noise, alpha);
-  const int B = c.batchSize, M = c.targetQuantiles, O = c.obsDim, A = c.actDim;
-  std::vector<double> a(B * A), lp(B), sa(B * (O + A)), z1(B * M), z2(B * M);
-  learner.targetPolicy().sample(batch.next.data(), noise.targetEps.data(), B, a.data(), lp.data());
-  for (int b = 0; b < B; ++b) {
-    for (int i = 0; i < O; ++i) sa[b * (O + A) + i] = batch.next[b * O + i];
-    for (int i = 0; i < A; ++i) sa[b * (O + A) + O + i] = a[b * A + i];
-  }
-  learner.targetCritic(0).forward(sa.data(), noise.targetTau.data(), B, M, z1.data());
-  learner.targetCritic(1).forward(sa.data(), noise.targetTau.data(), B, M, z2.data());
-  for (int b = 0; b < B; ++b) {
-    for (int j = 0; j < M; ++j) {
-      const double z = std::min(z1[b * M + j], z2[b * M + j]);
-      const double want = batch.rew[b] + c.gamma * (1 - batch.term[b]) * (z - alpha * lp[b]);
-      EXPECT_EQ(learner.targetAtoms()[b * M + j], want) << "b " << b << " j " << j;
-      EXPECT_EQ(learner.targetWeights()[b * M + j], noise.targetW[b * M + j]);
+// The multi-sample target, built here by hand from the target networks on the (s', a'_k) rows
+// written out: atoms r + gamma (1 - d) (min of the target critics at each fraction -
+// alpha log pi(a'_k|s')), weighted by the fractions' own weights / K. With K = 1 (iqn) it is the
+// IQN/DSAC target; sac (a scalar critic, the policy itself as target policy) is given K = 2 too.
+// The learner's state part of the first layers runs once per s', so the values
+// agree to the rounding of a split sum.
+TEST(Learner, MtvTargetIsBuiltFromKActionsPerNextState) {
+  for (Variant v : {Variant::kIqn, Variant::kE2dc, Variant::kSac}) {
+    LearnerConfig c = smallConfig(v);
+    if (v == Variant::kSac) c.targetActions = 2;
+    ASSERT_EQ(c.targetActions, v == Variant::kIqn ? 1 : 2);
+    Learner<double> learner(c);
+    GaussianPolicy<double>& used = c.targetPolicy ? learner.targetPolicy() : learner.policy();
+    Rng rng(5);
+    perturb(learner.targetCritic(0).params(), rng, 0.2);
+    perturb(learner.targetCritic(1).params(), rng, 0.2);
+    perturb(used.params(), rng, 0.2);
+    OwnedBatch batch(c.batchSize, c.obsDim, c.actDim, rng);
+    auto& noise = learner.noise();
+    learner.drawNoise(&noise);
+    const double alpha = 0.25;
+    learner.computeTarget(batch.view, noise, alpha);
+    const int B = c.batchSize, K = c.targetActions, M = c.targetQuantiles, O = c.obsDim,
+              A = c.actDim, BK = B * K;
+    std::vector<double> next(BK * O), a(BK * A), lp(BK), sa(BK * (O + A)), z1(BK * M), z2(BK * M);
+    for (int r = 0; r < BK; ++r)
+      std::copy(batch.next.begin() + (r / K) * O, batch.next.begin() + (r / K + 1) * O,
+                next.begin() + r * O);
+    GaussianPolicy<double> policy(O, A, c.hidden, BK);
+    policy.params().copyFrom(used.params());
+    policy.sample(next.data(), noise.targetEps.data(), BK, a.data(), lp.data());
+    for (int r = 0; r < BK; ++r) {
+      for (int i = 0; i < O; ++i) sa[r * (O + A) + i] = next[r * O + i];
+      for (int i = 0; i < A; ++i) sa[r * (O + A) + O + i] = a[r * A + i];
     }
+    learner.targetCritic(0).forward(sa.data(), noise.targetTau.data(), BK, M, z1.data());
+    learner.targetCritic(1).forward(sa.data(), noise.targetTau.data(), BK, M, z2.data());
+    for (int r = 0; r < BK; ++r) {
+      const int b = r / K;
+      for (int j = 0; j < M; ++j) {
+        const double z = std::min(z1[r * M + j], z2[r * M + j]);
+        const double want = batch.rew[b] + c.gamma * (1 - batch.term[b]) * (z - alpha * lp[r]);
+        EXPECT_NEAR(learner.targetAtoms()[r * M + j], want, 1e-12)
+            << variantName(v) << " row " << r << " j " << j;
+        EXPECT_DOUBLE_EQ(learner.targetWeights()[r * M + j], noise.targetW[r * M + j] / K);
+      }
+    }
+    // A terminal transition's atoms are its reward alone.
+    for (int j = 0; j < K * M; ++j) EXPECT_EQ(learner.targetAtoms()[K * M + j], batch.rew[1]);
   }
-  // A terminal transition's atoms are its reward alone.
-  for (int j = 0; j < M; ++j) EXPECT_EQ(learner.targetAtoms()[1 * M + j], batch.rew[1]);
 }
 
 // K copies of the same next action with the same fractions pool into the same distribution as one:

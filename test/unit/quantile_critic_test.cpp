@@ -126,6 +126,40 @@ TEST(QuantileCritic, EvaluateGivesForwardsValuesAndNoBackward) {
   EXPECT_THROW(f.critic.backward(f.r.data(), true, f.dSa.data()), std::logic_error);
 }
 
+// The target's rows: each state with `repeats` actions, its part of the first layer once per state.
+TEST(QuantileCritic, EvaluateRepeatedMatchesEvaluateOnWrittenOutRows) {
+  const int obs = 3, act = 2, H = 8, E = 6, nObs = 3, repeats = 4, nFrac = 5;
+  const int nBase = nObs * repeats, D = obs + act;
+  for (int tileRows : {0, kThreeBaseRows}) {
+    QuantileCritic<double> critic(obs, act, H, E, nBase, nBase * nFrac);
+    critic.setTileRows(tileRows);
+    Rng rng(37);
+    critic.init(rng);
+    for (size_t i = 0; i < critic.params().size(); ++i)
+      critic.params().value()[i] += rng.uniform(-0.2, 0.2);
+    critic.prepareRepeated(nObs, repeats);
+    std::vector<double> o(nObs * obs), a(nBase * act), sa(nBase * D), tau(nBase * nFrac);
+    fillUniform(o.data(), o.size(), rng);
+    fillUniform(a.data(), a.size(), rng);
+    for (auto& t : tau) t = rng.uniform();
+    for (int r = 0; r < nBase; ++r) {
+      std::copy(o.begin() + (r / repeats) * obs, o.begin() + (r / repeats + 1) * obs,
+                sa.begin() + r * D);
+      std::copy(a.begin() + r * act, a.begin() + (r + 1) * act, sa.begin() + r * D + obs);
+    }
+    std::vector<double> want(nBase * nFrac), got(want.size()), dOut(want.size(), 1.0),
+        dSa(sa.size());
+    critic.evaluate(sa.data(), tau.data(), nBase, nFrac, want.data());
+    critic.evaluateRepeated(o.data(), a.data(), nObs, repeats, tau.data(), nFrac, got.data());
+    for (size_t i = 0; i < want.size(); ++i)
+      EXPECT_NEAR(got[i], want[i], 1e-13) << "tile rows " << tileRows << ", value " << i;
+    EXPECT_THROW(critic.backward(dOut.data(), true, dSa.data()), std::logic_error);
+    EXPECT_THROW(critic.evaluateRepeated(o.data(), a.data(), nObs, repeats + 1, tau.data(), nFrac,
+                                         got.data()),
+                 std::out_of_range);
+  }
+}
+
 TEST(QuantileCritic, InputGradientAloneMatchesFullBackward) {
   CriticFixture f;
   f.loss();

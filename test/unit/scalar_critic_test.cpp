@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "gradient_check.h"
@@ -42,6 +43,31 @@ TEST(ScalarCritic, TakesOneValuePerRow) {
   ScalarCritic<double> critic(2, 1, 4, 3);
   std::vector<double> sa(9), out(6);
   EXPECT_THROW(critic.forward(sa.data(), nullptr, 3, 2, out.data()), std::invalid_argument);
+}
+
+TEST(ScalarCritic, EvaluateRepeatedMatchesForwardOnWrittenOutRows) {
+  const int obs = 4, act = 2, H = 7, nObs = 3, repeats = 2, n = nObs * repeats, D = obs + act;
+  ScalarCritic<double> critic(obs, act, H, n);
+  Rng rng(43);
+  critic.init(rng);
+  critic.prepareRepeated(nObs, repeats);
+  std::vector<double> o(nObs * obs), a(n * act), sa(n * D), want(n), got(n), dSa(sa.size());
+  fillUniform(o.data(), o.size(), rng);
+  fillUniform(a.data(), a.size(), rng);
+  for (int r = 0; r < n; ++r) {
+    std::copy(o.begin() + (r / repeats) * obs, o.begin() + (r / repeats + 1) * obs,
+              sa.begin() + r * D);
+    std::copy(a.begin() + r * act, a.begin() + (r + 1) * act, sa.begin() + r * D + obs);
+  }
+  critic.forward(sa.data(), nullptr, n, 1, want.data());
+  critic.evaluateRepeated(o.data(), a.data(), nObs, repeats, nullptr, 1, got.data());
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(got[i], want[i], 1e-14) << i;
+  // Nothing kept for a backward; a forward() after it makes one possible again.
+  EXPECT_THROW(critic.backward(got.data(), true, dSa.data()), std::logic_error);
+  EXPECT_THROW(critic.evaluateRepeated(o.data(), a.data(), nObs, repeats, nullptr, 2, got.data()),
+               std::invalid_argument);
+  critic.forward(sa.data(), nullptr, n, 1, want.data());
+  EXPECT_NO_THROW(critic.backward(got.data(), true, dSa.data()));
 }
 
 // rlkit's FlattenMlp (plain SAC's Q-network): fanin_init on the hidden layers (bound 1/sqrt of

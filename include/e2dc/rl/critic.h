@@ -33,6 +33,13 @@ class Critic {
   virtual void evaluate(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) {
     forward(sa, tauHat, nBase, nFrac, out);
   }
+  // evaluate() on nObs states with `repeats` actions each (the target's K next actions): base row
+  // r*repeats + k is (obs_r, act_(r*repeats+k)), obs (nObs x obsDim), act ((nObs*repeats) x
+  // actDim). The states' part of the first layer runs once per state, not once per row.
+  virtual void evaluateRepeated(const T* obs, const T* act, int nObs, int repeats, const T* tauHat,
+                                int nFrac, T* out) = 0;
+  // Creates evaluateRepeated()'s products for nObs states x repeats (allocates).
+  virtual void prepareRepeated(int nObs, int repeats) = 0;
   // Rows per tile of the per-fraction passes (0: each layer over all rows at once), rounded down
   // to whole base rows; a critic without per-fraction rows ignores it. Prepares the products of
   // the new tile shapes (allocates).

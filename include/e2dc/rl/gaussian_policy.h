@@ -33,6 +33,10 @@ class GaussianPolicy {
   // Reparameterised sample for obs (rows x obsDim) and noise eps (rows x actDim): writes action
   // (rows x actDim) and logProb (rows). Keeps what backward() needs.
   void sample(const T* obs, const T* eps, int rows, T* action, T* logProb);
+  // sample() for each of `rows` states `repeats` times (the target's K next actions): eps, action
+  // ((rows*repeats) x actDim) and logProb (rows*repeats) in (state, repeat) order. The trunk runs
+  // once per state; nothing is kept, so no backward() may follow.
+  void sampleRepeated(const T* obs, const T* eps, int rows, int repeats, T* action, T* logProb);
   // tanh(mu) (rows x actDim).
   void deterministic(const T* obs, int rows, T* action);
   // Backward through the last sample(): accumulates into params().grad() the gradient of a loss

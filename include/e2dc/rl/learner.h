@@ -151,10 +151,8 @@ class Learner {
   Noise noise_;                         // this update's random draws
   AlignedVector<T> policyAct_;          // B x A: actions a~ sampled on s (steps 1 and 5)
   AlignedVector<T> policyLogProb_;      // B: log pi(a~|s)
-  AlignedVector<T> nextObsRepeated_;    // B*K x O: each s' K times (step 3)
-  AlignedVector<T> nextAct_;            // B*K x A: the actions a' sampled there
+  AlignedVector<T> nextAct_;            // B*K x A: K actions a' for each s' (step 3)
   AlignedVector<T> nextLogProb_;        // B*K: log pi(a'|s')
-  AlignedVector<T> nextSa_;             // B*K x (O+A): the (s', a') rows
   AlignedVector<T> targetZ_[2];         // B*K x M: each target critic's quantiles of (s', a')
   AlignedVector<T> targetAtoms_;        // B x K*M: the target atoms
   AlignedVector<T> targetAtomWeights_;  // B x K*M: their weights (fraction widths / K)

@@ -17,6 +17,7 @@
 #include "e2dc/nn/layer_norm.h"
 #include "e2dc/nn/linear.h"
 #include "e2dc/nn/norm_head.h"
+#include "e2dc/nn/split_input_linear.h"
 #include "e2dc/nn/tau_embedding.h"
 #include "e2dc/rl/critic.h"
 #include "e2dc/util/aligned_vector.h"
@@ -51,6 +52,9 @@ class QuantileCritic : public Critic<T> {
   void forward(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) override;
   void backward(const T* dOut, bool paramGrad, T* dSa) override;
   void evaluate(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) override;
+  void evaluateRepeated(const T* obs, const T* act, int nObs, int repeats, const T* tauHat,
+                        int nFrac, T* out) override;
+  void prepareRepeated(int nObs, int repeats) override;
   void setTileRows(int rows) override;
   int tileRows() const { return tileRows_; }
 
@@ -65,9 +69,14 @@ class QuantileCritic : public Critic<T> {
   // Base rows per tile for nFrac fractions per base row.
   int tileBase(int nFrac) const;
   void prepareTiles();
+  // Checks the row counts against the workspace and records the pass (sharedEmb: the embedding of
+  // forwardWithEmbedding(), else null).
+  void startPass(const char* what, int nBase, int nFrac, const T* sharedEmb, bool keep);
   // forward() when keep, else evaluate().
   void pass(const T* sa, const T* tauHat, int nBase, int nFrac, T* out, bool keep);
   void baseForward(const T* sa, int nBase);
+  // The per-fraction layers of evaluate() over the base rows in h_.
+  void evaluateTiles(const T* tauHat, T* out);
   // The per-fraction layers over rows [r0, r0 + n) of the pass (whole base rows), their
   // activations stored from row s0 of the workspace.
   // The embedding and its merge with h (keep: store the embedding for the backward).
@@ -83,10 +92,11 @@ class QuantileCritic : public Critic<T> {
   template <class F>
   void forEachTile(F f) const;
 
-  int inputDim_, hidden_, embedDim_, maxBase_, maxRows_;
+  int obsDim_, inputDim_, hidden_, embedDim_, maxBase_, maxRows_;
   int tileRows_ = 0;
   nn::ParamSet<T> params_;
   nn::Linear<T> baseLinear_;
+  nn::SplitInputLinear<T> baseSplit_;  // baseLinear_ on (state, repeated actions) rows
   nn::LayerNorm<T> baseNorm_;
   nn::TauEmbedding<T> tau_;
   nn::Linear<T> mergeLinear_;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "e2dc/nn/linear.h"
+#include "e2dc/nn/split_input_linear.h"
 #include "e2dc/rl/critic.h"
 #include "e2dc/util/aligned_vector.h"
 
@@ -25,6 +26,9 @@ class ScalarCritic : public Critic<T> {
 
   void forward(const T* sa, const T* tauHat, int nBase, int nFrac, T* out) override;
   void backward(const T* dOut, bool paramGrad, T* dSa) override;
+  void evaluateRepeated(const T* obs, const T* act, int nObs, int repeats, const T* tauHat,
+                        int nFrac, T* out) override;
+  void prepareRepeated(int nObs, int repeats) override;
 
   int embeddingWidth() const override { return 0; }
   void embedFractions(const T*, int, T*) override {}
@@ -36,8 +40,12 @@ class ScalarCritic : public Critic<T> {
   int inputDim_, hidden_, maxBase_;
   nn::ParamSet<T> params_;
   nn::Linear<T> l1_, l2_, l3_;
+  nn::SplitInputLinear<T> l1Split_;  // l1_ on (state, repeated actions) rows
   AlignedVector<T> sa_, h1_, h2_, d1_, d2_;
   int n_ = 0;
+  bool kept_ = false;  // the last pass kept its input for backward()
+
+  void hiddenLayers(int nBase, T* out);
 };
 
 }  // namespace rl
