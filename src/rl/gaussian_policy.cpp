@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Core>
+
 #include "e2dc/nn/activations.h"
 
 namespace e2dc {
@@ -26,6 +28,9 @@ GaussianPolicy<T>::GaussianPolicy(int obsDim, int actDim, int hidden, int maxRow
   h2_.resize(R * H);
   mu_.resize(R * A);
   logStd_raw_.resize(R * A);
+  ls_.resize(R * A);
+  sigma_.resize(R * A);
+  term_.resize(std::max<size_t>(kTermBlock, A));
   z_.resize(R * A);
   a_.resize(R * A);
   eps_.resize(R * A);
@@ -58,37 +63,50 @@ void GaussianPolicy<T>::trunk(const T* obs, int rows) {
   mean_.forward(h2_.data(), rows, mu_.data());
 }
 
-namespace {
-
-// One squashed sample: a = tanh(mu + exp(ls) e), ls the clamped log_std; returns its term of
-// log pi.
 template <class T>
-T squashedSample(T mu, T lsRaw, T e, T lsMin, T lsMax, T* z, T* a) {
+void GaussianPolicy<T>::squash(const T* eps, int rows, int repeats, T* z, T* a, T* logProb) {
+  const int A = actDim_;
+  const size_t nA = static_cast<size_t>(rows) * A, n = nA * repeats;
+  using Array = Eigen::Array<T, Eigen::Dynamic, 1>;
+  using Map = Eigen::Map<Array>;
+  Map ls(ls_.data(), nA), sigma(sigma_.data(), nA);
+  // std::clamp keeps a NaN, so that a broken network shows in its outputs.
+  for (size_t i = 0; i < nA; ++i) ls_[i] = std::clamp(logStd_raw_[i], T(kLogStdMin), T(kLogStdMax));
+  sigma = ls.exp();
+  for (int r = 0; r < rows; ++r)
+    for (int k = 0; k < repeats; ++k) {
+      const size_t i = static_cast<size_t>(r) * A, j = (static_cast<size_t>(r) * repeats + k) * A;
+      for (int d = 0; d < A; ++d) z[j + d] = mu_[i + d] + sigma_[i + d] * eps[j + d];
+    }
+  Map(a, n) = Map(z, n).tanh();
+  // log(1 - a^2 + 1e-6) block by block of whole samples; log pi sums each sample's terms in order.
   const T halfLog2Pi = static_cast<T>(0.91893853320467274178);
-  const T ls = std::clamp(lsRaw, lsMin, lsMax);
-  *z = mu + std::exp(ls) * e;
-  *a = std::tanh(*z);
-  return -T(0.5) * e * e - ls - halfLog2Pi - std::log(T(1) - *a * *a + T(1e-6));
+  const size_t block = std::max<size_t>(1, term_.size() / A) * A;
+  for (size_t j0 = 0; j0 < n; j0 += block) {
+    const size_t len = std::min(block, n - j0);
+    Map term(term_.data(), len);
+    const Map aj(a + j0, len);
+    term = (T(1) - aj.square() + T(1e-6)).log();
+    for (size_t s0 = 0; s0 < len; s0 += A) {
+      const size_t rk = (j0 + s0) / A, i = rk / repeats * A;
+      T lp = 0;
+      for (int d = 0; d < A; ++d) {
+        const T e = eps[j0 + s0 + d];
+        lp += -T(0.5) * e * e - ls_[i + d] - halfLog2Pi - term_[s0 + d];
+      }
+      logProb[rk] = lp;
+    }
+  }
 }
-
-}  // namespace
 
 template <class T>
 void GaussianPolicy<T>::sample(const T* obs, const T* eps, int rows, T* action, T* logProb) {
   trunk(obs, rows);
   logStd_.forward(h2_.data(), rows, logStd_raw_.data());
-  const int A = actDim_;
-  for (int r = 0; r < rows; ++r) {
-    T lp = 0;
-    for (int d = 0; d < A; ++d) {
-      const size_t i = static_cast<size_t>(r) * A + d;
-      eps_[i] = eps[i];
-      lp += squashedSample(mu_[i], logStd_raw_[i], eps[i], T(kLogStdMin), T(kLogStdMax), &z_[i],
-                           &a_[i]);
-      action[i] = a_[i];
-    }
-    logProb[r] = lp;
-  }
+  const size_t nA = static_cast<size_t>(rows) * actDim_;
+  std::copy(eps, eps + nA, eps_.data());
+  squash(eps, rows, 1, z_.data(), a_.data(), logProb);
+  std::copy(a_.data(), a_.data() + nA, action);
 }
 
 template <class T>
@@ -98,19 +116,7 @@ void GaussianPolicy<T>::sampleRepeated(const T* obs, const T* eps, int rows, int
   trunk(obs, rows);
   logStd_.forward(h2_.data(), rows, logStd_raw_.data());
   rows_ = 0;  // nothing kept for backward()
-  const int A = actDim_;
-  for (int r = 0; r < rows; ++r)
-    for (int k = 0; k < repeats; ++k) {
-      const size_t rk = static_cast<size_t>(r) * repeats + k;
-      T lp = 0;
-      for (int d = 0; d < A; ++d) {
-        const size_t i = static_cast<size_t>(r) * A + d, j = rk * A + d;
-        T z;
-        lp += squashedSample(mu_[i], logStd_raw_[i], eps[j], T(kLogStdMin), T(kLogStdMax), &z,
-                             &action[j]);
-      }
-      logProb[rk] = lp;
-    }
+  squash(eps, rows, repeats, action, action, logProb);
 }
 
 template <class T>
@@ -138,7 +144,7 @@ void GaussianPolicy<T>::backward(const T* dAction, const T* dLogProb, int rows) 
       // z = mu + exp(ls) eps and log pi has -ls: d/dls = dz * sigma * eps - dlp, zero when clamped.
       const T raw = logStd_raw_[i];
       const bool inside = raw > T(kLogStdMin) && raw < T(kLogStdMax);
-      dLogStd_[i] = inside ? dz * std::exp(raw) * eps_[i] - dlp : T(0);
+      dLogStd_[i] = inside ? dz * sigma_[i] * eps_[i] - dlp : T(0);
     }
   }
   const size_t nh = static_cast<size_t>(rows) * hidden_;

@@ -71,6 +71,31 @@ TEST(GaussianPolicy, SampleRepeatedMatchesSampleOnWrittenOutStates) {
                std::invalid_argument);
 }
 
+// A NaN mean or log_std shows in the action and the log-probability: neither the clamp nor the
+// vectorised functions turn it into a number.
+TEST(GaussianPolicy, NanHeadsGiveNanActionsAndLogProbabilities) {
+  const int obs = 3, act = 2, H = 16, rows = 20, K = 3;
+  for (const char* head : {"mean.bias", "log_std.bias"})
+    for (bool repeated : {false, true}) {
+      GaussianPolicy<float> policy(obs, act, H, rows * K);
+      Rng rng(59);
+      policy.init(rng);
+      for (const auto& t : policy.params().layout())
+        if (t.name == head) policy.params().value()[t.offset] = std::nanf("");
+      std::vector<float> o(rows * obs, 0.5f), eps(rows * K * act, 0.3f), a(rows * K * act),
+          lp(rows * K);
+      if (repeated)
+        policy.sampleRepeated(o.data(), eps.data(), rows, K, a.data(), lp.data());
+      else
+        policy.sample(o.data(), eps.data(), rows, a.data(), lp.data());
+      for (int r = 0; r < rows * (repeated ? K : 1); ++r) {
+        EXPECT_TRUE(std::isnan(lp[r])) << head << ", sample " << r;
+        EXPECT_TRUE(std::isnan(a[r * act])) << head << ", sample " << r;
+        EXPECT_FALSE(std::isnan(a[r * act + 1])) << head << ", sample " << r;
+      }
+    }
+}
+
 // log pi(a|s) for a one-dimensional policy against the density of a = tanh(z), z ~ N(mu, sigma),
 // obtained numerically from its CDF P(A <= a) = Phi((atanh(a) - mu) / sigma).
 TEST(GaussianPolicy, LogDensityMatchesNumericalDensity) {

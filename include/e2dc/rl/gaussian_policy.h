@@ -45,11 +45,17 @@ class GaussianPolicy {
 
  private:
   void trunk(const T* obs, int rows);
+  // From the trunk's mu_ and logStd_raw_ (rows x actDim): z = mu + sigma eps and a = tanh(z)
+  // ((rows*repeats) x actDim; a may be z) and log pi (rows*repeats), the transcendental functions
+  // vectorised over all entries (Eigen's); keeps the clamped log_std and sigma (rows x actDim).
+  void squash(const T* eps, int rows, int repeats, T* z, T* a, T* logProb);
+  // Entries of the log(1 - a^2 + 1e-6) terms per block of squash().
+  static constexpr int kTermBlock = 1024;
 
   int obsDim_, actDim_, hidden_, maxRows_;
   nn::ParamSet<T> params_;
   nn::Linear<T> l1_, l2_, mean_, logStd_;
-  AlignedVector<T> obs_, h1_, h2_, mu_, logStd_raw_, z_, a_, eps_;
+  AlignedVector<T> obs_, h1_, h2_, mu_, logStd_raw_, ls_, sigma_, z_, a_, eps_, term_;
   AlignedVector<T> dH1_, dH2_, dMu_, dLogStd_;
   int rows_ = 0;
 };
