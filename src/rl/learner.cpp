@@ -98,6 +98,7 @@ Learner<T>::Learner(const LearnerConfig& config)
                O = obsDim_;
   noise_.policyEps.resize(B * A);
   noise_.targetEps.resize(B * K * A);
+  normalUniforms_.resize(std::max(B * A, B * K * A) + 1);
   noise_.targetTau.resize(B * K * M);
   noise_.targetW.resize(B * K * M);
   noise_.predTau.resize(B * N);
@@ -142,8 +143,8 @@ void Learner<T>::concatSa(const T* obs, const T* act, int rows, T* sa) const {
 template <class T>
 void Learner<T>::drawNoise(Noise* n) {
   const int B = batch_, N = quantiles_;
-  for (auto& e : n->policyEps) e = static_cast<T>(rng_.normal());
-  for (auto& e : n->targetEps) e = static_cast<T>(rng_.normal());
+  rng_.normals(n->policyEps.data(), n->policyEps.size(), normalUniforms_.data());
+  rng_.normals(n->targetEps.data(), n->targetEps.size(), normalUniforms_.data());
   sampleFractions(config_.fractions, B * targetActions_, targetQuantiles_, rng_,
                   n->targetTau.data(), n->targetW.data());
   sampleFractions<T>(config_.fractions, B, N, rng_, n->predTau.data(), nullptr);
@@ -320,8 +321,9 @@ UpdateStats Learner<T>::update(const Batch<T>& batch) {
   }
   {
     StageTimer t(stage(UpdateStage::kOptimizers));
-    for (int c = 0; c < 2; ++c)
+    forTwins(twinPipelines_, [&](int c) {
       criticOpt_[c].step(critic_[c]->params().value(), critic_[c]->params().grad());
+    });
   }
   // 5: policy through the updated critics.
   {
@@ -330,11 +332,18 @@ UpdateStats Learner<T>::update(const Batch<T>& batch) {
                                       noise_.policyW.data(), a, &st.q, &st.logProb);
   }
   // The policy's step, then 6: Polyak averaging of the targets.
+  // The policy's chain on one twin, the target critics' averaging on the other: disjoint buffers.
   StageTimer t(stage(UpdateStage::kOptimizers));
-  policyOpt_.step(policy_->params().value(), policy_->params().grad());
   const T tau = static_cast<T>(config_.softTau);
-  for (int c = 0; c < 2; ++c) targetCritic_[c]->params().softUpdateFrom(critic_[c]->params(), tau);
-  if (config_.targetPolicy) targetPolicy_->params().softUpdateFrom(policy_->params(), tau);
+  forTwins(twinPipelines_, [&](int twin) {
+    if (twin == 0) {
+      policyOpt_.step(policy_->params().value(), policy_->params().grad());
+      if (config_.targetPolicy) targetPolicy_->params().softUpdateFrom(policy_->params(), tau);
+      return;
+    }
+    for (int c = 0; c < 2; ++c)
+      targetCritic_[c]->params().softUpdateFrom(critic_[c]->params(), tau);
+  });
   ++updates_;
   return st;
 }

@@ -148,23 +148,24 @@ class Learner {
   bool twinPipelines_ = true;  // the twin critics may run side by side (twin_pipelines.h)
 
   // Workspaces, sized at construction; one per critic where the two may run side by side.
-  Noise noise_;                         // this update's random draws
-  AlignedVector<T> policyAct_;          // B x A: actions a~ sampled on s (steps 1 and 5)
-  AlignedVector<T> policyLogProb_;      // B: log pi(a~|s)
-  AlignedVector<T> nextAct_;            // B*K x A: K actions a' for each s' (step 3)
-  AlignedVector<T> nextLogProb_;        // B*K: log pi(a'|s')
-  AlignedVector<T> targetZ_[2];         // B*K x M: each target critic's quantiles of (s', a')
-  AlignedVector<T> targetAtoms_;        // B x K*M: the target atoms
-  AlignedVector<T> targetAtomWeights_;  // B x K*M: their weights (fraction widths / K)
-  AlignedVector<T> criticSa_[2];        // B x (O+A): the batch's (s, a) rows (step 4)
-  AlignedVector<T> criticZ_[2];         // B x N: each critic's predicted quantiles there
-  AlignedVector<T> dCriticZ_[2];        // B x N: the loss's gradient in them
-  AlignedVector<T> policySa_;           // B x (O+A): the (s, a~) rows (step 5)
-  AlignedVector<T> policyZ_[2];         // B x N: each critic's quantiles of (s, a~)
-  AlignedVector<T> dPolicyZ_[2];        // B x N: the policy loss's gradient in them
-  AlignedVector<T> dPolicySa_[2];       // B x (O+A): ... in the rows, through each critic
-  AlignedVector<T> dPolicyAct_;         // B x A: ... in a~, both critics summed
-  AlignedVector<T> dPolicyLogProb_;     // B: ... in log pi(a~|s)
+  Noise noise_;                           // this update's random draws
+  AlignedVector<double> normalUniforms_;  // Rng::normals' workspace
+  AlignedVector<T> policyAct_;            // B x A: actions a~ sampled on s (steps 1 and 5)
+  AlignedVector<T> policyLogProb_;        // B: log pi(a~|s)
+  AlignedVector<T> nextAct_;              // B*K x A: K actions a' for each s' (step 3)
+  AlignedVector<T> nextLogProb_;          // B*K: log pi(a'|s')
+  AlignedVector<T> targetZ_[2];           // B*K x M: each target critic's quantiles of (s', a')
+  AlignedVector<T> targetAtoms_;          // B x K*M: the target atoms
+  AlignedVector<T> targetAtomWeights_;    // B x K*M: their weights (fraction widths / K)
+  AlignedVector<T> criticSa_[2];          // B x (O+A): the batch's (s, a) rows (step 4)
+  AlignedVector<T> criticZ_[2];           // B x N: each critic's predicted quantiles there
+  AlignedVector<T> dCriticZ_[2];          // B x N: the loss's gradient in them
+  AlignedVector<T> policySa_;             // B x (O+A): the (s, a~) rows (step 5)
+  AlignedVector<T> policyZ_[2];           // B x N: each critic's quantiles of (s, a~)
+  AlignedVector<T> dPolicyZ_[2];          // B x N: the policy loss's gradient in them
+  AlignedVector<T> dPolicySa_[2];         // B x (O+A): ... in the rows, through each critic
+  AlignedVector<T> dPolicyAct_;           // B x A: ... in a~, both critics summed
+  AlignedVector<T> dPolicyLogProb_;       // B: ... in log pi(a~|s)
 };
 
 }  // namespace rl

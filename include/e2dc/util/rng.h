@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 namespace e2dc {
@@ -54,6 +55,40 @@ class Rng {
     return r * std::cos(th);
   }
 
+  // n standard normals into out: the same values, and the same state after, as n calls of
+  // normal(). The uniforms are drawn in order into `uniforms` (a workspace of at least n + 1
+  // doubles); the Box-Muller transforms of large batches are split across the OpenMP team.
+  template <class T>
+  void normals(T* out, size_t n, double* uniforms) {
+    size_t first = 0;
+    if (n > 0 && hasCached_) out[first++] = static_cast<T>(normal());
+    const size_t rest = n - first, pairs = (rest + 1) / 2;
+    double* u = uniforms;
+    for (size_t p = 0; p < pairs; ++p) {
+      double u1 = uniform();
+      while (u1 <= 0.0) u1 = uniform();
+      u[2 * p] = u1;
+      u[2 * p + 1] = uniform();
+    }
+    double lastSin = 0;
+    const long long P = static_cast<long long>(pairs);
+#pragma omp parallel for schedule(static) if (P >= 2048)
+    for (long long p = 0; p < P; ++p) {
+      const double r = std::sqrt(-2.0 * std::log(u[2 * p]));
+      const double th = 6.283185307179586476925 * u[2 * p + 1];
+      const size_t j = first + 2 * static_cast<size_t>(p);
+      out[j] = static_cast<T>(r * std::cos(th));
+      if (j + 1 < n)
+        out[j + 1] = static_cast<T>(r * std::sin(th));
+      else
+        lastSin = r * std::sin(th);  // the last pair of an odd count: its second value is kept
+    }
+    if (rest % 2 == 1) {
+      cached_ = lastSin;
+      hasCached_ = true;
+    }
+  }
+
   // The whole state as words, for checkpoints. The cached-normal flag is folded into word 4's
   // companion: a NaN pattern cannot occur as a cached value, so it marks "no cached value".
   std::array<uint64_t, kStateWords> state() const {
@@ -73,12 +108,16 @@ class Rng {
     if (hasCached_) __builtin_memcpy(&cached_, &st[4], sizeof(cached_));
   }
 
-  bool operator==(const Rng& o) const { return state() == o.state(); }
+  bool operator==(const Rng& o) const {
+    return state() == o.state();
+  }
 
  private:
   static constexpr uint64_t kNoCache = 0x7ff8dead0000beefULL;  // a quiet NaN no Box-Muller gives
 
-  static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  static uint64_t rotl(uint64_t x, int k) {
+    return (x << k) | (x >> (64 - k));
+  }
 
   void seed_(uint64_t seed) {
     // splitmix64 expands the seed into four well-mixed words.
