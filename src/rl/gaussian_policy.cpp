@@ -129,7 +129,9 @@ void GaussianPolicy<T>::deterministic(const T* obs, int rows, T* action) {
 template <class T>
 void GaussianPolicy<T>::backward(const T* dAction, const T* dLogProb, int rows) {
   if (rows_ == 0)
-    throw std::logic_error("GaussianPolicy::backward: no sample() since the last sampleRepeated()");
+    throw std::logic_error(
+        "GaussianPolicy::backward: no sample() to go back through (none yet, or a "
+        "sampleRepeated() since, which keeps nothing)");
   if (rows != rows_) throw std::logic_error("GaussianPolicy::backward: rows differ from sample()");
   const int A = actDim_;
   for (int r = 0; r < rows; ++r) {
