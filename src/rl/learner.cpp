@@ -331,8 +331,8 @@ UpdateStats Learner<T>::update(const Batch<T>& batch) {
     st.policyLoss = policyLossAndGrad(batch.obs, noise_.policyEps.data(), noise_.policyTau.data(),
                                       noise_.policyW.data(), a, &st.q, &st.logProb);
   }
-  // The policy's step, then 6: Polyak averaging of the targets.
-  // The policy's chain on one twin, the target critics' averaging on the other: disjoint buffers.
+  // The policy's step, then 6: Polyak averaging of the targets; the policy's chain on one twin,
+  // the target critics' averaging on the other (disjoint buffers).
   StageTimer t(stage(UpdateStage::kOptimizers));
   const T tau = static_cast<T>(config_.softTau);
   forTwins(twinPipelines_, [&](int twin) {

@@ -77,7 +77,10 @@ void ScalarCritic<T>::evaluateRepeated(const T* obs, const T* act, int nObs, int
 template <class T>
 void ScalarCritic<T>::backward(const T* dOut, bool paramGrad, T* dSa) {
   if (!paramGrad && !dSa) return;
-  if (!kept_) throw std::logic_error("ScalarCritic::backward: evaluateRepeated() keeps no input");
+  if (!kept_)
+    throw std::logic_error(
+        "ScalarCritic::backward: no forward() to go back through (none yet, or an "
+        "evaluateRepeated() since, which keeps no input)");
   const size_t nh = static_cast<size_t>(n_) * hidden_;
   l3_.backward(h2_.data(), dOut, n_, d2_.data(), paramGrad);
   nn::activationBackward(nn::Activation::kReLU, h2_.data(), d2_.data(), nh, d2_.data());
